@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(ftlab VERSION 0.1.0 LANGUAGES CXX)
+
+# ftlab: robot force-torque testbed on MuJoCo. One library (ftlab_lib) plus a thin CLI (ftlab).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FTLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FTLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(FTLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(mujoco REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Pure math: orientation, control laws, metrics. Never includes mujoco.h (tested alone).
+add_library(ftlab_math STATIC
+  src/orientation/rotation.cc
+  src/control/joint_pd.cc
+  src/metrics/step_metrics.cc
+  src/metrics/metric_names.cc
+)
+target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen)
+target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
+
+# Everything that touches MuJoCo, files or scenarios.
+add_library(ftlab_lib STATIC
+  src/io/atomic_file.cc
+  src/io/timeseries_writer.cc
+  src/scenario/yaml_reader.cc
+  src/scenario/scenario.cc
+  src/sim/mujoco_errors.cc
+  src/sim/arm_model.cc
+  src/sim/arm_state.cc
+  src/sim/runner.cc
+)
+target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Eigen3::Eigen yaml-cpp
+                                       nlohmann_json::nlohmann_json)
+target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
+
+add_executable(ftlab src/app/main.cc)
+target_link_libraries(ftlab PRIVATE ftlab_lib CLI11::CLI11)
+target_compile_options(ftlab PRIVATE -Wall -Wextra)
+
+if(FTLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

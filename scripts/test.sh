@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Set up (packages + build), then run the whole test suite.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$here/scripts/setup.sh"
+cd "$here/${FTLAB_BUILD_DIR:-build}"
+ctest --output-on-failure -j "$(nproc)" --timeout 600

@@ -1,0 +1,59 @@
+#include "io/atomic_file.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+namespace ftlab {
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_path_(path_ + ".partial") {
+  file_ = std::fopen(tmp_path_.c_str(), "wb");
+  if (!file_) throw IoError(tmp_path_ + ": cannot create: " + std::strerror(errno));
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
+}
+
+AtomicFile::~AtomicFile() {
+  if (file_) {
+    std::fclose(file_);
+    std::remove(tmp_path_.c_str());
+  }
+}
+
+void AtomicFile::Write(const char* data, size_t size) {
+  if (std::fwrite(data, 1, size, file_) != size) {
+    throw IoError(tmp_path_ + ": write failed: " + std::strerror(errno));
+  }
+}
+
+void AtomicFile::Commit() {
+  if (!file_) throw IoError(path_ + ": committed twice");
+  const bool ok = std::fflush(file_) == 0 && fsync(fileno(file_)) == 0;
+  const int err = errno;
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!ok) {
+    std::remove(tmp_path_.c_str());
+    throw IoError(tmp_path_ + ": write failed: " + std::strerror(err));
+  }
+  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    const int rename_err = errno;
+    std::remove(tmp_path_.c_str());
+    throw IoError(path_ + ": cannot rename into place: " + std::strerror(rename_err));
+  }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& contents) {
+  AtomicFile f(path);
+  f.Write(contents);
+  f.Commit();
+}
+
+void MakeDirectories(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir + ": cannot create directory: " + ec.message());
+}
+
+}  // namespace ftlab

@@ -1,0 +1,30 @@
+#include "metrics/metric_names.h"
+
+namespace ftlab {
+
+const std::vector<MetricInfo>& KnownMetrics() {
+  static const std::vector<MetricInfo> kMetrics = {
+      {"joint_error_max_rad", "rad", "max over time and joints of |q_ref - q|"},
+      {"joint_error_rms_rad", "rad", "max over joints of the RMS of q_ref - q over the run"},
+      {"joint_error_final_rad", "rad", "max over joints of |q_ref - q| at the last sample"},
+      {"tcp_drift_max_m", "m", "max distance of the TCP from its initial position"},
+      {"tcp_drift_final_m", "m", "distance of the TCP from its initial position at the end"},
+      {"tcp_disturbance_peak_m", "m",
+       "max TCP displacement from its position at the first load's start, until the next event"},
+      {"joint_torque_max_Nm", "N*m", "max over time and joints of |commanded joint torque|"},
+      {"sensor_force_final_N", "N",
+       "mean |raw FT sensor force| over the last 10% of the run (tool weight at rest)"},
+      {"tool_weight_error_N", "N",
+       "mean |F_sensor - tool weight| over the last 10% of the run (static check of the sensor)"},
+  };
+  return kMetrics;
+}
+
+bool IsKnownMetric(const std::string& name) {
+  for (const auto& m : KnownMetrics()) {
+    if (name == m.name) return true;
+  }
+  return false;
+}
+
+}  // namespace ftlab

@@ -1,0 +1,38 @@
+// Step-response and disturbance metrics over sampled signals, as defined in shared/METRICS.md
+// (pure math; recomputable from timeseries.csv).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+namespace ftlab {
+
+/// Metrics of one regulated signal y(t) whose setpoint steps from y0 to y1 at t0.
+struct StepMetrics {
+  std::optional<double> overshoot_pct;           ///< 100*max(0, max (y-y1)*sign(y1-y0)) / s
+  std::optional<double> settling_time_s;         ///< from t0; nullopt if it never settles (2%)
+  std::optional<double> steady_state_error_pct;  ///< over the last 10% of the settled window
+  std::optional<double> steady_state_error_abs;  ///< same window, units of y
+  std::optional<double> error_rms;               ///< RMS of y - y1 over [t0, t_end], units of y
+};
+
+/// Analyses samples (t[i], y[i]) with t ascending, restricted to t0 <= t <= t_end.
+/// s = |y1 - y0| must be > 0 for overshoot/settling (else they are nullopt). The percentage
+/// steady-state error is nullopt for y1 = 0 (the _abs twin still applies).
+StepMetrics AnalyzeStep(const std::vector<double>& t, const std::vector<double>& y, double y0,
+                        double y1, double t0, double t_end);
+
+/// Response to a load applied at t_load, until t_next (exclusive).
+struct DisturbanceMetrics {
+  std::optional<double> peak;        ///< max |y - y1| in [t_load, t_next), units of y
+  std::optional<double> recovery_s;  ///< from t_load until |y-y1| stays within band; nullopt if never
+};
+
+/// band_abs: the recovery band in units of y (METRICS.md: 2% of the load's modulus).
+DisturbanceMetrics AnalyzeDisturbance(const std::vector<double>& t, const std::vector<double>& y,
+                                      double y1, double t_load, double t_next, double band_abs);
+
+/// 100*(max-min)/max over the given settling times; nullopt if any is missing or all are 0.
+std::optional<double> SettlingSpreadPct(const std::vector<std::optional<double>>& times);
+
+}  // namespace ftlab

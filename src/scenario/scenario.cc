@@ -1,0 +1,255 @@
+#include "scenario/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "metrics/metric_names.h"
+
+namespace ftlab {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+
+// Reads `key` (rad) or `key_deg` (deg), not both. Returns nullopt if neither is given and
+// `def` is nullopt and !required.
+std::optional<Vec6> ReadAngles6(MapReader& r, const std::string& key, std::optional<Vec6> def,
+                                bool required) {
+  const std::string deg_key = key + "_deg";
+  if (r.Has(key) && r.Has(deg_key)) r.Fail(deg_key, "give either '" + key + "' (rad) or '" +
+                                                        deg_key + "' (deg), not both");
+  if (r.Has(deg_key)) return Vec6(r.Vector(deg_key, 6, std::nullopt, Range::Any()) * kDeg);
+  if (!r.Has(key) && !def && !required) return std::nullopt;
+  return Vec6(r.Vector(key, 6, def ? std::optional<Eigen::VectorXd>(*def) : std::nullopt,
+                       Range::Any()));
+}
+
+Vec3 ReadVec3(MapReader& r, const std::string& key, const Vec3& def) {
+  return Vec3(r.Vector(key, 3, Eigen::VectorXd(def), Range::Any()));
+}
+
+JointPdPhase ReadJointPd(MapReader& r) {
+  JointPdPhase p;
+  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
+  p.gains.kp = r.Vector("kp", 6, Eigen::VectorXd(p.gains.kp), Range::NonNegative());
+  p.gains.kd = r.Vector("kd", 6, Eigen::VectorXd(p.gains.kd), Range::NonNegative());
+  p.gains.bias_compensation = r.Bool("bias_compensation", p.gains.bias_compensation);
+  return p;
+}
+
+}  // namespace
+
+double LoadEvent::Shape(double t) const {
+  if (t < start || t >= start + duration) return 0.0;
+  if (rise_time <= 0.0) return 1.0;
+  const double up = (t - start) / rise_time;
+  const double down = (start + duration - t) / rise_time;
+  return std::clamp(std::min(up, down), 0.0, 1.0);
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  auto ctx = std::make_shared<ReadContext>();
+  ctx->file = path;
+  YAML::Node root;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string s = text.str();
+    if (s.find('\0') != std::string::npos) {
+      throw ScenarioError(path + ": not a text file (contains NUL bytes)");
+    }
+    try {
+      root = YAML::Load(s);
+    } catch (const YAML::ParserException& e) {
+      throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    } catch (const YAML::Exception& e) {
+      throw ScenarioError(path + ": cannot parse YAML: " + e.msg);
+    }
+  }
+  if (!root.IsMap()) throw ScenarioError(path + ": expected a YAML map of scenario keys");
+  for (const auto& o : overrides) {
+    std::string key;
+    ApplyOverride(root, o, &key);
+    ctx->overrides[key] = o;
+  }
+
+  Scenario s;
+  s.file = path;
+  YAML::Node resolved(YAML::NodeType::Map);
+  MapReader top(ctx, root, "", resolved);
+
+  s.name = top.String("name", fs::path(path).stem().string());
+  if (s.name.empty() || s.name.find_first_of("/\\") != std::string::npos || s.name == "." ||
+      s.name == "..") {
+    top.Fail("name", "expected a non-empty name without '/' (it names the output folder)");
+  }
+  s.description = top.String("description", std::string());
+
+  {
+    MapReader m = top.Map("model");
+    const std::string mjcf = m.String("mjcf", std::nullopt);
+    fs::path p(mjcf);
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    s.model.mjcf = p.lexically_normal().string();
+    if (!fs::is_regular_file(s.model.mjcf)) {
+      m.Fail("mjcf", "model file '" + s.model.mjcf + "' does not exist (relative paths resolve "
+                     "against the scenario's folder)");
+    }
+    s.model.tcp_site = m.String("tcp_site", std::nullopt);
+    s.model.ft_site = m.String("ft_site", std::nullopt);
+    s.model.force_sensor = m.String("force_sensor", std::nullopt);
+    s.model.torque_sensor = m.String("torque_sensor", std::nullopt);
+    s.model.joints = m.StringList("joints", std::vector<std::string>{});
+    if (!s.model.joints.empty() && s.model.joints.size() != kArmDof) {
+      m.Fail("joints", "expected 6 joint names (base to TCP), or none to find them automatically");
+    }
+    m.Done();
+    // The resolved copy is written into the run folder, so it names the model absolutely.
+    resolved["model"]["mjcf"] = fs::absolute(s.model.mjcf).lexically_normal().string();
+  }
+
+  {
+    MapReader p = top.Map("physics", true);
+    s.timestep = p.Number("timestep", 0.001, Range{0.0, 0.01, true, false});
+    s.controller_period = p.Number("controller_period", 2 * s.timestep, Range{0.0, 1.0, true});
+    const double ratio = s.controller_period / s.timestep;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1) {
+      p.Fail("controller_period", "expected a whole multiple of physics.timestep (" +
+                                      std::to_string(s.timestep) + " s)");
+    }
+    s.substeps = static_cast<int>(std::round(ratio));
+    p.Done();
+  }
+
+  s.duration = top.Number("duration", std::nullopt, Range{0.0, 1e6, true});
+
+  {
+    MapReader i = top.Map("initial");
+    s.q0 = *ReadAngles6(i, "q", std::nullopt, true);
+    s.qd0 = i.Vector("qd", 6, Eigen::VectorXd(Vec6::Zero()), Range::Any());
+    i.Done({"q", "q_deg"});
+  }
+
+  double t_phase = 0.0;
+  auto phases = top.MapList("phases", true);
+  for (size_t k = 0; k < phases.size(); ++k) {
+    MapReader& r = phases[k];
+    Phase ph;
+    ph.name = r.String("name", "phase" + std::to_string(k));
+    ph.controller = r.String("controller", std::nullopt, {"joint_pd"});
+    const bool last = k + 1 == phases.size();
+    if (r.Has("duration") || !last) {
+      ph.duration = r.Number("duration", std::nullopt, Range::Positive());
+      t_phase += *ph.duration;
+      if (t_phase > s.duration + 1e-12) {
+        r.Fail("duration", "phases end at " + std::to_string(t_phase) +
+                               " s, after the scenario's duration " + std::to_string(s.duration) +
+                               " s");
+      }
+    }
+    if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
+    r.Done({"target_q", "target_q_deg"});
+    s.phases.push_back(std::move(ph));
+  }
+
+  auto loads = top.MapList("loads", false);
+  for (size_t k = 0; k < loads.size(); ++k) {
+    MapReader& r = loads[k];
+    LoadEvent l;
+    l.name = r.String("name", "load" + std::to_string(k));
+    l.force = ReadVec3(r, "force", Vec3::Zero());
+    l.torque = ReadVec3(r, "torque", Vec3::Zero());
+    l.frame = r.String("frame", "world", {"world", "tool"}) == "tool" ? LoadEvent::Frame::kTool
+                                                                       : LoadEvent::Frame::kWorld;
+    l.site = r.String("site", s.model.tcp_site);
+    l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
+    l.duration = r.Number("duration", kInf, Range{0.0, kInf, true});
+    l.rise_time = r.Number("rise_time", 0.0, Range::NonNegative());
+    if (2 * l.rise_time > l.duration) {
+      r.Fail("rise_time", "expected at most half the load's duration (" +
+                              std::to_string(l.duration) + " s)");
+    }
+    r.Done();
+    s.loads.push_back(std::move(l));
+  }
+
+  {
+    MapReader o = top.Map("outputs", true);
+    s.out_dir = o.String("dir", "runs/" + s.name);
+    s.log_decimation = o.Integer("log_decimation", 1, Range::Count(1, 1e6));
+    o.Done();
+  }
+
+  {
+    MapReader e = top.Map("expect", true);
+    for (const std::string& metric : e.Keys()) {
+      if (!IsKnownMetric(metric)) {
+        std::string hint;
+        size_t best = 4;
+        for (const auto& m : KnownMetrics()) {
+          if (EditDistance(metric, m.name) < best) best = EditDistance(metric, m.name), hint = m.name;
+        }
+        e.Fail(metric, "unknown metric" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                           " (README lists the metrics)");
+      }
+      MapReader b = e.Map(metric);
+      Bound bound;
+      bound.metric = metric;
+      bound.where = e.Where(metric);
+      if (b.Has("min")) bound.min = b.Number("min", std::nullopt, Range::Any());
+      if (b.Has("max")) bound.max = b.Number("max", std::nullopt, Range::Any());
+      if (!bound.min && !bound.max) e.Fail(metric, "expected a map with 'min' and/or 'max'");
+      if (bound.min && bound.max && *bound.min > *bound.max) b.Fail("min", "is above 'max'");
+      b.Done({"min", "max"});
+      s.expect.push_back(bound);
+    }
+  }
+  top.Done();
+  s.resolved = resolved;
+  return s;
+}
+
+ArmModel LoadScenarioModel(const Scenario& s) {
+  ArmModel arm = ArmModel::Load(s.model);
+  auto check_limits = [&](const Vec6& q, const std::string& where) {
+    for (int i = 0; i < kArmDof; ++i) {
+      if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {
+        std::ostringstream msg;
+        msg << s.file << ": " << where << "." << i << ": " << q[i] << " rad is outside joint '"
+            << arm.joint_names()[i] << "' range [" << arm.q_min()[i] << ", " << arm.q_max()[i]
+            << "] of " << s.model.mjcf;
+        throw ScenarioError(msg.str());
+      }
+    }
+  };
+  check_limits(s.q0, "initial.q");
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec); pd && pd->target_q) {
+      check_limits(*pd->target_q, "phases." + std::to_string(k) + ".target_q");
+    }
+  }
+  for (size_t k = 0; k < s.loads.size(); ++k) {
+    if (mj_name2id(arm.model(), mjOBJ_SITE, s.loads[k].site.c_str()) < 0) {
+      throw ScenarioError(s.file + ": loads." + std::to_string(k) + ".site: site '" +
+                          s.loads[k].site + "' not found in " + s.model.mjcf);
+    }
+  }
+  return arm;
+}
+
+std::string ResolvedYaml(const Scenario& s) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << YAML::Comment("ftlab resolved scenario: every value explicit, after --set overrides");
+  out << s.resolved;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace ftlab

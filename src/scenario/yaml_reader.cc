@@ -1,0 +1,398 @@
+#include "scenario/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ftlab {
+namespace {
+
+std::string Quote(const YAML::Node& v) {
+  if (!v.IsDefined() || v.IsNull()) return "nothing";
+  if (v.IsScalar()) return "\"" + v.Scalar() + "\"";
+  if (v.IsSequence()) return "a list of " + std::to_string(v.size());
+  return "a map";
+}
+
+std::string FormatNumber(double x) {
+  std::ostringstream s;
+  s.precision(12);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+bool Range::Contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  if (integer && x != std::floor(x)) return false;
+  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+  return true;
+}
+
+std::string Range::Describe() const {
+  std::string what = integer ? "a whole number" : "a finite number";
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return what + " in " + (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+           (hi_open ? ")" : "]");
+  }
+  if (has_lo) return what + (lo_open ? " > " : " >= ") + FormatNumber(lo);
+  if (has_hi) return what + (hi_open ? " < " : " <= ") + FormatNumber(hi);
+  return what;
+}
+
+std::string ReadContext::Locate(const std::string& path, const YAML::Mark& mark) const {
+  // A value given (or replaced, with everything below it) on the command line.
+  for (const auto& [key, assignment] : overrides) {
+    const bool inside = path == key || path.rfind(key + ".", 0) == 0;
+    const bool holds = key.rfind(path + ".", 0) == 0 && mark.is_null();  // a map --set created
+    if (inside || holds) return "--set " + assignment;
+  }
+  if (mark.is_null()) return file;
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node,
+                     std::string path, YAML::Node resolved)
+    : ctx_(std::move(ctx)), node_(node), path_(std::move(path)), resolved_(resolved) {
+  if (!node_.IsDefined() || node_.IsNull()) {
+    node_ = YAML::Node(YAML::NodeType::Map);
+    return;
+  }
+  if (!node_.IsMap()) {
+    throw ScenarioError(ctx_->Locate(path_, node_.Mark()) + ": " +
+                        (path_.empty() ? "(document)" : path_) + ": expected a map of keys, got " +
+                        Quote(node_));
+  }
+  std::vector<std::string> seen;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) {
+      throw ScenarioError(ctx_->Locate(path_, kv.first.Mark()) + ": " + path_ +
+                          ": keys must be plain names");
+    }
+    const std::string& k = kv.first.Scalar();
+    if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
+      throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
+                          ": duplicate key");
+    }
+    seen.push_back(k);
+  }
+}
+
+std::string MapReader::KeyPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string MapReader::Where(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  return ctx_->Locate(KeyPath(key), v.IsDefined() ? v.Mark() : node_.Mark());
+}
+
+YAML::Node MapReader::Get(const std::string& key) const {
+  for (const auto& kv : node_) {
+    if (kv.first.Scalar() == key) return kv.second;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+bool MapReader::Has(const std::string& key) const {
+  const YAML::Node v = Get(key);
+  return v.IsDefined() && !v.IsNull();
+}
+
+void MapReader::FailAt(const std::string& key, const YAML::Node& at,
+                       const std::string& message) const {
+  const YAML::Mark mark = at.IsDefined() ? at.Mark() : node_.Mark();
+  throw ScenarioError(ctx_->Locate(KeyPath(key), mark) + ": " + KeyPath(key) + ": " + message);
+}
+
+void MapReader::Missing(const std::string& key, const std::string& expected) const {
+  // A misspelt key is the likeliest cause: name it rather than the key it stands for.
+  for (const auto& kv : node_) {
+    const std::string& k = kv.first.Scalar();
+    if (k == key || Get(key).IsDefined()) continue;
+    if (EditDistance(k, key) <= 2) {
+      throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
+                          ": unknown key; did you mean '" + key + "'?");
+    }
+  }
+  FailAt(key, Get(key), "missing; expected " + expected);
+}
+
+void MapReader::Fail(const std::string& key, const std::string& message) const {
+  FailAt(key, Get(key), message);
+}
+
+double MapReader::ToNumber(const std::string& key, const YAML::Node& v, const Range& range) const {
+  double x = 0.0;
+  bool ok = v.IsScalar();
+  if (ok) {
+    // yaml-cpp accepts ".nan"/".inf"; both are then refused by the range check below.
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || !range.Contains(x)) {
+    FailAt(key, v, "expected " + range.Describe() + ", got " + Quote(v));
+  }
+  return x;
+}
+
+double MapReader::Number(const std::string& key, std::optional<double> def, const Range& range) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  double x;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!def) Missing(key, range.Describe());
+    x = *def;
+  } else {
+    x = ToNumber(key, v, range);
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+int MapReader::Integer(const std::string& key, std::optional<int> def, const Range& range) {
+  Range r = range;
+  r.integer = true;
+  return static_cast<int>(Number(key, def ? std::optional<double>(*def) : std::nullopt, r));
+}
+
+bool MapReader::Bool(const std::string& key, std::optional<bool> def) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  bool b;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!def) Missing(key, "true or false");
+    b = *def;
+  } else {
+    if (!v.IsScalar()) FailAt(key, v, "expected true or false, got " + Quote(v));
+    try {
+      b = v.as<bool>();
+    } catch (const YAML::Exception&) {
+      FailAt(key, v, "expected true or false, got " + Quote(v));
+    }
+  }
+  resolved_[key] = b;
+  return b;
+}
+
+std::string MapReader::String(const std::string& key, std::optional<std::string> def,
+                              const std::vector<std::string>& choices) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  std::string expected = "a string";
+  if (!choices.empty()) {
+    expected = "one of";
+    for (const auto& c : choices) expected += " '" + c + "'";
+  }
+  std::string s;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!def) Missing(key, expected);
+    s = *def;
+  } else {
+    if (!v.IsScalar()) FailAt(key, v, "expected " + expected + ", got " + Quote(v));
+    s = v.Scalar();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
+      std::string hint;
+      size_t best = 3;
+      for (const auto& c : choices) {
+        if (EditDistance(s, c) < best) best = EditDistance(s, c), hint = c;
+      }
+      FailAt(key, v, "expected " + expected + ", got " + Quote(v) +
+                         (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+    }
+  }
+  resolved_[key] = s;
+  return s;
+}
+
+Eigen::VectorXd MapReader::Vector(const std::string& key, int size,
+                                  std::optional<Eigen::VectorXd> def, const Range& range) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  const std::string expected =
+      (size >= 0 ? "a list of " + std::to_string(size) : std::string("a list of")) +
+      " numbers, each " + range.Describe();
+  Eigen::VectorXd out;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!def) Missing(key, expected);
+    out = *def;
+  } else {
+    if (!v.IsSequence() || (size >= 0 && static_cast<int>(v.size()) != size)) {
+      FailAt(key, v, "expected " + expected + ", got " + Quote(v));
+    }
+    out.resize(static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i) {
+      out[static_cast<Eigen::Index>(i)] = ToNumber(key + "." + std::to_string(i), v[i], range);
+    }
+  }
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (Eigen::Index i = 0; i < out.size(); ++i) seq.push_back(out[i]);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  resolved_[key] = seq;
+  return out;
+}
+
+std::vector<std::string> MapReader::StringList(const std::string& key,
+                                               std::optional<std::vector<std::string>> def) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  std::vector<std::string> out;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (!def) Missing(key, "a list of names");
+    out = *def;
+  } else {
+    if (!v.IsSequence()) FailAt(key, v, "expected a list of names, got " + Quote(v));
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].IsScalar()) {
+        FailAt(key + "." + std::to_string(i), v[i], "expected a name, got " + Quote(v[i]));
+      }
+      out.push_back(v[i].Scalar());
+    }
+  }
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (const auto& s : out) seq.push_back(s);
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  resolved_[key] = seq;
+  return out;
+}
+
+MapReader MapReader::Map(const std::string& key, bool optional_map) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  if ((!v.IsDefined() || v.IsNull()) && !optional_map) Missing(key, "a map");
+  YAML::Node out(YAML::NodeType::Map);
+  resolved_[key] = out;
+  return MapReader(ctx_, v, KeyPath(key), out);
+}
+
+std::vector<MapReader> MapReader::MapList(const std::string& key, bool required) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  std::vector<MapReader> out;
+  YAML::Node seq(YAML::NodeType::Sequence);
+  resolved_[key] = seq;
+  if (!v.IsDefined() || v.IsNull()) {
+    if (required) Missing(key, "a list of maps");
+    return out;
+  }
+  if (!v.IsSequence()) FailAt(key, v, "expected a list of maps, got " + Quote(v));
+  if (required && v.size() == 0) FailAt(key, v, "expected at least one entry");
+  for (size_t i = 0; i < v.size(); ++i) {
+    YAML::Node item(YAML::NodeType::Map);
+    seq.push_back(item);
+    out.emplace_back(ctx_, v[i], KeyPath(key) + "." + std::to_string(i), seq[i]);
+  }
+  return out;
+}
+
+std::vector<std::string> MapReader::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& kv : node_) keys.push_back(kv.first.Scalar());
+  return keys;
+}
+
+void MapReader::Done(const std::vector<std::string>& also_valid) {
+  std::vector<std::string> valid;
+  const std::vector<std::string>* lists[] = {&used_, &also_valid};
+  for (const std::vector<std::string>* list : lists) {
+    for (const auto& k : *list) {
+      if (std::find(valid.begin(), valid.end(), k) == valid.end()) valid.push_back(k);
+    }
+  }
+  for (const auto& kv : node_) {
+    const std::string& k = kv.first.Scalar();
+    if (std::find(valid.begin(), valid.end(), k) != valid.end()) continue;
+    std::string hint, list;
+    size_t best = std::max<size_t>(3, k.size() / 3 + 1);
+    for (const auto& c : valid) {
+      list += (list.empty() ? "" : ", ") + c;
+      const size_t dist = EditDistance(k, c);
+      if (dist < best) best = dist, hint = c;
+    }
+    throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
+                        ": unknown key" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                        " (valid keys: " + list + ")");
+  }
+}
+
+namespace {
+
+void SetAt(YAML::Node node, const std::vector<std::string>& parts, size_t i,
+           const YAML::Node& value, const std::string& assignment) {
+  const std::string& part = parts[i];
+  const bool last = i + 1 == parts.size();
+  if (node.IsSequence()) {
+    char* end = nullptr;
+    const long idx = std::strtol(part.c_str(), &end, 10);
+    if (part.empty() || *end != '\0' || idx < 0 || static_cast<size_t>(idx) >= node.size()) {
+      throw ScenarioError("--set " + assignment + ": '" + part + "' is not an index of a list of " +
+                          std::to_string(node.size()));
+    }
+    if (last) {
+      node[static_cast<size_t>(idx)] = value;
+    } else {
+      SetAt(node[static_cast<size_t>(idx)], parts, i + 1, value, assignment);
+    }
+    return;
+  }
+  if (!node.IsMap() && !node.IsNull()) {
+    throw ScenarioError("--set " + assignment + ": cannot set '" + part + "' inside a scalar");
+  }
+  if (last) {
+    node[part] = value;
+    return;
+  }
+  YAML::Node child = node[part];
+  if (!child.IsDefined() || child.IsNull()) {
+    node[part] = YAML::Node(YAML::NodeType::Map);
+    child = node[part];
+  }
+  SetAt(child, parts, i + 1, value, assignment);
+}
+
+}  // namespace
+
+void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* path_out) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError("--set " + assignment + ": expected KEY.PATH=VALUE");
+  }
+  const std::string path = assignment.substr(0, eq);
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw ScenarioError("--set " + assignment + ": empty key in '" + path + "'");
+    parts.push_back(part);
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("--set " + assignment + ": value is not valid YAML: " + e.msg);
+  }
+  SetAt(root, parts, 0, value, assignment);
+  if (path_out) *path_out = path;
+}
+
+}  // namespace ftlab

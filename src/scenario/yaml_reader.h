@@ -1,0 +1,106 @@
+// Strict, schema-by-code reading of YAML maps: unknown keys, duplicate keys, wrong types and
+// out-of-range values are errors naming file:line:column, the key path and what was expected.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ftlab {
+
+/// Bad scenario input. what() = "LOCATION: KEY.PATH: message". Maps to exit code 2.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Closed or open numeric interval with a description for messages.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  bool integer = false;  ///< value must be a whole number
+
+  bool Contains(double x) const;
+  std::string Describe() const;  ///< e.g. "a number > 0"
+
+  static Range Any() { return {}; }
+  static Range Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range NonNegative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static Range Closed(double lo, double hi) { return {lo, hi}; }
+  static Range Count(double lo, double hi) { return {lo, hi, false, false, true}; }
+};
+
+/// Shared by every reader of one document: file name and which key paths came from --set.
+struct ReadContext {
+  std::string file;
+  std::map<std::string, std::string> overrides;  ///< key path -> "key.path=value" as given
+  std::string Locate(const std::string& path, const YAML::Mark& mark) const;
+};
+
+/// Reads one YAML map. Every accessor marks its key as used and copies the value it returns
+/// (given or default) into `resolved`, so the resolved scenario states every value explicitly.
+/// Call Done() after reading all keys: any key left unused is an error with the nearest valid key.
+class MapReader {
+ public:
+  MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node, std::string path,
+            YAML::Node resolved);
+
+  bool Has(const std::string& key) const;
+  double Number(const std::string& key, std::optional<double> def, const Range& range);
+  int Integer(const std::string& key, std::optional<int> def, const Range& range);
+  bool Bool(const std::string& key, std::optional<bool> def);
+  std::string String(const std::string& key, std::optional<std::string> def,
+                     const std::vector<std::string>& choices = {});
+  /// A list of exactly `size` numbers (any size if size < 0), each in range.
+  Eigen::VectorXd Vector(const std::string& key, int size, std::optional<Eigen::VectorXd> def,
+                         const Range& range);
+  std::vector<std::string> StringList(const std::string& key,
+                                      std::optional<std::vector<std::string>> def);
+  /// A required (or, with optional_map, possibly absent = empty) nested map.
+  MapReader Map(const std::string& key, bool optional_map = false);
+  /// A list of maps (absent = empty unless required).
+  std::vector<MapReader> MapList(const std::string& key, bool required);
+  /// Keys of this map in document order (for maps whose keys are data, e.g. `expect:`).
+  std::vector<std::string> Keys() const;
+
+  /// Errors on the first unused key, suggesting the nearest of the used/known keys.
+  void Done(const std::vector<std::string>& also_valid = {});
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+  const std::string& path() const { return path_; }
+  std::string KeyPath(const std::string& key) const;
+  /// "file:line:col" (or "--set ...") of `key`'s value, for messages raised later.
+  std::string Where(const std::string& key) const;
+  const ReadContext& context() const { return *ctx_; }
+
+ private:
+  YAML::Node Get(const std::string& key) const;  // undefined node if absent
+  [[noreturn]] void FailAt(const std::string& key, const YAML::Node& at,
+                           const std::string& message) const;
+  [[noreturn]] void Missing(const std::string& key, const std::string& expected) const;
+  double ToNumber(const std::string& key, const YAML::Node& v, const Range& range) const;
+
+  std::shared_ptr<const ReadContext> ctx_;
+  YAML::Node node_;
+  std::string path_;
+  YAML::Node resolved_;
+  std::vector<std::string> used_;
+};
+
+/// Sets "a.b.0.c" = value (parsed as YAML, so "[1, 2]" is a list) in `root`, creating missing map
+/// keys. Throws ScenarioError for a malformed assignment or an index past a list's end.
+void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* path_out);
+
+/// Levenshtein edit distance (for "did you mean" suggestions).
+size_t EditDistance(const std::string& a, const std::string& b);
+
+}  // namespace ftlab

@@ -1,0 +1,32 @@
+// What the controller senses each sample, read from mjData in named frames (B = robot base).
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include "common/types.h"
+#include "sim/arm_model.h"
+
+namespace ftlab {
+
+/// One sample of the arm's state. Frames: W world, B robot base, S FT site, T TCP.
+struct ArmState {
+  double t = 0.0;       ///< s
+  Vec6 q, qd;           ///< rad, rad/s
+  Vec6 bias;            ///< N*m: MuJoCo qfrc_bias (gravity + Coriolis) at (q, qd)
+  Vec3 p_BT;            ///< m: TCP position in B
+  Mat3 R_BT;            ///< TCP orientation in B
+  Vec3 f_S, tau_S;      ///< N, N*m: raw FT sensor reading in S (parent on child subtree)
+  Vec3 f_B, tau_B;      ///< the same reading expressed in B
+};
+
+/// Fills `state` from `d`. Positions and velocities must be current (after mj_step1 or mj_forward);
+/// the FT sensor values are those of the last acceleration stage (one physics step old after
+/// mj_step1). No allocation.
+void SenseArm(const ArmModel& arm, const mjData* d, ArmState* state);
+
+/// Rotation of body `body` in the world, from d->xmat.
+Mat3 BodyRotation(const mjData* d, int body);
+/// Rotation of site `site` in the world, from d->site_xmat.
+Mat3 SiteRotation(const mjData* d, int site);
+
+}  // namespace ftlab

@@ -1,0 +1,51 @@
+// Headless run of a scenario: simulate, log the time series, compute metrics, check `expect:`.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenario/scenario.h"
+#include "sim/arm_model.h"
+
+namespace ftlab {
+
+struct RunOptions {
+  std::string out_dir;          ///< "" = the scenario's outputs.dir
+  bool write_outputs = true;    ///< false: simulate and compute metrics only
+};
+
+struct CheckResult {
+  Bound bound;
+  std::optional<double> value;  ///< nullopt: the metric does not apply (a failed check)
+  bool pass = false;
+};
+
+struct RunResult {
+  enum class Status { kOk, kExpectFailed, kDiverged };
+  Status status = Status::kOk;
+  std::string diagnostic;       ///< why it diverged (quantity, time)
+  nlohmann::json metrics;       ///< metric name -> number or null (deterministic)
+  std::vector<CheckResult> checks;
+  std::string out_dir;          ///< where outputs went ("" if none)
+  long steps = 0;               ///< physics steps taken
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;     ///< not deterministic; kept out of `metrics`
+
+  /// 0 ok, 1 an expect bound failed, 3 diverged.
+  int ExitCode() const;
+};
+
+/// Runs `s` on `arm` (from LoadScenarioModel). Bad input was rejected before; a diverging
+/// simulation (non-finite state, MuJoCo warning) is a status, not an exception. Throws IoError if
+/// outputs cannot be written. Outputs: timeseries.csv, scenario.yaml, metrics.json (last), all
+/// written atomically; outputs of an earlier run in the same folder are removed first.
+RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& options);
+
+/// Checks `metrics` against the bounds.
+std::vector<CheckResult> CheckBounds(const std::vector<Bound>& bounds,
+                                     const nlohmann::json& metrics);
+
+}  // namespace ftlab

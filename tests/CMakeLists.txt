@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ftlab_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest binary, tests discovered by ctest.
+function(ftlab_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FTLAB_BINARY="$<TARGET_FILE:ftlab>"
+    FTLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Pure math: links ftlab_math only (no MuJoCo).
+ftlab_add_test(math_tests
+  orientation/rotation_test.cc
+  metrics/step_metrics_test.cc
+  control/joint_pd_test.cc
+  LIBS ftlab_math)
+
+ftlab_add_test(lib_tests
+  io/atomic_file_test.cc
+  scenario/scenario_test.cc
+  sim/arm_model_test.cc
+  sim/runner_test.cc
+  LIBS ftlab_lib)
+
+ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)
+add_dependencies(cli_tests ftlab)

@@ -1,0 +1,59 @@
+#include "metrics/step_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ftlab {
+namespace {
+
+TEST(StepMetrics, HandComputedOvershootSettlingAndError) {
+  // Step 0 -> 10 at t0 = 0; samples every 0.1 s.
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+  const std::vector<double> y = {0.0, 5.0, 11.0, 10.5, 9.9, 10.1, 10.0, 10.0, 10.0, 10.1, 10.1};
+  const StepMetrics m = AnalyzeStep(t, y, 0.0, 10.0, 0.0, 1.0);
+  ASSERT_TRUE(m.overshoot_pct && m.settling_time_s && m.steady_state_error_pct && m.error_rms);
+  EXPECT_NEAR(*m.overshoot_pct, 10.0, 1e-12);  // (11 - 10) / 10
+  // Band 0.2: last sample outside is 10.5 at t = 0.3, so settled from t = 0.4.
+  EXPECT_NEAR(*m.settling_time_s, 0.4, 1e-12);
+  // Settled window [0.4, 1.0]: last 10% = [0.94, 1.0] -> the sample at 1.0, |e| = 0.1.
+  EXPECT_NEAR(*m.steady_state_error_abs, 0.1, 1e-12);
+  EXPECT_NEAR(*m.steady_state_error_pct, 1.0, 1e-12);
+  double sq = 0;
+  for (double v : y) sq += (v - 10) * (v - 10);
+  EXPECT_NEAR(*m.error_rms, std::sqrt(sq / 11), 1e-12);
+}
+
+TEST(StepMetrics, DownwardStepAndNeverSettling) {
+  const std::vector<double> t = {0, 1, 2, 3};
+  // 10 -> 0 going below 0 by 0.5 = 5% overshoot, then leaving the band at the end.
+  const std::vector<double> y = {10, -0.5, 0.0, 1.0};
+  const StepMetrics m = AnalyzeStep(t, y, 10.0, 0.0, 0.0, 3.0);
+  EXPECT_NEAR(*m.overshoot_pct, 5.0, 1e-12);
+  EXPECT_FALSE(m.settling_time_s.has_value());
+  EXPECT_FALSE(m.steady_state_error_pct.has_value());
+}
+
+TEST(StepMetrics, NoOvershootIsZeroAndWindowRespected) {
+  const std::vector<double> t = {0, 1, 2, 3, 4};
+  const std::vector<double> y = {100, 0, 5, 8, 10};  // sample at t=0 is before t0 = 0.5
+  const StepMetrics m = AnalyzeStep(t, y, 0.0, 10.0, 0.5, 4.0);
+  EXPECT_DOUBLE_EQ(*m.overshoot_pct, 0.0);
+  EXPECT_NEAR(*m.settling_time_s, 4.0 - 0.5, 1e-12);
+}
+
+TEST(Disturbance, PeakAndRecoveryByHand) {
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6};
+  const std::vector<double> y = {20, 20, 23, 21, 20.3, 20.1, 25};  // t = 6 is the next event
+  const DisturbanceMetrics d = AnalyzeDisturbance(t, y, 20.0, 1.0, 6.0, 0.4);
+  EXPECT_NEAR(*d.peak, 3.0, 1e-12);
+  EXPECT_NEAR(*d.recovery_s, 4.0 - 1.0, 1e-12);  // last outside 0.4 band: t = 3
+}
+
+TEST(SettlingSpread, Definition) {
+  EXPECT_NEAR(*SettlingSpreadPct({0.02, 0.025, 0.02}), 20.0, 1e-12);
+  EXPECT_FALSE(SettlingSpreadPct({0.02, std::nullopt}).has_value());
+}
+
+}  // namespace
+}  // namespace ftlab

@@ -1,0 +1,175 @@
+#include "scenario/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+namespace ftlab {
+namespace {
+
+// A valid scenario; tests replace one line to make it bad.
+std::string BaseScenario() {
+  return "name: t\n"
+         "model:\n"
+         "  mjcf: " + test::SourcePath("mjcf/arm6.xml") + "\n"
+         "  tcp_site: tcp\n"
+         "  ft_site: ft_site\n"
+         "  force_sensor: ft_force\n"
+         "  torque_sensor: ft_torque\n"
+         "physics:\n"
+         "  timestep: 0.001\n"
+         "  controller_period: 0.002\n"
+         "duration: 0.5\n"
+         "initial:\n"
+         "  q_deg: [0, -90, 90, -90, -90, 0]\n"
+         "phases:\n"
+         "  - name: hold\n"
+         "    controller: joint_pd\n"
+         "    kp: [3000, 3000, 3000, 300, 300, 300]\n"
+         "loads:\n"
+         "  - force: [0, 0, -10]\n"
+         "    start: 0.1\n"
+         "    duration: 0.1\n"
+         "expect:\n"
+         "  joint_error_final_rad: {max: 0.001}\n";
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+std::string Write(const std::string& text) {
+  return test::WriteFile(test::TempDir("scenario") + "/s.yaml", text);
+}
+
+// The error message of loading `text` (with its model), or "" if it loads.
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    const Scenario s = LoadScenario(Write(text), sets);
+    LoadScenarioModel(s);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, ValidFileWithDefaultsAndDegrees) {
+  const Scenario s = LoadScenario(Write(BaseScenario()));
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.substeps, 2);
+  EXPECT_NEAR(s.q0[1], -M_PI / 2, 1e-15);
+  ASSERT_EQ(s.phases.size(), 1u);
+  const auto& pd = std::get<JointPdPhase>(s.phases[0].spec);
+  EXPECT_EQ(pd.gains.kp[3], 300.0);
+  EXPECT_EQ(pd.gains.kd[0], JointPdGains().kd[0]);  // default filled
+  ASSERT_EQ(s.loads.size(), 1u);
+  EXPECT_EQ(s.loads[0].site, "tcp");  // defaults to the TCP
+  EXPECT_EQ(s.out_dir, "runs/t");
+  // The resolved copy states defaults explicitly.
+  EXPECT_EQ(s.resolved["phases"][0]["kd"].size(), 6u);
+  EXPECT_EQ(s.resolved["outputs"]["log_decimation"].as<int>(), 1);
+}
+
+TEST(Scenario, EveryShippedScenarioValidates) {
+  for (const auto& e : std::filesystem::directory_iterator(test::SourcePath("scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Scenario s = LoadScenario(e.path().string());
+    EXPECT_NO_THROW(LoadScenarioModel(s));
+  }
+}
+
+TEST(Scenario, UnknownKeySuggestsNearestWithLocation) {
+  const std::string err = ErrorOf(Replace(BaseScenario(), "  tcp_site: tcp", "  tcp_sit: tcp"));
+  EXPECT_NE(err.find("s.yaml:4:3: model.tcp_sit: unknown key; did you mean 'tcp_site'?"),
+            std::string::npos)
+      << err;
+}
+
+TEST(Scenario, WrongTypeNamesKeyAndExpectation) {
+  const std::string err = ErrorOf(Replace(BaseScenario(), "duration: 0.5", "duration: fast"));
+  EXPECT_NE(err.find("s.yaml:11:11: duration: expected a finite number in (0, 1000000], got "
+                     "\"fast\""),
+            std::string::npos)
+      << err;
+  const std::string list_err =
+      ErrorOf(Replace(BaseScenario(), "[3000, 3000, 3000, 300, 300, 300]", "[1, 2]"));
+  EXPECT_NE(list_err.find("phases.0.kp: expected a list of 6 numbers"), std::string::npos)
+      << list_err;
+}
+
+TEST(Scenario, MissingFieldNamesIt) {
+  const std::string err = ErrorOf(Replace(BaseScenario(), "  force_sensor: ft_force\n", ""));
+  EXPECT_NE(err.find("model.force_sensor: missing; expected a string"), std::string::npos) << err;
+}
+
+TEST(Scenario, OutOfRangeValues) {
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "timestep: 0.001", "timestep: -1"))
+                .find("physics.timestep: expected a finite number in (0, 0.01]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "controller_period: 0.002", "controller_period: 0.0025"))
+                .find("expected a whole multiple of physics.timestep"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "duration: 0.5", "duration: .nan")).find("duration:"),
+            std::string::npos);
+  // Joint limits come from the model: elbow is limited to +-pi.
+  const std::string limit =
+      ErrorOf(Replace(BaseScenario(), "[0, -90, 90, -90, -90, 0]", "[0, -90, 200, -90, -90, 0]"));
+  EXPECT_NE(limit.find("initial.q.2: 3.49066 rad is outside joint 'elbow' range"),
+            std::string::npos)
+      << limit;
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "start: 0.1", "start: 7")).find("loads.0.start"),
+            std::string::npos);
+}
+
+TEST(Scenario, BadModelPathAndMissingParts) {
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "mjcf/arm6.xml", "mjcf/nope.xml"))
+                .find("model.mjcf: model file"),
+            std::string::npos);
+  const std::string site = ErrorOf(Replace(BaseScenario(), "tcp_site: tcp", "tcp_site: tip"));
+  EXPECT_NE(site.find("arm6.xml: site 'tip' not found (sites in the model: ft_site, tcp)"),
+            std::string::npos)
+      << site;
+  const std::string sensor =
+      ErrorOf(Replace(BaseScenario(), "torque_sensor: ft_torque", "torque_sensor: ft_force"));
+  EXPECT_NE(sensor.find("sensor 'ft_force' is not a torque sensor"), std::string::npos) << sensor;
+}
+
+TEST(Scenario, DuplicateKeysAndUnknownMetrics) {
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "duration: 0.5\n", "duration: 0.5\nduration: 0.6\n"))
+                .find("duration: duplicate key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(BaseScenario(), "joint_error_final_rad:", "joint_eror_final_rad:"))
+                .find("unknown metric; did you mean 'joint_error_final_rad'?"),
+            std::string::npos);
+}
+
+TEST(Scenario, SetOverridesAnyValueAndIsNamedInErrors) {
+  const Scenario s = LoadScenario(Write(BaseScenario()),
+                                  {"duration=0.25", "phases.0.kd=[1,2,3,4,5,6]", "name=other"});
+  EXPECT_EQ(s.duration, 0.25);
+  EXPECT_EQ(std::get<JointPdPhase>(s.phases[0].spec).gains.kd[5], 6.0);
+  EXPECT_EQ(s.name, "other");
+  const std::string err = ErrorOf(BaseScenario(), {"physics.timestp=0.002"});
+  EXPECT_NE(err.find("--set physics.timestp=0.002: physics.timestp: unknown key; did you mean "
+                     "'timestep'?"),
+            std::string::npos)
+      << err;
+  EXPECT_THROW(LoadScenario(Write(BaseScenario()), {"phases.3.kp=1"}), ScenarioError);
+  EXPECT_THROW(LoadScenario(Write(BaseScenario()), {"novalue"}), ScenarioError);
+}
+
+TEST(Scenario, YamlSyntaxErrorHasLineAndColumn) {
+  const std::string err = ErrorOf("name: [unclosed\nmodel: {}\n");
+  EXPECT_NE(err.find("s.yaml:"), std::string::npos);
+  EXPECT_NE(err.find("YAML syntax error"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace ftlab

@@ -1,0 +1,52 @@
+// Helpers shared by the tests: paths, temporary files, running the ftlab binary.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace ftlab::test {
+
+inline std::string SourcePath(const std::string& rel) { return std::string(FTLAB_SOURCE_DIR) + "/" + rel; }
+
+/// A fresh folder under the build tree for one test.
+inline std::string TempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(FTLAB_TEST_TMP) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::string WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs "ftlab ARGS" from the source folder, with stdin closed (a hang on stdin would show).
+inline CommandResult RunFtlab(const std::string& args) {
+  const std::string cmd = "cd '" + std::string(FTLAB_SOURCE_DIR) + "' && '" + FTLAB_BINARY + "' " +
+                          args + " </dev/null 2>&1";
+  CommandResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof(buf), p)) > 0;) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace ftlab::test
