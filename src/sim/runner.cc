@@ -219,6 +219,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
                         i + 1, state.q[i], i + 1, state.qd[i], t);
           result.status = RunResult::Status::kDiverged;
           result.diagnostic = buf;
+          result.sim_time_s = t;
           break;
         }
       }
@@ -288,18 +289,19 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       std::snprintf(buf, sizeof(buf), " at t = %.6f s", t);
       result.status = RunResult::Status::kDiverged;
       result.diagnostic = warning + buf;
+      result.sim_time_s = t;  // MuJoCo has reset d->time on bad qacc
       break;
     }
     result.steps = step + 1;
   }
-  result.sim_time_s = d->time;
-
   if (result.status == RunResult::Status::kDiverged) {
     // `log` is dropped uncommitted: no timeseries.csv appears.
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return result;
   }
+
+  result.sim_time_s = d->time;
 
   // --- Metrics (deterministic: sim quantities only).
   nlohmann::json& mt = result.metrics;
