@@ -40,6 +40,7 @@ target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 # Everything that touches MuJoCo, files or scenarios.
 add_library(ftlab_lib STATIC
   src/io/atomic_file.cc
+  src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc
   src/scenario/scenario.cc
@@ -47,9 +48,10 @@ add_library(ftlab_lib STATIC
   src/sim/arm_model.cc
   src/sim/arm_state.cc
   src/sim/runner.cc
+  src/ik/ik_solver.cc
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Eigen3::Eigen yaml-cpp
+target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp
                                        nlohmann_json::nlohmann_json)
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 

@@ -26,6 +26,7 @@ ftlab_add_test(lib_tests
   scenario/scenario_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc
+  ik/ik_solver_test.cc
   LIBS ftlab_lib)
 
 ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)

@@ -70,6 +70,9 @@ void ArmModel::Resolve(const ArmNames& names) {
   };
 
   tcp_site_ = find(mjOBJ_SITE, names.tcp_site, "site", m->nsite);
+  const int tcp_body = m->site_bodyid[tcp_site_];
+  ResolveJoints(names, tcp_body);
+  if (names.ft_site.empty()) return;  // kinematics only (IK)
   ft_site_ = find(mjOBJ_SITE, names.ft_site, "site", m->nsite);
   ft_body_ = m->site_bodyid[ft_site_];
 
@@ -102,12 +105,22 @@ void ArmModel::Resolve(const ArmNames& names) {
          "', which has a joint; put it on a welded body between flange and tool (MuJoCo reports "
          "what the parent exerts on the child subtree)");
   }
-  const int tcp_body = m->site_bodyid[tcp_site_];
   if (!IsAncestor(m, ft_body_, tcp_body)) {
     Fail("TCP site '" + names.tcp_site + "' is not below the FT sensor body '" + ft_body_str +
          "'; the sensor must sit between flange and tool");
   }
+}
 
+void ArmModel::ResolveJoints(const ArmNames& names, int tcp_body) {
+  const mjModel* m = model_.get();
+  auto find = [&](const std::string& name) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+    if (id < 0) {
+      Fail("joint '" + name + "' not found (joints in the model: " +
+           NamesOfType(m, mjOBJ_JOINT, m->njnt) + ")");
+    }
+    return id;
+  };
   // The arm joints: every joint on the path world -> TCP body, base first.
   std::vector<int> chain;
   for (int b = tcp_body; b > 0; b = m->body_parentid[b]) {
@@ -124,7 +137,7 @@ void ArmModel::Resolve(const ArmNames& names) {
   if (!names.joints.empty()) {
     if (names.joints.size() != kArmDof) Fail("expected 6 arm joints to be listed");
     std::vector<int> listed;
-    for (const auto& n : names.joints) listed.push_back(find(mjOBJ_JOINT, n, "joint", m->njnt));
+    for (const auto& n : names.joints) listed.push_back(find(n));
     if (listed != chain) {
       Fail("listed joints do not match the chain from base to TCP site '" + names.tcp_site +
            "' (chain: " + chain_names + ")");

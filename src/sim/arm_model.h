@@ -34,7 +34,8 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 struct ArmNames {
   std::string mjcf;           ///< path of the MJCF file (absolute or relative to the cwd)
   std::string tcp_site;       ///< tool centre point site
-  std::string ft_site;        ///< site of the FT sensor, on a welded body between flange and tool
+  std::string ft_site;        ///< FT sensor site on a welded body between flange and tool;
+                              ///< "" = kinematics only (no FT parts resolved, e.g. for IK)
   std::string force_sensor;   ///< MJCF `force` sensor on ft_site
   std::string torque_sensor;  ///< MJCF `torque` sensor on ft_site
   std::vector<std::string> joints;  ///< the 6 hinges base->TCP; empty = found automatically
@@ -70,13 +71,15 @@ class ArmModel {
   int force_adr() const { return force_adr_; }  ///< sensordata index of the force sensor (3)
   int torque_adr() const { return torque_adr_; }  ///< sensordata index of the torque sensor (3)
   /// Mass below the sensor (subtree of ft_body: sensor's tool side + tool), kg.
-  double tool_mass() const { return model_->body_subtreemass[ft_body_]; }
+  double tool_mass() const { return ft_body_ >= 0 ? model_->body_subtreemass[ft_body_] : 0.0; }
+  bool has_ft_sensor() const { return ft_site_ >= 0; }
   const std::string& label() const { return label_; }
   const std::vector<std::string>& joint_names() const { return joint_names_; }
 
  private:
   ArmModel() = default;
   void Resolve(const ArmNames& names);
+  void ResolveJoints(const ArmNames& names, int tcp_body);
   [[noreturn]] void Fail(const std::string& what) const;
 
   std::shared_ptr<mjModel> model_;
