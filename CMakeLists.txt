@@ -49,6 +49,7 @@ add_library(ftlab_lib STATIC
   src/sim/arm_state.cc
   src/sim/runner.cc
   src/ik/ik_solver.cc
+  src/ik/ik_json.cc
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp

@@ -7,7 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "ik/ik_json.h"
+#include "ik/ik_solver.h"
 #include "io/atomic_file.h"
+#include "orientation/orientation_json.h"
+#include "orientation/rotation.h"
 #include "scenario/scenario.h"
 #include "sim/arm_model.h"
 #include "sim/mujoco_errors.h"
@@ -30,6 +34,24 @@ std::string BoundText(const ftlab::Bound& b) {
   return out;
 }
 
+std::string FormNames() {
+  std::string s;
+  for (const auto& n : ftlab::OrientationForm::AllNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+double ParseNumber(const std::string& text) {
+  size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size()) throw std::invalid_argument("'" + text + "' is not a number");
+  return x;
+}
+
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
               r.sim_time_s, r.steps, r.wall_time_s, r.sim_time_s / std::max(r.wall_time_s, 1e-9));
@@ -39,14 +61,14 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   }
   for (const auto& [name, value] : r.metrics.items()) {
     if (value.is_null()) {
-      std::printf("  %-28s null\n", name.c_str());
+      std::printf("  %-32s null\n", name.c_str());
     } else {
-      std::printf("  %-28s %.6g\n", name.c_str(), value.get<double>());
+      std::printf("  %-32s %.6g\n", name.c_str(), value.get<double>());
     }
   }
   for (const auto& c : r.checks) {
     const std::string value = c.value ? Num(*c.value) : "null";
-    std::printf("  expect %-24s %-14s %-24s %s\n", c.bound.metric.c_str(), value.c_str(),
+    std::printf("  expect %-32s %-14s %-24s %s\n", c.bound.metric.c_str(), value.c_str(),
                 BoundText(c.bound).c_str(), c.pass ? "pass" : "FAIL");
   }
 }
@@ -71,6 +93,38 @@ int main(int argc, char** argv) {
   validate->add_option("scenarios", validate_paths, "Scenario YAML files")->required();
   validate->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
 
+  std::string from_form, to_form;
+  bool degrees = false, extrinsic = false;
+  std::vector<double> orient_values;
+  auto* orient = app.add_subcommand("orient", "Print a rotation in every orientation form (JSON)");
+  orient->add_option("--from", from_form, "Form of VALUES: " + FormNames())->required();
+  orient->add_option("--to", to_form, "Print only this form");
+  orient->add_flag("--deg", degrees, "Angles in degrees (input and output)");
+  orient->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
+  orient->add_option("values", orient_values, "The rotation's values in --from form")->required();
+
+  std::string ik_model, ik_site, ik_mode = "analytic", ik_residual;
+  std::vector<double> ik_pos, ik_seed;
+  std::vector<std::string> ik_orient;
+  double ik_budget_ms = 50.0;
+  auto* ik = app.add_subcommand("ik", "Solve inverse kinematics for a TCP pose (JSON)");
+  ik->add_option("--model", ik_model, "MJCF file")->required();
+  ik->add_option("--site", ik_site, "TCP site name")->required();
+  ik->add_option("--pos", ik_pos, "Target position X Y Z in the base frame (m)")
+      ->expected(3)->required();
+  ik->add_option("--orient", ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
+      ->expected(2, 10)->required()->allow_extra_args(false);
+  ik->add_flag("--deg", degrees, "Angles (orientation and --seed) in degrees");
+  ik->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
+  ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6);
+  ik->add_option("--mode", ik_mode, "jacobian-free | analytic")
+      ->check(CLI::IsMember({"jacobian-free", "analytic"}));
+  ik->add_option("--residual", ik_residual,
+                 "oa | axis-angle | rpy | rotvec (default: follows the --orient form)")
+      ->check(CLI::IsMember({"oa", "axis-angle", "rpy", "rotvec"}));
+  ik->add_option("--budget-ms", ik_budget_ms, "Time budget for restarts (ms)")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,8 +134,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) {
-      const ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
-      const ftlab::ArmModel arm = ftlab::LoadScenarioModel(s);
+      ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
+      const ftlab::ArmModel arm = ftlab::PrepareScenario(&s);
       ftlab::RunOptions options;
       options.out_dir = out_dir;
       const ftlab::RunResult r = ftlab::RunScenario(s, arm, options);
@@ -102,10 +156,42 @@ int main(int argc, char** argv) {
       }
       return r.ExitCode();
     }
+    if (*orient) {
+      const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(from_form, extrinsic);
+      if (!to_form.empty()) ftlab::OrientationForm::Parse(to_form, extrinsic);  // check the name
+      const ftlab::Mat3 R = ftlab::FormToMatrix(f, orient_values, degrees);
+      std::printf("%s\n", ftlab::OrientationReport(R, degrees, extrinsic, to_form).dump(2).c_str());
+      return 0;
+    }
+    if (*ik) {
+      ftlab::ArmNames names;
+      names.mjcf = ik_model;
+      names.tcp_site = ik_site;
+      const ftlab::ArmModel arm = ftlab::ArmModel::Load(names);
+      const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(ik_orient[0], extrinsic);
+      std::vector<double> values;
+      for (size_t i = 1; i < ik_orient.size(); ++i) values.push_back(ParseNumber(ik_orient[i]));
+      ftlab::IkTarget target;
+      target.p_BT = ftlab::Vec3(ik_pos[0], ik_pos[1], ik_pos[2]);
+      target.R_BT = ftlab::FormToMatrix(f, values, degrees);
+      ftlab::IkOptions options;
+      options.derivatives = ftlab::ParseIkDerivatives(ik_mode);
+      options.form = ik_residual.empty() ? ftlab::DefaultIkResidualForm(f)
+                                         : ftlab::ParseIkResidualForm(ik_residual);
+      options.time_budget_s = ik_budget_ms * 1e-3;
+      ftlab::Vec6 seed;
+      for (size_t i = 0; i < ik_seed.size(); ++i) seed[i] = ik_seed[i] * (degrees ? M_PI / 180 : 1);
+      ftlab::IkSolver solver(arm);
+      const ftlab::IkResult r = solver.Solve(target, ik_seed.empty() ? nullptr : &seed, options);
+      std::printf("%s\n", ftlab::IkResultJson(r, arm, options).dump(2).c_str());
+      std::fflush(stdout);
+      if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
+      return r.converged ? 0 : 1;
+    }
     if (*validate) {
       for (const auto& p : validate_paths) {
-        const ftlab::Scenario s = ftlab::LoadScenario(p, sets);
-        ftlab::LoadScenarioModel(s);
+        ftlab::Scenario s = ftlab::LoadScenario(p, sets);
+        ftlab::PrepareScenario(&s);
         std::printf("%s: ok (%s, %zu phases, %zu loads, %zu expect bounds)\n", p.c_str(),
                     s.name.c_str(), s.phases.size(), s.loads.size(), s.expect.size());
       }
@@ -115,6 +201,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return kExitBadInput;
   } catch (const ftlab::ModelError& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const ftlab::OrientationError& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return kExitBadInput;
   } catch (const ftlab::IoError& e) {

@@ -74,6 +74,15 @@ std::string IkDerivativesName(IkDerivatives mode) {
   return mode == IkDerivatives::kAnalytic ? "analytic" : "jacobian-free";
 }
 
+IkResidualForm DefaultIkResidualForm(const OrientationForm& form) {
+  switch (form.kind) {
+    case OrientationForm::Kind::kOa: return IkResidualForm::kOa;
+    case OrientationForm::Kind::kAxisAngle: return IkResidualForm::kAxisAngle;
+    case OrientationForm::Kind::kRpy: return IkResidualForm::kRpy;
+    default: return IkResidualForm::kRotationVector;
+  }
+}
+
 int IkResidualSize(IkResidualForm form) {
   switch (form) {
     case IkResidualForm::kOa: return 9;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/types.h"
+#include "orientation/rotation.h"
 #include "sim/arm_model.h"
 
 namespace ftlab {
@@ -37,6 +38,9 @@ std::string IkResidualFormName(IkResidualForm form);
 /// Parses "jacobian-free", "analytic"; throws std::invalid_argument.
 IkDerivatives ParseIkDerivatives(const std::string& name);
 std::string IkDerivativesName(IkDerivatives mode);
+/// The residual the seed pairs with an orientation form: oa -> kOa, axis-angle -> kAxisAngle,
+/// rpy -> kRpy, anything else -> kRotationVector.
+IkResidualForm DefaultIkResidualForm(const OrientationForm& form);
 /// Rows of F for a form: 9, 7, 6, 6.
 int IkResidualSize(IkResidualForm form);
 

@@ -6,7 +6,7 @@ nlohmann::json OrientationReport(const Mat3& R, bool degrees, bool extrinsic,
                                  const std::string& only) {
   nlohmann::json out;
   out["units"] = degrees ? "deg" : "rad";
-  out["convention"] = extrinsic ? "extrinsic" : "intrinsic";
+  out["sequence_convention"] = extrinsic ? "extrinsic" : "intrinsic";  // euler-/cardan-
   for (const std::string& name : OrientationForm::AllNames()) {
     if (!only.empty() && name != only) continue;
     const OrientationForm f = OrientationForm::Parse(name, extrinsic);

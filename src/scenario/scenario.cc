@@ -32,9 +32,60 @@ Vec3 ReadVec3(MapReader& r, const std::string& key, const Vec3& def) {
   return Vec3(r.Vector(key, 3, Eigen::VectorXd(def), Range::Any()));
 }
 
+// pose: {position: [x, y, z], orientation: {form, values, degrees, extrinsic}, ik: {...},
+//        seed / seed_deg}
+PoseSpec ReadPose(MapReader& r) {
+  PoseSpec p;
+  p.where = r.Here();
+  p.position = ReadVec3(r, "position", Vec3::Zero());
+  if (!r.Has("position")) r.Fail("position", "missing; expected a list of 3 numbers (m)");
+  {
+    MapReader o = r.Map("orientation");
+    const std::string form_name = o.String("form", std::nullopt);
+    const bool extrinsic = o.Bool("extrinsic", false);
+    const bool degrees = o.Bool("degrees", false);
+    OrientationForm form;
+    try {
+      form = OrientationForm::Parse(form_name, extrinsic);
+    } catch (const OrientationError& e) {
+      o.Fail("form", e.what());
+    }
+    const Eigen::VectorXd v = o.Vector("values", form.value_count(), std::nullopt, Range::Any());
+    try {
+      p.R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
+    } catch (const OrientationError& e) {
+      o.Fail("values", e.what());
+    }
+    p.form = form.name();
+    p.ik.form = DefaultIkResidualForm(form);
+    o.Done();
+  }
+  {
+    MapReader k = r.Map("ik", true);
+    const std::string residual =
+        k.String("residual", IkResidualFormName(p.ik.form), {"oa", "axis-angle", "rpy", "rotvec"});
+    p.ik.form = ParseIkResidualForm(residual);
+    p.ik.derivatives = ParseIkDerivatives(
+        k.String("mode", "analytic", {"analytic", "jacobian-free"}));
+    p.ik.position_tolerance_m = k.Number("position_tolerance", 1e-6, Range::Positive());
+    p.ik.orientation_tolerance_rad = k.Number("orientation_tolerance", 1e-6, Range::Positive());
+    p.ik.max_restarts = k.Integer("max_restarts", 200, Range::Count(0, 1e6));
+    p.ik.time_budget_s = k.Number("time_budget_s", 2.0, Range{0.0, 3600.0, true});
+    k.Done();
+  }
+  p.seed = ReadAngles6(r, "seed", std::nullopt, false);
+  r.Done({"seed", "seed_deg"});
+  return p;
+}
+
 JointPdPhase ReadJointPd(MapReader& r) {
   JointPdPhase p;
   p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
+  if (r.Has("target_pose")) {
+    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
+    MapReader pose = r.Map("target_pose");
+    p.target_pose = ReadPose(pose);
+  }
   p.gains.kp = r.Vector("kp", 6, Eigen::VectorXd(p.gains.kp), Range::NonNegative());
   p.gains.kd = r.Vector("kd", 6, Eigen::VectorXd(p.gains.kd), Range::NonNegative());
   p.gains.bias_compensation = r.Bool("bias_compensation", p.gains.bias_compensation);
@@ -132,9 +183,15 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   {
     MapReader i = top.Map("initial");
-    s.q0 = *ReadAngles6(i, "q", std::nullopt, true);
+    if (i.Has("pose")) {
+      if (i.Has("q") || i.Has("q_deg")) i.Fail("pose", "give either q / q_deg or pose, not both");
+      MapReader pose = i.Map("pose");
+      s.initial_pose = ReadPose(pose);
+    } else {
+      s.q0 = *ReadAngles6(i, "q", std::nullopt, true);
+    }
     s.qd0 = i.Vector("qd", 6, Eigen::VectorXd(Vec6::Zero()), Range::Any());
-    i.Done({"q", "q_deg"});
+    i.Done({"q", "q_deg", "pose"});
   }
 
   double t_phase = 0.0;
@@ -155,7 +212,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       }
     }
     if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
-    r.Done({"target_q", "target_q_deg"});
+    r.Done({"target_q", "target_q_deg", "target_pose"});
     s.phases.push_back(std::move(ph));
   }
 
@@ -216,8 +273,34 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   return s;
 }
 
-ArmModel LoadScenarioModel(const Scenario& s) {
+ArmModel PrepareScenario(Scenario* sp) {
+  Scenario& s = *sp;
   ArmModel arm = ArmModel::Load(s.model);
+  s.ik_reports.clear();
+  IkSolver solver(arm);
+  // Each pose is solved from its own seed, else from the previous joint target (continuity).
+  auto solve = [&](const PoseSpec& pose, const std::string& key, const Vec6* previous) {
+    IkTarget target{pose.position, pose.R};
+    const Vec6* seed = pose.seed ? &*pose.seed : previous;
+    const IkResult r = solver.Solve(target, seed, pose.ik);
+    if (!r.converged) {
+      throw ScenarioError(pose.where + ": " + key + ": unreachable pose (" + pose.form +
+                          " target): " + r.message);
+    }
+    s.ik_reports.push_back({key, r, pose.ik});
+    return r.q;
+  };
+  if (s.initial_pose) s.q0 = solve(*s.initial_pose, "initial.pose", nullptr);
+  const Vec6* previous = &s.q0;
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    if (auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec)) {
+      if (pd->target_pose) {
+        pd->target_q = solve(*pd->target_pose, "phases." + std::to_string(k) + ".target_pose",
+                             previous);
+      }
+      if (pd->target_q) previous = &*pd->target_q;
+    }
+  }
   auto check_limits = [&](const Vec6& q, const std::string& where) {
     for (int i = 0; i < kArmDof; ++i) {
       if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {

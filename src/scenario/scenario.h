@@ -10,14 +10,33 @@
 
 #include "common/types.h"
 #include "control/joint_pd.h"
+#include "ik/ik_solver.h"
 #include "scenario/yaml_reader.h"
 #include "sim/arm_model.h"
 
 namespace ftlab {
 
+/// A TCP pose target in the base frame, in any orientation form, solved by the Ceres IK.
+struct PoseSpec {
+  Vec3 position = Vec3::Zero();  ///< m, TCP in the robot base frame B
+  Mat3 R = Mat3::Identity();     ///< TCP orientation in B
+  std::string form;              ///< the orientation form it was given in (e.g. "rpy")
+  IkOptions ik;                  ///< residual form follows `form` unless ik.residual is given
+  std::optional<Vec6> seed;      ///< IK seed (rad); default: the previous target / nominal pose
+  std::string where;             ///< file:line:col of the pose, for messages
+};
+
+/// IK outcome of one pose target (written to metrics.json under "ik").
+struct IkReport {
+  std::string key;  ///< e.g. "initial.pose", "phases.0.target_pose"
+  IkResult result;
+  IkOptions options;
+};
+
 /// Joint-space PD hold/track of a fixed target (phase controller "joint_pd").
 struct JointPdPhase {
-  std::optional<Vec6> target_q;  ///< rad; nullopt = the joint positions at the phase start
+  std::optional<Vec6> target_q;      ///< rad; nullopt = the joint positions at the phase start
+  std::optional<PoseSpec> target_pose;  ///< solved into target_q by PrepareScenario
   JointPdGains gains;
 };
 
@@ -60,6 +79,7 @@ struct Scenario {
   double controller_period = 0.002;  ///< s, multiple of timestep; zero-order hold between samples
   int substeps = 2;             ///< controller_period / timestep
   Vec6 q0 = Vec6::Zero();       ///< rad
+  std::optional<PoseSpec> initial_pose;  ///< solved into q0 by PrepareScenario
   Vec6 qd0 = Vec6::Zero();      ///< rad/s
   double duration = 1.0;        ///< s
   std::vector<Phase> phases;
@@ -68,6 +88,7 @@ struct Scenario {
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;
   YAML::Node resolved;          ///< every value explicit, after --set overrides
+  std::vector<IkReport> ik_reports;  ///< filled by PrepareScenario
 };
 
 /// Reads and validates a scenario file, applying `overrides` ("key.path=value") first.
@@ -75,9 +96,10 @@ struct Scenario {
 /// MJCF (see CheckScenarioModel).
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
-/// Loads the scenario's model and checks what depends on it (joint limits of q0 and targets, load
-/// sites). Throws ModelError / ScenarioError.
-ArmModel LoadScenarioModel(const Scenario& s);
+/// Loads the scenario's model, solves its pose targets with the IK (into q0 / target_q, reports in
+/// s->ik_reports) and checks what depends on the model (joint limits, load sites). Throws
+/// ModelError / ScenarioError (an unreachable pose names its key and the best pose's errors).
+ArmModel PrepareScenario(Scenario* s);
 
 /// The resolved scenario as YAML text.
 std::string ResolvedYaml(const Scenario& s);

@@ -78,6 +78,8 @@ class MapReader {
 
   const std::string& path() const { return path_; }
   std::string KeyPath(const std::string& key) const;
+  /// "file:line:col" (or "--set ...") of this map, for messages raised later.
+  std::string Here() const { return ctx_->Locate(path_, node_.Mark()); }
   /// "file:line:col" (or "--set ...") of `key`'s value, for messages raised later.
   std::string Where(const std::string& key) const;
   const ReadContext& context() const { return *ctx_; }

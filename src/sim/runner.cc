@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "ik/ik_json.h"
 #include "io/atomic_file.h"
 #include "io/timeseries_writer.h"
 #include "orientation/rotation.h"
@@ -316,6 +317,15 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   const double tail_n = static_cast<double>(st.tail_samples);
   mt["sensor_force_final_N"] = OrNull(st.sensor_force_sum / tail_n, st.tail_samples > 0);
   mt["tool_weight_error_N"] = OrNull(st.weight_err_sum / tail_n, st.tail_samples > 0);
+  // Final TCP pose against the pose target of the phase active at the end (if it has one).
+  const PoseSpec* final_pose = nullptr;
+  if (const auto* pd = std::get_if<JointPdPhase>(&s.phases.back().spec); pd && pd->target_pose) {
+    final_pose = &*pd->target_pose;
+  }
+  mt["tcp_position_error_final_m"] =
+      OrNull(final_pose ? (state.p_BT - final_pose->position).norm() : 0.0, final_pose);
+  mt["tcp_orientation_error_final_rad"] =
+      OrNull(final_pose ? RotationDistance(state.R_BT, final_pose->R) : 0.0, final_pose);
 
   result.checks = CheckBounds(s.expect, mt);
   for (const CheckResult& c : result.checks) {
@@ -339,6 +349,14 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
                         {"pass", c.pass}});
     }
     doc["checks"] = checks;
+    nlohmann::json ik = nlohmann::json::array();
+    for (const IkReport& r : s.ik_reports) {
+      nlohmann::json j = IkResultJson(r.result, arm, r.options);
+      j.erase("time_ms");  // not deterministic
+      j["key"] = r.key;
+      ik.push_back(j);
+    }
+    doc["ik"] = ik;
     doc["run"] = {{"steps", result.steps},
                   {"sim_time_s", result.sim_time_s},
                   {"timestep_s", s.timestep},

@@ -38,7 +38,7 @@ struct RunResult {
   int ExitCode() const;
 };
 
-/// Runs `s` on `arm` (from LoadScenarioModel). Bad input was rejected before; a diverging
+/// Runs `s` on `arm` (from PrepareScenario). Bad input was rejected before; a diverging
 /// simulation (non-finite state, MuJoCo warning) is a status, not an exception. Throws IoError if
 /// outputs cannot be written. Outputs: timeseries.csv, scenario.yaml, metrics.json (last), all
 /// written atomically; outputs of an earlier run in the same folder are removed first.

@@ -1,7 +1,9 @@
 // The ftlab binary end to end: exit codes 0/1/2/3 and one-line messages naming the file and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "test_util.h"
 
@@ -56,6 +58,63 @@ TEST(Cli, ValidateShippedScenarios) {
   const auto r = test::RunFtlab("validate scenarios/hold.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("scenarios/hold.yaml: ok"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+TEST(CliOrient, RpyToQuaternionKnownValue) {
+  // RPY(45, 45, 45): q = (cr cp cy + sr sp sy, sr cp cy - cr sp sy, cr sp cy + sr cp sy,
+  // cr cp sy - sr sp cy) with c = cos 22.5, s = sin 22.5.
+  const double c = std::cos(M_PI / 8), s = std::sin(M_PI / 8);
+  const double w = c * c * c + s * s * s, x = s * c * c - c * s * s;
+  const double y = c * s * c + s * c * s, z = c * c * s - s * s * c;
+  const auto r = test::RunFtlab("orient --from rpy --deg 45 45 45 --to quat");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_NEAR(j["quat"][0].get<double>(), w, 1e-12);
+  EXPECT_NEAR(j["quat"][1].get<double>(), x, 1e-12);
+  EXPECT_NEAR(j["quat"][2].get<double>(), y, 1e-12);
+  EXPECT_NEAR(j["quat"][3].get<double>(), z, 1e-12);
+}
+
+TEST(CliOrient, EveryFormPrintedAndLockFlagged) {
+  const auto r = test::RunFtlab("orient --from rpy --deg 10 90 30");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j.size(), 17u + 2u);  // 17 forms + units + sequence_convention
+  EXPECT_TRUE(j["rpy"]["gimbal_lock"].get<bool>());
+  EXPECT_EQ(j["oa"]["a"].size(), 3u);
+  const auto bad = test::RunFtlab("orient --from oa 0 1 0 0 0.6 0.8");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("not orthogonal"), std::string::npos);
+  EXPECT_EQ(test::RunFtlab("orient --from ypr 1 2 3").exit_code, 2);
+}
+
+TEST(CliIk, ConvergedExits0UnreachableExits1) {
+  auto r = test::RunFtlab(
+      "ik --model mjcf/arm6.xml --site tcp --pos 0.5 0.1 0.35 --orient rpy 0 85 0 --deg "
+      "--seed 0 -90 90 -90 -90 0 --mode jacobian-free");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_LT(j["position_error"].get<double>(), 1e-6);
+  EXPECT_EQ(j["residual"], "rpy");
+  EXPECT_EQ(j["q"].size(), 6u);
+  r = test::RunFtlab("ik --model mjcf/arm6.xml --site tcp --pos 3 0 0.3 --orient quat 1 0 0 0 "
+                     "--budget-ms 20");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("ftlab: ik: target not reached"), std::string::npos);
+  const size_t open = r.output.find('{');
+  j = nlohmann::json::parse(r.output.substr(open, r.output.rfind('}') + 1 - open));
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_GT(j["position_error"].get<double>(), 1.0);
+  EXPECT_EQ(test::RunFtlab("ik --model mjcf/arm6.xml --site nope --pos 0 0 0 --orient rpy 0 0 0")
+                .exit_code,
+            2);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "orientation/rotation.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -49,8 +50,8 @@ std::string Write(const std::string& text) {
 // The error message of loading `text` (with its model), or "" if it loads.
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
-    const Scenario s = LoadScenario(Write(text), sets);
-    LoadScenarioModel(s);
+    Scenario s = LoadScenario(Write(text), sets);
+    PrepareScenario(&s);
   } catch (const ScenarioError& e) {
     return e.what();
   } catch (const ModelError& e) {
@@ -80,8 +81,8 @@ TEST(Scenario, EveryShippedScenarioValidates) {
   for (const auto& e : std::filesystem::directory_iterator(test::SourcePath("scenarios"))) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
-    const Scenario s = LoadScenario(e.path().string());
-    EXPECT_NO_THROW(LoadScenarioModel(s));
+    Scenario s = LoadScenario(e.path().string());
+    EXPECT_NO_THROW(PrepareScenario(&s));
   }
 }
 
@@ -169,6 +170,67 @@ TEST(Scenario, YamlSyntaxErrorHasLineAndColumn) {
   const std::string err = ErrorOf("name: [unclosed\nmodel: {}\n");
   EXPECT_NE(err.find("s.yaml:"), std::string::npos);
   EXPECT_NE(err.find("YAML syntax error"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+std::string PoseScenario(const std::string& orientation, const std::string& position) {
+  return Replace(BaseScenario(), "  q_deg: [0, -90, 90, -90, -90, 0]\n",
+                 "  pose:\n"
+                 "    position: " + position + "\n"
+                 "    orientation: " + orientation + "\n"
+                 "    seed_deg: [30, -100, 110, -50, 60, 0]\n");
+}
+
+TEST(ScenarioPose, InitialPoseInRpyIsSolvedByIk) {
+  Scenario s = LoadScenario(
+      Write(PoseScenario("{form: rpy, degrees: true, values: [45, 45, 45]}", "[0.35, 0.25, 0.55]")));
+  ASSERT_TRUE(s.initial_pose.has_value());
+  EXPECT_EQ(s.initial_pose->ik.form, IkResidualForm::kRpy);  // follows the form
+  const ArmModel arm = PrepareScenario(&s);
+  ASSERT_EQ(s.ik_reports.size(), 1u);
+  EXPECT_TRUE(s.ik_reports[0].result.converged);
+  // Independent check with MuJoCo: the TCP at q0 is at the requested pose.
+  MjDataPtr d = arm.MakeData();
+  for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = s.q0[i];
+  mj_kinematics(arm.model(), d.get());
+  EXPECT_LT((Vec3(d->site_xpos + 3 * arm.tcp_site()) - Vec3(0.35, 0.25, 0.55)).norm(), 1e-6);
+  const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      d->site_xmat + 9 * arm.tcp_site());
+  EXPECT_LT(RotationDistance(R, RpyToMatrix(Vec3::Constant(M_PI / 4))), 1e-6);
+}
+
+TEST(ScenarioPose, BadOrientationsAreNamed) {
+  const std::string oa = ErrorOf(
+      PoseScenario("{form: oa, values: [0, 1, 0, 0, 0.6, 0.8]}", "[0.35, 0.25, 0.55]"));
+  EXPECT_NE(oa.find("initial.pose.orientation.values: o (0, 1, 0) and a (0, 0.6, 0.8) are not "
+                    "orthogonal"),
+            std::string::npos)
+      << oa;
+  const std::string form = ErrorOf(
+      PoseScenario("{form: euler-xyz, values: [0, 1, 0]}", "[0.35, 0.25, 0.55]"));
+  EXPECT_NE(form.find("initial.pose.orientation.form: 'euler-xyz': proper Euler"),
+            std::string::npos)
+      << form;
+  const std::string count =
+      ErrorOf(PoseScenario("{form: quat, values: [1, 0, 0]}", "[0.35, 0.25, 0.55]"));
+  EXPECT_NE(count.find("initial.pose.orientation.values: expected a list of 4 numbers"),
+            std::string::npos)
+      << count;
+}
+
+TEST(ScenarioPose, UnreachablePoseIsBadInputNamingTheKey) {
+  const std::string err =
+      ErrorOf(PoseScenario("{form: rpy, values: [0, 0, 0]}", "[3.0, 0.0, 0.5]") +
+              "", {"initial.pose.ik.time_budget_s=0.05"});
+  EXPECT_NE(err.find("initial.pose: unreachable pose (rpy target): target not reached"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("s.yaml:14:5"), std::string::npos) << err;  // the pose map
 }
 
 }  // namespace

@@ -14,8 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 RunResult RunHold(const std::vector<std::string>& sets, const std::string& out) {
-  const Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"), sets);
-  const ArmModel arm = LoadScenarioModel(s);
+  Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"), sets);
+  const ArmModel arm = PrepareScenario(&s);
   RunOptions o;
   o.out_dir = out;
   return RunScenario(s, arm, o);
@@ -80,6 +80,33 @@ TEST(Runner, AbsurdLoadDivergesWithExit3AndNoResults) {
   for (const char* f : {"timeseries.csv", "metrics.json", "scenario.yaml"}) {
     EXPECT_FALSE(fs::exists(out + "/" + f)) << f;
   }
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// Regression: every shipped scenario meets its expect: bounds (and has some).
+TEST(Regression, EveryShippedScenarioMeetsItsBounds) {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(test::SourcePath("scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    Scenario s = LoadScenario(e.path().string());
+    EXPECT_FALSE(s.expect.empty());
+    const ArmModel arm = PrepareScenario(&s);
+    RunOptions o;
+    o.write_outputs = false;
+    const RunResult r = RunScenario(s, arm, o);
+    EXPECT_EQ(r.ExitCode(), 0) << r.diagnostic;
+    for (const auto& c : r.checks) {
+      EXPECT_TRUE(c.pass) << c.bound.metric << " = " << (c.value ? *c.value : NAN);
+    }
+    ++count;
+  }
+  EXPECT_GE(count, 2);
 }
 
 }  // namespace
