@@ -60,6 +60,15 @@ add_executable(ftlab src/app/main.cc)
 target_link_libraries(ftlab PRIVATE ftlab_lib CLI11::CLI11)
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
 
+# Benchmarks (run by hand; see README): the IK on the TRAC-IK protocol beside orocos KDL.
+option(FTLAB_BUILD_BENCH "Build the benchmarks" ON)
+if(FTLAB_BUILD_BENCH)
+  find_package(orocos_kdl REQUIRED)
+  add_executable(ftlab_bench_ik bench/ik_bench.cc)
+  target_include_directories(ftlab_bench_ik PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(ftlab_bench_ik PRIVATE ftlab_lib CLI11::CLI11 ${orocos_kdl_LIBRARIES})
+endif()
+
 if(FTLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -13,6 +13,7 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev   # CLI, scenario files, JSON outputs
   libosmesa6-dev                                    # offscreen rendering
   libgtest-dev libgmock-dev libbenchmark-dev        # tests, benchmarks
+  liborocos-kdl-dev                                 # IK benchmark reference (KDL NR_JL)
   ffmpeg python3 python3-matplotlib python3-numpy   # video, plots
 )
 

@@ -302,7 +302,7 @@ struct IkSolver::Impl {
       p.cost = std::make_unique<AnalyticCost>(this, n);
     } else {
       p.cost = std::make_unique<
-          ceres::NumericDiffCostFunction<FkResidualFunctor, ceres::CENTRAL, ceres::DYNAMIC, kArmDof>>(
+          ceres::NumericDiffCostFunction<FkResidualFunctor, ceres::FORWARD, ceres::DYNAMIC, kArmDof>>(
           new FkResidualFunctor{this}, ceres::TAKE_OWNERSHIP, n);
     }
     ceres::Problem::Options po;
@@ -388,7 +388,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   tiny.options.max_num_iterations = options.max_iterations;
   const double tol = std::min(options.position_tolerance_m,
                               options.orientation_scale_m * options.orientation_tolerance_rad);
-  tiny.options.cost_threshold = 0.5 * (0.01 * tol) * (0.01 * tol);
+  tiny.options.cost_threshold = 0.5 * (0.1 * tol) * (0.1 * tol);
   tiny.options.gradient_tolerance = 1e-20;
   // TinySolver's function_tolerance is an absolute change of cost (default 1e-6), far above the
   // cost at 1e-6 m; rely on cost_threshold and the step size instead.
