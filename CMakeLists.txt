@@ -30,6 +30,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(ftlab_math STATIC
   src/orientation/rotation.cc
   src/control/joint_pd.cc
+  src/control/pid.cc
+  src/drives/dc_motor.cc
   src/metrics/step_metrics.cc
   src/metrics/metric_names.cc
 )

@@ -19,6 +19,8 @@ ftlab_add_test(math_tests
   orientation/rotation_test.cc
   metrics/step_metrics_test.cc
   control/joint_pd_test.cc
+  control/pid_test.cc
+  drives/dc_motor_test.cc
   LIBS ftlab_math)
 
 ftlab_add_test(lib_tests
