@@ -31,9 +31,12 @@ add_library(ftlab_math STATIC
   src/orientation/rotation.cc
   src/control/joint_pd.cc
   src/control/pid.cc
+  src/control/position_regulator.cc
   src/drives/dc_motor.cc
+  src/plan/profile.cc
   src/metrics/step_metrics.cc
   src/metrics/metric_names.cc
+  src/metrics/positioning.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen)
@@ -52,6 +55,7 @@ add_library(ftlab_lib STATIC
   src/sim/runner.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
+  src/plan/program.cc
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp

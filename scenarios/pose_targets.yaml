@@ -33,5 +33,5 @@ phases:
       orientation: {form: oa, values: [0, 1, 0, 0.9961946981, 0, 0.0871557427]}
       ik: {residual: oa, mode: jacobian-free}
 expect:
-  tcp_position_error_final_m: {max: 1.0e-4}
-  tcp_orientation_error_final_rad: {max: 1.0e-3}
+  position_error_final_m: {max: 1.0e-4}
+  orientation_error_final_rad: {max: 1.0e-3}

@@ -20,7 +20,9 @@ ftlab_add_test(math_tests
   metrics/step_metrics_test.cc
   control/joint_pd_test.cc
   control/pid_test.cc
+  control/position_regulator_test.cc
   drives/dc_motor_test.cc
+  plan/profile_test.cc
   LIBS ftlab_math)
 
 ftlab_add_test(lib_tests
@@ -29,6 +31,7 @@ ftlab_add_test(lib_tests
   sim/arm_model_test.cc
   sim/runner_test.cc
   ik/ik_solver_test.cc
+  plan/program_test.cc
   LIBS ftlab_lib)
 
 ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)

@@ -62,6 +62,8 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   for (const auto& [name, value] : r.metrics.items()) {
     if (value.is_null()) {
       std::printf("  %-32s null\n", name.c_str());
+    } else if (!value.is_number()) {
+      std::printf("  %-32s %s\n", name.c_str(), value.dump().c_str());
     } else {
       std::printf("  %-32s %.6g\n", name.c_str(), value.get<double>());
     }

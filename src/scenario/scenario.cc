@@ -78,6 +78,80 @@ PoseSpec ReadPose(MapReader& r) {
   return p;
 }
 
+PositionGains ReadPositionGains(MapReader& r) {
+  PositionGains g;
+  MapReader m = r.Map("gains", true);
+  g.bandwidth = m.Number("bandwidth", g.bandwidth, Range::Positive());
+  g.derivative_filter = m.Number("derivative_filter", g.derivative_filter, Range::NonNegative());
+  g.inertia_compensation = m.Bool("inertia_compensation", g.inertia_compensation);
+  m.Done();
+  return g;
+}
+
+MovePhase ReadMove(MapReader& r) {
+  MovePhase p;
+  p.path = r.String("path", "cartesian", {"cartesian", "joint"}) == "joint" ? MovePhase::Path::kJoint
+                                                                             : MovePhase::Path::kCartesian;
+  p.profile = Profile::ParseKind(r.String("profile", "quintic", {"quintic", "trapezoidal"}));
+  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
+  if (r.Has("target_pose")) {
+    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
+    MapReader pose = r.Map("target_pose");
+    p.target_pose = ReadPose(pose);
+  } else if (!p.target_q) {
+    r.Fail("target_pose", "missing; a move needs target_pose or target_q / target_q_deg");
+  }
+  p.approach_distance = r.Number("approach_distance", 0.0, Range::Closed(0.0, 1.0));
+  if (p.approach_distance > 0 && !p.target_pose) {
+    r.Fail("approach_distance", "needs a target_pose (the approach axis is the pose's a axis)");
+  }
+  {
+    MapReader l = r.Map("limits", true);
+    MoveLimits& m = p.limits;
+    m.linear_velocity = l.Number("linear_velocity", m.linear_velocity, Range::Positive());
+    m.linear_acceleration = l.Number("linear_acceleration", m.linear_acceleration, Range::Positive());
+    m.angular_velocity = l.Number("angular_velocity", m.angular_velocity, Range::Positive());
+    m.angular_acceleration = l.Number("angular_acceleration", m.angular_acceleration, Range::Positive());
+    m.joint_velocity = l.Vector("joint_velocity", 6, Eigen::VectorXd(m.joint_velocity), Range::Positive());
+    m.joint_acceleration =
+        l.Vector("joint_acceleration", 6, Eigen::VectorXd(m.joint_acceleration), Range::Positive());
+    l.Done();
+  }
+  p.gains = ReadPositionGains(r);
+  return p;
+}
+
+DriveSpec ReadDrives(MapReader& d) {
+  DriveSpec spec;
+  spec.dc_motor = d.String("model", "ideal", {"ideal", "dc_motor"}) == "dc_motor";
+  spec.current_bandwidth = d.Number("current_bandwidth", spec.current_bandwidth, Range::Positive());
+  spec.current_loop_period =
+      d.Number("current_loop_period", spec.current_loop_period, Range{0.0, 0.01, true});
+  d.String("motors", "ur5e", {"ur5e"});
+  for (int i = 0; i < 6; ++i) spec.motors[i] = i < 3 ? Ur5eSize3Motor() : Ur5eSize1Motor();
+  // Per-joint overrides of the preset, each a list of 6.
+  struct Field {
+    const char* key;
+    double MotorParams::*member;
+  };
+  const Field fields[] = {{"resistance", &MotorParams::resistance},
+                          {"inductance", &MotorParams::inductance},
+                          {"torque_constant", &MotorParams::torque_constant},
+                          {"back_emf", &MotorParams::back_emf},
+                          {"gear_ratio", &MotorParams::gear_ratio},
+                          {"rotor_inertia", &MotorParams::rotor_inertia},
+                          {"voltage_max", &MotorParams::voltage_max},
+                          {"current_max", &MotorParams::current_max}};
+  for (const Field& f : fields) {
+    Eigen::VectorXd preset(6);
+    for (int i = 0; i < 6; ++i) preset[i] = spec.motors[i].*f.member;
+    const Eigen::VectorXd v = d.Vector(f.key, 6, preset, Range::Positive());
+    for (int i = 0; i < 6; ++i) spec.motors[i].*f.member = v[i];
+  }
+  d.Done();
+  return spec;
+}
+
 JointPdPhase ReadJointPd(MapReader& r) {
   JointPdPhase p;
   p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
@@ -200,7 +274,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     MapReader& r = phases[k];
     Phase ph;
     ph.name = r.String("name", "phase" + std::to_string(k));
-    ph.controller = r.String("controller", std::nullopt, {"joint_pd"});
+    ph.controller = r.String("controller", std::nullopt, {"joint_pd", "move", "hold"});
+    ph.start = t_phase;
     const bool last = k + 1 == phases.size();
     if (r.Has("duration") || !last) {
       ph.duration = r.Number("duration", std::nullopt, Range::Positive());
@@ -212,6 +287,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       }
     }
     if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
+    if (ph.controller == "move") ph.spec = ReadMove(r);
+    if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r), Vec6::Zero()};
     r.Done({"target_q", "target_q_deg", "target_pose"});
     s.phases.push_back(std::move(ph));
   }
@@ -235,6 +312,11 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     }
     r.Done();
     s.loads.push_back(std::move(l));
+  }
+
+  {
+    MapReader d = top.Map("drives", true);
+    s.drives = ReadDrives(d);
   }
 
   {
@@ -273,6 +355,73 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   return s;
 }
 
+namespace {
+
+// Plans a move phase: target (solved by IK from the previous target), optional approach pose,
+// and the sampled program at the controller period. Failures are bad input naming the key.
+void PlanMove(const Scenario& s, const ArmModel& arm, IkSolver& solver, const std::string& key,
+              const Vec6& q_start, MovePhase* mv) {
+  (void)arm;
+  auto program = std::make_shared<JointProgram>();
+  auto plan_to = [&](const Vec6& q0, const Vec3& p, const Mat3& R, const std::string& what) {
+    JointProgram seg;
+    std::string error;
+    if (mv->path == MovePhase::Path::kCartesian) {
+      if (!PlanCartesianMove(solver, q0, p, R, mv->profile, mv->limits, s.controller_period, &seg,
+                             &error)) {
+        throw ScenarioError(mv->target_pose ? mv->target_pose->where + ": " + key + ": " + what +
+                                                  ": " + error
+                                            : s.file + ": " + key + ": " + error);
+      }
+    } else {
+      IkOptions o = mv->target_pose ? mv->target_pose->ik : IkOptions();
+      IkResult r = solver.Solve({p, R}, &q0, o);
+      if (!r.converged) {
+        throw ScenarioError(s.file + ": " + key + ": " + what + ": unreachable: " + r.message);
+      }
+      seg = PlanJointMove(solver, q0, r.q, mv->profile, mv->limits, s.controller_period);
+    }
+    program->Append(seg);
+  };
+  if (mv->target_pose) {
+    const PoseSpec& pose = *mv->target_pose;
+    // With an approach distance the move stops at the pre-contact approach pose, backed off
+    // along the pose's approach axis a; a following move to the same pose goes straight in.
+    const Vec3 goal = pose.position - mv->approach_distance * pose.R.col(2);
+    plan_to(q_start, goal, pose.R, mv->approach_distance > 0 ? "approach pose" : "target pose");
+  } else {
+    Vec3 p;
+    Mat3 R;
+    solver.Fk(*mv->target_q, &p, &R);
+    if (mv->path == MovePhase::Path::kJoint) {
+      program->Append(PlanJointMove(solver, q_start, *mv->target_q, mv->profile, mv->limits,
+                                    s.controller_period));
+    } else {
+      plan_to(q_start, p, R, "target");
+    }
+  }
+  mv->program = program;
+}
+
+// The drive's reflected rotor inertia is the MJCF armature; they must agree.
+void CheckDrivesAgainstModel(const Scenario& s, const ArmModel& arm) {
+  for (int i = 0; i < kArmDof; ++i) {
+    const double armature = arm.model()->dof_armature[arm.dof_adr(i)];
+    const double reflected = s.drives.motors[i].ReflectedInertia();
+    if (std::abs(reflected - armature) > 0.05 * std::max(armature, reflected)) {
+      std::ostringstream msg;
+      msg << s.file << ": drives.rotor_inertia." << i << ": J_m N^2 = " << reflected
+          << " kg*m^2 but the MJCF armature of joint '" << arm.joint_names()[i] << "' is "
+          << armature << " (they describe the same rotor; expected within 5%)";
+      throw ScenarioError(msg.str());
+    }
+    std::string why;
+    if (!s.drives.motors[i].IsValid(&why)) throw ScenarioError(s.file + ": drives: " + why);
+  }
+}
+
+}  // namespace
+
 ArmModel PrepareScenario(Scenario* sp) {
   Scenario& s = *sp;
   ArmModel arm = ArmModel::Load(s.model);
@@ -293,14 +442,23 @@ ArmModel PrepareScenario(Scenario* sp) {
   if (s.initial_pose) s.q0 = solve(*s.initial_pose, "initial.pose", nullptr);
   const Vec6* previous = &s.q0;
   for (size_t k = 0; k < s.phases.size(); ++k) {
+    const std::string key = "phases." + std::to_string(k);
     if (auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec)) {
-      if (pd->target_pose) {
-        pd->target_q = solve(*pd->target_pose, "phases." + std::to_string(k) + ".target_pose",
-                             previous);
-      }
+      if (pd->target_pose) pd->target_q = solve(*pd->target_pose, key + ".target_pose", previous);
       if (pd->target_q) previous = &*pd->target_q;
+    } else if (auto* hold = std::get_if<HoldPhase>(&s.phases[k].spec)) {
+      hold->q_hold = *previous;
+    } else if (auto* mv = std::get_if<MovePhase>(&s.phases[k].spec)) {
+      PlanMove(s, arm, solver, key, *previous, mv);
+      previous = &mv->program->q.back();
+      if (s.phases[k].duration && mv->program->duration() > *s.phases[k].duration + 1e-9) {
+        throw ScenarioError(s.file + ": " + key + ".duration: the planned move takes " +
+                            std::to_string(mv->program->duration()) +
+                            " s within its limits; expected a phase at least that long");
+      }
     }
   }
+  if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);
   auto check_limits = [&](const Vec6& q, const std::string& where) {
     for (int i = 0; i < kArmDof; ++i) {
       if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {

@@ -10,7 +10,10 @@
 
 #include "common/types.h"
 #include "control/joint_pd.h"
+#include "control/position_regulator.h"
+#include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
+#include "plan/program.h"
 #include "scenario/yaml_reader.h"
 #include "sim/arm_model.h"
 
@@ -40,12 +43,41 @@ struct JointPdPhase {
   JointPdGains gains;
 };
 
+/// Position-controlled move along a planned program q_p(t) (the seed's M mode): digital PID
+/// joint regulators with inverse-dynamics feed-forward (phase controller "move").
+struct MovePhase {
+  enum class Path { kJoint, kCartesian };
+  Path path = Path::kCartesian;
+  Profile::Kind profile = Profile::Kind::kQuintic;
+  std::optional<Vec6> target_q;         ///< rad (or target_pose)
+  std::optional<PoseSpec> target_pose;
+  double approach_distance = 0.0;       ///< m: first to the pose backed off along -a, then in
+  MoveLimits limits;
+  PositionGains gains;
+  std::shared_ptr<const JointProgram> program;  ///< planned by PrepareScenario
+};
+
+/// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
+struct HoldPhase {
+  PositionGains gains;
+  Vec6 q_hold = Vec6::Zero();  ///< set by PrepareScenario: the previous phase's final target
+};
+
 /// One entry of `phases:`; phases run in order.
 struct Phase {
   std::string name;
-  std::string controller;           ///< "joint_pd" (later issues add more)
+  std::string controller;           ///< "joint_pd", "move", "hold"
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
-  std::variant<JointPdPhase> spec;  ///< controller-specific settings
+  std::variant<JointPdPhase, MovePhase, HoldPhase> spec;  ///< controller-specific settings
+  double start = 0.0;               ///< s, from the phase durations
+};
+
+/// Joint torque drives between the regulators and MuJoCo's motors (`drives:`).
+struct DriveSpec {
+  bool dc_motor = false;              ///< false: ideal torque source (tau = tau*)
+  std::array<MotorParams, 6> motors;  ///< default: UR5e-sized (size 3, 3, 3, 1, 1, 1)
+  double current_bandwidth = 2000.0;  ///< rad/s, PI current loop (pole-zero cancellation)
+  double current_loop_period = 1e-4;  ///< s
 };
 
 /// An external wrench on the tool via xfrc_applied: value(t) = shape(t) * (force, torque).
@@ -84,6 +116,7 @@ struct Scenario {
   double duration = 1.0;        ///< s
   std::vector<Phase> phases;
   std::vector<LoadEvent> loads;
+  DriveSpec drives;
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;

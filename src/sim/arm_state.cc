@@ -22,11 +22,23 @@ void SenseArm(const ArmModel& arm, const mjData* d, ArmState* s) {
   const Vec3 p_WT = Eigen::Map<const Vec3>(d->site_xpos + 3 * arm.tcp_site());
   s->p_BT = R_WB.transpose() * (p_WT - p_WB);
   s->R_BT = R_WB.transpose() * SiteRotation(d, arm.tcp_site());
-  s->f_S = Eigen::Map<const Vec3>(d->sensordata + arm.force_adr());
-  s->tau_S = Eigen::Map<const Vec3>(d->sensordata + arm.torque_adr());
-  const Mat3 R_BS = R_WB.transpose() * SiteRotation(d, arm.ft_site());
-  s->f_B = R_BS * s->f_S;
-  s->tau_B = R_BS * s->tau_S;
+  if (arm.has_ft_sensor()) {
+    s->f_S = Eigen::Map<const Vec3>(d->sensordata + arm.force_adr());
+    s->tau_S = Eigen::Map<const Vec3>(d->sensordata + arm.torque_adr());
+  }
+  if (arm.has_ft_sensor()) {
+    const Mat3 R_BS = R_WB.transpose() * SiteRotation(d, arm.ft_site());
+    s->f_B = R_BS * s->f_S;
+    s->tau_B = R_BS * s->tau_S;
+  }
+  const mjModel* m = arm.model();
+  s->full_m.resize(static_cast<size_t>(m->nv) * m->nv);
+  mj_fullM(m, s->full_m.data(), d->qM);
+  for (int r = 0; r < kArmDof; ++r) {
+    for (int c = 0; c < kArmDof; ++c) {
+      s->M(r, c) = s->full_m[static_cast<size_t>(arm.dof_adr(r)) * m->nv + arm.dof_adr(c)];
+    }
+  }
 }
 
 }  // namespace ftlab

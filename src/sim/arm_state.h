@@ -3,6 +3,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include <vector>
+
 #include "common/types.h"
 #include "sim/arm_model.h"
 
@@ -17,6 +19,8 @@ struct ArmState {
   Mat3 R_BT;            ///< TCP orientation in B
   Vec3 f_S, tau_S;      ///< N, N*m: raw FT sensor reading in S (parent on child subtree)
   Vec3 f_B, tau_B;      ///< the same reading expressed in B
+  Mat6 M;               ///< joint-space inertia of the arm dofs (with armature), N*m*s^2/rad
+  std::vector<mjtNum> full_m;  ///< scratch for mj_fullM (sized once: no allocation per sample)
 };
 
 /// Fills `state` from `d`. Positions and velocities must be current (after mj_step1 or mj_forward);

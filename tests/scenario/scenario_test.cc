@@ -235,3 +235,43 @@ TEST(ScenarioPose, UnreachablePoseIsBadInputNamingTheKey) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+TEST(ScenarioDrives, ShippedFig3DrivesMatchTheModelArmature) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"));
+  EXPECT_TRUE(s.drives.dc_motor);
+  EXPECT_NO_THROW(PrepareScenario(&s));
+  // A gear ratio that contradicts the MJCF armature (J_m N^2) is refused, naming the joint.
+  Scenario bad = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"),
+                              {"drives.gear_ratio=[101, 101, 50, 101, 101, 101]"});
+  try {
+    PrepareScenario(&bad);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("drives.rotor_inertia.2: J_m N^2 = 0.025"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint 'elbow'"), std::string::npos);
+  }
+}
+
+TEST(ScenarioMove, TooShortPhaseAndMissingTargetAreErrors) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"),
+                            {"phases.1.duration=0.2"});
+  try {
+    PrepareScenario(&s);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("phases.1.duration: the planned move takes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"),
+                            {"phases.1={controller: move, duration: 1.0}"}),
+               ScenarioError);
+}
+
+}  // namespace
+}  // namespace ftlab
