@@ -32,11 +32,13 @@ add_library(ftlab_math STATIC
   src/control/joint_pd.cc
   src/control/pid.cc
   src/control/position_regulator.cc
+  src/control/ft_feedback.cc
   src/drives/dc_motor.cc
   src/plan/profile.cc
   src/metrics/step_metrics.cc
   src/metrics/metric_names.cc
   src/metrics/positioning.cc
+  src/metrics/vector_step.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen)
@@ -53,6 +55,7 @@ add_library(ftlab_lib STATIC
   src/sim/arm_model.cc
   src/sim/arm_state.cc
   src/sim/runner.cc
+  src/sim/batch.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
   src/plan/program.cc

@@ -43,7 +43,8 @@
   <default>
     <joint axis="0 1 0" range="-6.28319 6.28319" limited="true"/>
     <motor ctrllimited="true"/>
-    <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"/>
+    <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" solref="0.005 1"
+          solimp="0.95 0.99 0.001"/>
     <default class="size3">
       <joint armature="0.1" damping="2.0"/>
       <motor ctrlrange="-150 150"/>
@@ -78,6 +79,13 @@
     <body name="workpiece" pos="0.65 0 0.225">
       <geom name="workpiece" class="env" type="box" size="0.1 0.3 0.225" material="workpiece"/>
     </body>
+    <!-- Socket fixture on the workpiece top for torque operations: the tool tip seats in it and
+         the weld "socket_seat" (inactive unless a scenario names it as its fixture) transmits any
+         force and torque, with the same stiff contact parameters as the surfaces. -->
+    <body name="socket" pos="0.6 0.0 0.45">
+      <geom name="socket" type="cylinder" size="0.03 0.01" pos="0 0 0.01" contype="0"
+            conaffinity="0" rgba="0.3 0.3 0.35 1"/>
+    </body>
 
     <!-- Robot base: frame B of every base-frame quantity ftlab logs. -->
     <body name="base" pos="0 0 0">
@@ -111,6 +119,8 @@
                   <joint name="wrist_3" class="size1"/>
                   <geom type="cylinder" size="0.04 0.04" pos="0 0.06 0" quat="1 1 0 0"
                         material="black"/>
+                  <!-- Flange face: where loads on the robot (above the FT sensor) are applied. -->
+                  <site name="flange" pos="0 0.1 0" quat="-1 1 0 0" size="0.006" rgba="0 0 1 1"/>
                   <!-- Welded FT sensor on the flange (wrist_3 +y); its z axis is the tool axis. -->
                   <body name="ft_sensor" pos="0 0.1 0" quat="-1 1 0 0">
                     <inertial mass="0.05" pos="0 0 0.008" diaginertia="1.5e-5 1.5e-5 2.5e-5"/>
@@ -136,6 +146,11 @@
       </body>
     </body>
   </worldbody>
+
+  <equality>
+    <weld name="socket_seat" body1="tool" body2="socket" active="false" solref="0.005 1"
+          solimp="0.95 0.99 0.001"/>
+  </equality>
 
   <actuator>
     <motor name="shoulder_pan" joint="shoulder_pan" class="size3"/>

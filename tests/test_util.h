@@ -1,6 +1,7 @@
 // Helpers shared by the tests: paths, temporary files, running the ftlab binary.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -12,9 +13,12 @@ namespace ftlab::test {
 
 inline std::string SourcePath(const std::string& rel) { return std::string(FTLAB_SOURCE_DIR) + "/" + rel; }
 
-/// A fresh folder under the build tree for one test.
+/// A fresh folder under the build tree, private to the running test (ctest runs tests in parallel
+/// processes).
 inline std::string TempDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(FTLAB_TEST_TMP) / name;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string owner = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
+  const std::filesystem::path dir = std::filesystem::path(FTLAB_TEST_TMP) / owner / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -15,6 +15,7 @@
 #include "scenario/scenario.h"
 #include "sim/arm_model.h"
 #include "sim/mujoco_errors.h"
+#include "sim/batch.h"
 #include "sim/runner.h"
 
 namespace {
@@ -127,6 +128,20 @@ int main(int argc, char** argv) {
   ik->add_option("--budget-ms", ik_budget_ms, "Time budget for restarts (ms)")
       ->check(CLI::PositiveNumber);
 
+  std::vector<std::string> check_paths;
+  auto* check = app.add_subcommand("check", "Run scenarios and check their expect: bounds (regression)");
+  check->add_option("scenarios", check_paths, "Scenario files or folders (default: scenarios/)");
+  check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
+
+  std::string sweep_path;
+  std::vector<std::string> vary;
+  auto* sweep = app.add_subcommand("sweep", "Run variants of a scenario and tabulate their metrics");
+  sweep->add_option("scenario", sweep_path, "Scenario YAML file")->required();
+  sweep->add_option("--vary", vary, "KEY.PATH=V1,V2,... (repeatable: the Cartesian product)")
+      ->required();
+  sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
+  sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -189,6 +204,43 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
       return r.converged ? 0 : 1;
+    }
+    if (*check) {
+      const auto outcomes = ftlab::RunChecks(ftlab::CollectScenarios(check_paths, "scenarios"), sets);
+      int worst = 0;
+      std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
+      for (const auto& o : outcomes) {
+        for (const auto& c : o.checks) {
+          std::printf("%-34s %-34s %-14s %-24s %s\n", o.file.c_str(), c.bound.metric.c_str(),
+                      c.value ? Num(*c.value).c_str() : "null", BoundText(c.bound).c_str(),
+                      c.pass ? "pass" : "FAIL");
+        }
+        if (!o.message.empty()) std::printf("%-34s %s\n", o.file.c_str(), o.message.c_str());
+        worst = std::max(worst, o.exit_code);
+      }
+      int failed = 0;
+      for (const auto& o : outcomes) failed += o.exit_code != 0;
+      std::printf("%zu scenarios: %zu passed, %d failed\n", outcomes.size(),
+                  outcomes.size() - failed, failed);
+      return worst;
+    }
+    if (*sweep) {
+      std::vector<ftlab::SweepAxis> axes;
+      for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
+      const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
+      const auto rows = ftlab::RunSweep(sweep_path, axes, sets);
+      const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
+      ftlab::MakeDirectories(dir);
+      ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
+      int worst = 0;
+      for (const auto& r : rows) {
+        std::string label;
+        for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
+        std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
+        worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
+      }
+      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
+      return worst;
     }
     if (*validate) {
       for (const auto& p : validate_paths) {

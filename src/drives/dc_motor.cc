@@ -69,6 +69,13 @@ void TorqueDrive::Step(double tau_ref, double joint_speed, double dt) {
   }
 }
 
+void TorqueDrive::Preset(double tau) {
+  i_ = std::clamp(tau / motor_.JointTorquePerAmp(), -motor_.current_max, motor_.current_max);
+  u_ = motor_.resistance * i_;
+  integral_ = gains_.ki > 0 ? u_ / gains_.ki : 0.0;
+  phase_ = 0.0;
+}
+
 void TorqueDrive::StepVoltage(double voltage, double joint_speed, double dt) {
   u_ = std::clamp(voltage, -motor_.voltage_max, motor_.voltage_max);
   Integrate(u_, joint_speed, dt);

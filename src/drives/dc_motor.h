@@ -64,6 +64,9 @@ class TorqueDrive {
   double torque() const { return motor_.JointTorquePerAmp() * i_; }  ///< N*m at the joint
   const MotorParams& motor() const { return motor_; }
   void Reset() { i_ = u_ = integral_ = 0.0; }
+  /// Steady state delivering joint torque `tau` at rest (the drive already holds the arm when a
+  /// run starts): i = tau/(k_t N), u = R i, and the PI integral that holds that voltage.
+  void Preset(double tau);
 
  private:
   void Integrate(double u, double joint_speed, double h);

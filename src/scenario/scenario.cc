@@ -121,6 +121,108 @@ MovePhase ReadMove(MapReader& r) {
   return p;
 }
 
+// direction: [x, y, z] (normalised) or an axis of an orientation: {form, values, degrees,
+// extrinsic, axis: n | o | a}.
+Vec3 ReadDirection(MapReader& r, const std::string& key, const Vec3& def) {
+  if (r.IsMap(key)) {
+    MapReader m = r.Map(key);
+    const std::string form_name = m.String("form", std::nullopt);
+    const bool extrinsic = m.Bool("extrinsic", false);
+    const bool degrees = m.Bool("degrees", false);
+    const std::string axis = m.String("axis", "a", {"n", "o", "a"});
+    OrientationForm form;
+    try {
+      form = OrientationForm::Parse(form_name, extrinsic);
+    } catch (const OrientationError& e) {
+      m.Fail("form", e.what());
+    }
+    const Eigen::VectorXd v = m.Vector("values", form.value_count(), std::nullopt, Range::Any());
+    Mat3 R;
+    try {
+      R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
+    } catch (const OrientationError& e) {
+      m.Fail("values", e.what());
+    }
+    m.Done();
+    return R.col(axis == "n" ? 0 : axis == "o" ? 1 : 2);
+  }
+  const Vec3 d(r.Vector(key, 3, Eigen::VectorXd(def), Range::Any()));
+  if (d.norm() < 1e-9) r.Fail(key, "expected a non-zero direction vector");
+  return d.normalized();
+}
+
+SetpointSpec ReadSetpoint(MapReader& r, const std::string& key) {
+  SetpointSpec sp;
+  MapReader m = r.Map(key, true);
+  sp.magnitude = m.Number("magnitude", 0.0, Range::NonNegative());
+  sp.initial = m.Number("initial", 0.0, Range::NonNegative());
+  sp.direction = ReadDirection(m, "direction", Vec3::UnitX());
+  sp.tool_frame = m.String("frame", "base", {"base", "tool"}) == "tool";
+  sp.ramp_time = m.Number("ramp_time", 0.0, Range::NonNegative());
+  m.Done();
+  return sp;
+}
+
+PidGains ReadPid(MapReader& r, const std::string& key, const PidGains& def, double ts) {
+  MapReader m = r.Map(key, true);
+  PidGains g = def;
+  g.kp = m.Number("kp", def.kp, Range::NonNegative());
+  g.ki = m.Number("ki", def.ki, Range::NonNegative());
+  g.kd = m.Number("kd", def.kd, Range::NonNegative());
+  g.tf = m.Number("tf", def.tf, Range::NonNegative());
+  g.ts = ts;
+  m.Done();
+  return g;
+}
+
+ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
+  ForceTorquePhase p;
+  p.force = ReadSetpoint(r, "force");
+  p.torque = ReadSetpoint(r, "torque");
+  p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
+  {
+    MapReader g = r.Map("gains", true);
+    PidGains def;
+    def.ki = 800.0;  // 1/s (README: chosen by the solref sweep)
+    p.gains.force = ReadPid(g, "force", def, ts);
+    p.gains.torque = ReadPid(g, "torque", def, ts);
+    p.gains.feedforward = g.Bool("feedforward", true);
+    // Identified on arm6 (README: a J^T force step's response ~ 1/(tau s + 1)^2, tau ~ 3 ms for
+    // contact solref 2..20 ms) and the desired response.
+    p.gains.reference_time_constant = g.Number("reference_time_constant", 0.003, Range::NonNegative());
+    p.gains.response_time_constant = g.Number("response_time_constant", 0.004, Range::NonNegative());
+    p.translational_damping = g.Number("translational_damping", p.translational_damping, Range::NonNegative());
+    p.rotational_damping = g.Number("rotational_damping", p.rotational_damping, Range::NonNegative());
+    p.orientation_stiffness = g.Number("orientation_stiffness", p.orientation_stiffness, Range::NonNegative());
+    g.Done();
+  }
+  if (r.Has("approach")) {
+    MapReader a = r.Map("approach");
+    p.approach = true;
+    p.approach_speed = a.Number("speed", p.approach_speed, Range::Positive());
+    p.touch_threshold = a.Number("touch_threshold", p.touch_threshold, Range::Positive());
+    p.regulate_after_touch = a.Has("regulate_after")
+                                 ? a.Number("regulate_after", std::nullopt, Range::NonNegative())
+                                 : -1.0;  // resolved with the reference time constant
+    a.Done();
+    if (p.force.magnitude <= 0) r.Fail("approach", "needs a force setpoint (it moves along it)");
+  }
+  return p;
+}
+
+FtSensorSpec ReadSensor(MapReader& m) {
+  FtSensorSpec s;
+  s.force_bias = ReadVec3(m, "force_bias", s.force_bias);
+  s.torque_bias = ReadVec3(m, "torque_bias", s.torque_bias);
+  s.force_noise = m.Number("force_noise", 0.0, Range::NonNegative());
+  s.torque_noise = m.Number("torque_noise", 0.0, Range::NonNegative());
+  s.filter_time_constant = m.Number("filter_time_constant", 0.0, Range::NonNegative());
+  s.sample_time = m.Number("sample_time", 0.0, Range::NonNegative());
+  s.seed = static_cast<uint64_t>(m.Integer("seed", 1, Range::Count(0, 2e9)));
+  m.Done();
+  return s;
+}
+
 DriveSpec ReadDrives(MapReader& d) {
   DriveSpec spec;
   spec.dc_motor = d.String("model", "ideal", {"ideal", "dc_motor"}) == "dc_motor";
@@ -274,7 +376,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     MapReader& r = phases[k];
     Phase ph;
     ph.name = r.String("name", "phase" + std::to_string(k));
-    ph.controller = r.String("controller", std::nullopt, {"joint_pd", "move", "hold"});
+    ph.controller =
+        r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
     ph.start = t_phase;
     const bool last = k + 1 == phases.size();
     if (r.Has("duration") || !last) {
@@ -289,6 +392,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
     if (ph.controller == "move") ph.spec = ReadMove(r);
     if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r), Vec6::Zero()};
+    if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
     r.Done({"target_q", "target_q_deg", "target_pose"});
     s.phases.push_back(std::move(ph));
   }
@@ -304,6 +408,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
                                                                        : LoadEvent::Frame::kWorld;
     l.site = r.String("site", s.model.tcp_site);
     l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
+    l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";
     l.duration = r.Number("duration", kInf, Range{0.0, kInf, true});
     l.rise_time = r.Number("rise_time", 0.0, Range::NonNegative());
     if (2 * l.rise_time > l.duration) {
@@ -317,6 +422,24 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   {
     MapReader d = top.Map("drives", true);
     s.drives = ReadDrives(d);
+  }
+  {
+    MapReader m = top.Map("sensor", true);
+    s.sensor = ReadSensor(m);
+  }
+  s.fixture = top.String("fixture", std::string());
+  {
+    MapReader e = top.Map("environment", true);
+    if (e.Has("contact_time_constant")) {
+      s.contact_time_constant =
+          e.Number("contact_time_constant", std::nullopt, Range{0.0, 1.0, true});
+      if (*s.contact_time_constant < 2 * s.timestep) {
+        e.Fail("contact_time_constant", "expected at least 2 physics steps (" +
+                                            std::to_string(2 * s.timestep) +
+                                            " s): MuJoCo's soft contacts need it for stability");
+      }
+    }
+    e.Done();
   }
 
   {
@@ -459,6 +582,18 @@ ArmModel PrepareScenario(Scenario* sp) {
     }
   }
   if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);
+  for (Phase& ph : s.phases) {
+    if (auto* ft = std::get_if<ForceTorquePhase>(&ph.spec); ft && ft->regulate_after_touch < 0) {
+      ft->regulate_after_touch = ft->force.ramp_time + 4 * ft->gains.response_time_constant;
+    }
+  }
+  if (!s.fixture.empty()) {
+    const int eq = mj_name2id(arm.model(), mjOBJ_EQUALITY, s.fixture.c_str());
+    if (eq < 0 || arm.model()->eq_type[eq] != mjEQ_WELD) {
+      throw ScenarioError(s.file + ": fixture: '" + s.fixture + "' is not a weld equality of " +
+                          s.model.mjcf);
+    }
+  }
   auto check_limits = [&](const Vec6& q, const std::string& where) {
     for (int i = 0; i < kArmDof; ++i) {
       if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {

@@ -10,6 +10,7 @@
 
 #include "common/types.h"
 #include "control/joint_pd.h"
+#include "control/ft_feedback.h"
 #include "control/position_regulator.h"
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
@@ -57,6 +58,33 @@ struct MovePhase {
   std::shared_ptr<const JointProgram> program;  ///< planned by PrepareScenario
 };
 
+/// A force or torque setpoint (eq. 11): magnitude along a unit direction, stepped or ramped
+/// from `initial` at the phase start (or at first touch) to `magnitude`.
+struct SetpointSpec {
+  double magnitude = 0.0;          ///< N or N*m
+  double initial = 0.0;            ///< N or N*m at the start (in contact); at touch: the measured
+  Vec3 direction = Vec3::UnitX();  ///< unit, in `frame`
+  bool tool_frame = false;         ///< direction in the TCP frame at the phase start (else base)
+  double ramp_time = 0.0;          ///< s; 0 = step (a quintic ramp otherwise)
+};
+
+/// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
+struct ForceTorquePhase {
+  SetpointSpec force, torque;
+  bool computed_feedback = false;  ///< false: FT sensor; true: (J^T)^-1 Q_r from joint torques
+  FtRegulatorGains gains;
+  double translational_damping = 200.0;  ///< N*s/m, Cartesian damping (stability, 0 at rest)
+  double rotational_damping = 5.0;       ///< N*m*s/rad
+  double orientation_stiffness = 0.0;    ///< N*m/rad: holds the start orientation in directions
+                                         ///< the environment leaves free (point contacts)
+  bool approach = false;            ///< start in free space: move along the force direction
+  double approach_speed = 0.01;     ///< m/s
+  double touch_threshold = 1.0;     ///< N: |F_r| at which contact is detected
+  /// s after first touch before the PIDs start (the feed-forward alone handles the impact);
+  /// negative = ramp_time + 4 * response_time_constant.
+  double regulate_after_touch = -1.0;
+};
+
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
 struct HoldPhase {
   PositionGains gains;
@@ -68,7 +96,7 @@ struct Phase {
   std::string name;
   std::string controller;           ///< "joint_pd", "move", "hold"
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
-  std::variant<JointPdPhase, MovePhase, HoldPhase> spec;  ///< controller-specific settings
+  std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller
   double start = 0.0;               ///< s, from the phase durations
 };
 
@@ -91,6 +119,7 @@ struct LoadEvent {
   double start = 0.0;          ///< s
   double duration = 0.0;       ///< s; infinity = until the end
   double rise_time = 0.0;      ///< s; linear ramp up (and down at the end); 0 = step
+  bool after_touch = false;    ///< `start` counts from the first contact of a force phase
   /// Shape factor in [0, 1] at time t.
   double Shape(double t) const;
 };
@@ -117,6 +146,11 @@ struct Scenario {
   std::vector<Phase> phases;
   std::vector<LoadEvent> loads;
   DriveSpec drives;
+  FtSensorSpec sensor;         ///< realism of the FT sensor (`sensor:`)
+  std::string fixture;         ///< equality (weld) engaged from the start ("" = none)
+  /// s: solref time constant given to every geom and equality of the model (the environment's
+  /// stiffness); nullopt = as in the MJCF.
+  std::optional<double> contact_time_constant;
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;

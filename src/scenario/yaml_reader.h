@@ -55,6 +55,8 @@ class MapReader {
             YAML::Node resolved);
 
   bool Has(const std::string& key) const;
+  /// True if `key` is present and holds a map (for keys that take a list or a map).
+  bool IsMap(const std::string& key) const { return Get(key).IsMap(); }
   double Number(const std::string& key, std::optional<double> def, const Range& range);
   int Integer(const std::string& key, std::optional<int> def, const Range& range);
   bool Bool(const std::string& key, std::optional<bool> def);

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <limits>
 
+#include "control/ft_feedback.h"
 #include "control/position_regulator.h"
 #include "drives/dc_motor.h"
 #include "ik/ik_json.h"
 #include "io/atomic_file.h"
 #include "io/timeseries_writer.h"
 #include "metrics/positioning.h"
+#include "metrics/vector_step.h"
 #include "orientation/rotation.h"
 #include "sim/arm_state.h"
 #include "sim/mujoco_errors.h"
@@ -50,6 +52,24 @@ std::vector<Column> LogColumns() {
   add6("tau_ikine", "N*m");
   add6("tau_load", "N*m");
   add3("tcp_ref_", "xyz", "m");
+  // Force-torque control (base frame, wrench the tool exerts on the environment, about the TCP).
+  add3("F_p", "xyz", "N");
+  add3("T_p", "xyz", "N*m");
+  add3("F_r", "xyz", "N");
+  add3("T_r", "xyz", "N*m");
+  add3("F_sensor", "xyz", "N");
+  add3("T_sensor", "xyz", "N*m");
+  add3("F_computed", "xyz", "N");
+  add3("T_computed", "xyz", "N*m");
+  add3("F_true", "xyz", "N");
+  add3("T_true", "xyz", "N*m");
+  add3("dF", "xyz", "N");
+  add3("dT", "xyz", "N*m");
+  c.push_back({"F_mod", "N"});
+  c.push_back({"T_mod", "N*m"});
+  c.push_back({"dF_mod", "N"});
+  c.push_back({"dT_mod", "N*m"});
+  c.push_back({"in_contact", ""});
   return c;
 }
 
@@ -87,6 +107,20 @@ struct RunStats {
 struct LoadSites {
   std::vector<int> site, body;
 };
+
+// The first load's disturbance window [t_load, t_next) (next phase or load start).
+void UpdateLoadWindow(const std::vector<LoadEvent>& loads, const Scenario& s, RunStats* st) {
+  st->t_load = INFINITY;
+  st->t_next = INFINITY;
+  for (const LoadEvent& l : loads) st->t_load = std::min(st->t_load, l.start);
+  if (!std::isfinite(st->t_load)) return;
+  for (const Phase& ph : s.phases) {
+    if (ph.start > st->t_load) st->t_next = std::min(st->t_next, ph.start);
+  }
+  for (const LoadEvent& l : loads) {
+    if (l.start > st->t_load) st->t_next = std::min(st->t_next, l.start);
+  }
+}
 
 // Accumulates every load's wrench at time t into d->xfrc_applied (at the body's COM) and returns
 // the total in world frame for the log.
@@ -160,17 +194,88 @@ nlohmann::json OrNull(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
 }
 
-// The phase controllers: joint PD (joint_pd), program following (move) and still hold (hold).
+// The three force-torque feedback paths of one sample, all in B about the TCP: the FT sensor
+// (through its realism model), eq. 12 from the joint torques, and MuJoCo's constraint forces.
+struct FtFeedback {
+  Mat6 J = Mat6::Zero();      // TCP Jacobian in B, rows (linear; angular)
+  Vec6 twist = Vec6::Zero();  // TCP (v; w) in B
+  Wrench sensor, computed, truth;
+};
+
+void ComputeFeedback(const ArmModel& arm, const mjModel* m, mjData* d, const ArmState& state,
+                     const Vec6& tau_act, double dt, bool weld_fixture, FtSensorModel* sensor_model,
+                     std::vector<mjtNum>* scratch, FtFeedback* fb) {
+  const Mat3 R_WB = BodyRotation(d, arm.base_body());
+  scratch->resize(7 * static_cast<size_t>(m->nv));
+  mjtNum* jp = scratch->data();
+  mjtNum* jr = jp + 3 * m->nv;
+  mjtNum* Mqacc = jr + 3 * m->nv;
+  mj_jacSite(m, d, jp, jr, arm.tcp_site());
+  for (int i = 0; i < kArmDof; ++i) {
+    const int c = arm.dof_adr(i);
+    fb->J.block<3, 1>(0, i) = R_WB.transpose() * Vec3(jp[c], jp[m->nv + c], jp[2 * m->nv + c]);
+    fb->J.block<3, 1>(3, i) = R_WB.transpose() * Vec3(jr[c], jr[m->nv + c], jr[2 * m->nv + c]);
+  }
+  fb->twist = fb->J * state.qd;
+  const Mat3 R_WS = SiteRotation(d, arm.ft_site());
+  const Vec3 p_WS(d->site_xpos + 3 * arm.ft_site()), p_WT(d->site_xpos + 3 * arm.tcp_site());
+  const Vec3 c_W(d->subtree_com + 3 * arm.ft_body()), g_W(m->opt.gravity);
+  const double mass = arm.tool_mass();
+  // Ground truth from the equations of motion: the generalized constraint force that produced
+  // the last step's acceleration, M qacc - qfrc_smooth (contacts, fixture), is J^T W_env; the
+  // tool's wrench on the environment is -J^-T of it. (d->qfrc_constraint and the site sensors are
+  // inconsistent with qacc when a weld closes the loop: MuJoCo issue #2533.)
+  mj_mulM(m, d, Mqacc, d->qacc);
+  Vec6 Q_c;
+  for (int i = 0; i < kArmDof; ++i) Q_c[i] = -(Mqacc[arm.dof_adr(i)] - d->qfrc_smooth[arm.dof_adr(i)]);
+  const Wrench truth_B = WrenchFromJointTorques(fb->J, Q_c, 1e-6, 0.0);
+  fb->truth = truth_B;
+  // Sensor path: MuJoCo's site sensors, or with a weld fixture the reading the physics implies.
+  Wrench raw{state.f_S, state.tau_S};
+  if (weld_fixture) {
+    const Wrench truth_W{R_WB * truth_B.f, R_WB * truth_B.t};
+    SensorFromToolWrench(truth_W, R_WS, p_WS, p_WT, c_W, mass, g_W, &raw.f, &raw.t);
+  }
+  const Wrench meas = sensor_model->Measure(raw, d->time, dt);
+  const Wrench sensor_W = ToolWrenchFromSensor(meas.f, meas.t, R_WS, p_WS, p_WT, c_W, mass, g_W);
+  fb->sensor = {R_WB.transpose() * sensor_W.f, R_WB.transpose() * sensor_W.t};
+  // Computed path (eq. 12): the joint torques the drives deliver, less the model's gravity and
+  // Coriolis torques and plus its passive (damping) torques, balance J^T W.
+  Vec6 Q_r;
+  for (int i = 0; i < kArmDof; ++i) {
+    Q_r[i] = tau_act[i] + d->qfrc_passive[arm.dof_adr(i)] - state.bias[i];
+  }
+  fb->computed = WrenchFromJointTorques(fb->J, Q_r);
+}
+
+Vec3 RotationError(const Mat3& R_ref, const Mat3& R) { return MatrixToRotationVector(R_ref * R.transpose()); }
+
+// The phase controllers: joint PD (joint_pd), program following (move), still hold (hold), and
+// force-torque control through J^T (force_torque).
 class PhaseControl {
  public:
   PhaseControl(const Scenario& s, const ArmModel& arm) : s_(s), arm_(arm) {}
 
   // Called at the first sample of phase `k`.
-  void Start(int k, const ArmState& state) {
+  void Start(int k, const ArmState& state, double t) {
     phase_ = &s_.phases[k];
-    t_start_ = phase_->start;
+    t_start_ = t;
     if (const auto* pd = std::get_if<JointPdPhase>(&phase_->spec)) {
       q_ref_ = pd->target_q.value_or(state.q);
+      return;
+    }
+    if (const auto* ft = std::get_if<ForceTorquePhase>(&phase_->spec)) {
+      ft_regulator_ = ForceTorqueRegulator(ft->gains);
+      ft_regulator_.Reset(ft->force.initial * (ft->force.tool_frame ? Vec3(state.R_BT * ft->force.direction) : ft->force.direction),
+                          ft->torque.initial * (ft->torque.tool_frame ? Vec3(state.R_BT * ft->torque.direction) : ft->torque.direction));
+      R_hold_ = state.R_BT;
+      q_ref_ = state.q;
+      dir_F_ = ft->force.tool_frame ? Vec3(state.R_BT * ft->force.direction) : ft->force.direction;
+      dir_T_ = ft->torque.tool_frame ? Vec3(state.R_BT * ft->torque.direction) : ft->torque.direction;
+      touched_ = !ft->approach;
+      t_contact_ = touched_ ? t : NAN;
+      F0_ = ft->force.initial;
+      have_regulator_ = false;  // a later position phase restarts its regulator
       return;
     }
     const PositionGains& g = std::holds_alternative<MovePhase>(phase_->spec)
@@ -184,6 +289,55 @@ class PhaseControl {
       gains_ = g;
       have_regulator_ = true;
     }
+  }
+
+  bool is_force_phase() const { return std::holds_alternative<ForceTorquePhase>(phase_->spec); }
+  bool touched() const { return touched_; }
+  double t_contact() const { return t_contact_; }  // NaN before contact
+  const Vec3& F_p() const { return F_p_; }
+  const Vec3& T_p() const { return T_p_; }
+
+  // Force-torque phase: eqs. 11-15 as named steps. `fb` holds the sample's feedback paths.
+  Vec6 UpdateForceTorque(const ArmState& state, const FtFeedback& fb, double t) {
+    const auto& ft = std::get<ForceTorquePhase>(phase_->spec);
+    const Wrench& W_r = ft.computed_feedback ? fb.computed : fb.sensor;
+    // Touch detection (approach from free space): contact once |F_r| reaches the threshold; the
+    // force setpoint then ramps from the measured force, so the transient cannot overshoot.
+    if (!touched_ && W_r.f.norm() >= ft.touch_threshold) {
+      touched_ = true;
+      t_contact_ = t;
+      F0_ = std::max(0.0, W_r.f.dot(dir_F_));
+      ft_regulator_.Reset(F0_ * dir_F_, ft.torque.initial * dir_T_);
+    }
+    const Vec3 omega = fb.twist.tail<3>(), v = fb.twist.head<3>();
+    Vec3 U_F, U_T;
+    if (!touched_) {
+      // Approach: Cartesian velocity control along the force direction.
+      F_p_.setZero();
+      T_p_.setZero();
+      U_F = ft.translational_damping * (ft.approach_speed * dir_F_ - v);
+      U_T = -ft.rotational_damping * omega + ft.orientation_stiffness * RotationError(R_hold_, state.R_BT);
+    } else {
+      // (11) setpoints, (13)-(14) errors and 3-D regulators.
+      auto ramp = [&](double m0, double m1, double T) {
+        if (T <= 0 || t - t_contact_ >= T) return m1;
+        const double u = std::max(0.0, (t - t_contact_) / T);
+        return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
+      };
+      F_p_ = ramp(F0_, ft.force.magnitude, ft.force.ramp_time) * dir_F_;
+      T_p_ = ramp(ft.torque.initial, ft.torque.magnitude, ft.torque.ramp_time) * dir_T_;
+      const bool regulate = !ft.approach || t - t_contact_ >= ft.regulate_after_touch - 1e-12;
+      ft_regulator_.Update(F_p_, T_p_, W_r.f, W_r.t, &U_F, &U_T, regulate);
+      // Cartesian damping (zero at rest, so it does not bias the regulated wrench) and the
+      // orientation hold for rotations the environment leaves free.
+      U_F -= ft.translational_damping * v;
+      U_T += -ft.rotational_damping * omega + ft.orientation_stiffness * RotationError(R_hold_, state.R_BT);
+    }
+    // (15) Q_p = J^T (U_F; U_T), plus gravity/Coriolis compensation.
+    Vec6 U;
+    U << U_F, U_T;
+    const Vec6 tau = fb.J.transpose() * U + state.bias;
+    return tau.cwiseMax(-arm_.torque_limit()).cwiseMin(arm_.torque_limit());
   }
 
   // tau* at time t; q_ref/p_ref get the reference for the log.
@@ -218,6 +372,24 @@ class PhaseControl {
   JointPositionRegulator regulator_;
   PositionGains gains_;
   bool have_regulator_ = false;
+  // Force-torque phase state.
+  ForceTorqueRegulator ft_regulator_;
+  Mat3 R_hold_ = Mat3::Identity();
+  Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX(), F_p_ = Vec3::Zero(), T_p_ = Vec3::Zero();
+  bool touched_ = false;
+  double t_contact_ = NAN, F0_ = 0.0;
+};
+
+// Samples of one force-torque phase from its contact time t0, for the METRICS.md analysis.
+struct ForcePhaseLog {
+  const Phase* phase = nullptr;
+  double t0 = NAN, t_end = NAN;
+  Vec3 F0 = Vec3::Zero(), T0 = Vec3::Zero();  // y0: initial setpoint (0 at first touch)
+  Vec3 F1 = Vec3::Zero(), T1 = Vec3::Zero();  // y1: final setpoint
+  std::vector<double> t;
+  std::vector<Vec3> F, T;
+  double sensor_err_f = 0, sensor_err_t = 0, computed_err_f = 0, computed_err_t = 0;
+  long n_fb = 0;
 };
 
 // One move phase's positioning step: from the phase start until the next move starts, a load
@@ -294,6 +466,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   // The model is shared and immutable; the scenario's timestep lives in a private copy of opt.
   MjModelPtr local_model(mj_copyModel(nullptr, arm.model()));
   local_model->opt.timestep = s.timestep;
+  if (s.contact_time_constant) {
+    for (int g = 0; g < local_model->ngeom; ++g) local_model->geom_solref[2 * g] = *s.contact_time_constant;
+    for (int e = 0; e < local_model->neq; ++e) local_model->eq_solref[2 * e] = *s.contact_time_constant;
+  }
   const mjModel* m = local_model.get();
   MjDataPtr data_owner(mj_makeData(m));
   mjData* d = data_owner.get();
@@ -320,6 +496,14 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     load_ids.body.push_back(m->site_bodyid[site]);
   }
   std::vector<mjtNum> jac_scratch;
+  std::vector<LoadEvent> loads = s.loads;  // touch-relative starts are resolved at first touch
+  for (LoadEvent& l : loads) {
+    if (l.after_touch) l.start = INFINITY;
+  }
+  bool first_touch_done = false;
+  FtSensorModel sensor_model(s.sensor);
+  FtFeedback fb;
+  std::vector<ForcePhaseLog> force_logs;
 
   // Torque drives (or an ideal torque source).
   std::array<TorqueDrive, kArmDof> drives;
@@ -335,20 +519,32 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     d->qpos[arm.qpos_adr(i)] = s.q0[i];
     d->qvel[arm.dof_adr(i)] = s.qd0[i];
   }
+  if (!s.fixture.empty()) {
+    // Engage the fixture at the initial pose: the weld's relpose is body2's pose in body1 now.
+    const int eq = mj_name2id(m, mjOBJ_EQUALITY, s.fixture.c_str());
+    mj_kinematics(m, d);
+    const int b1 = m->eq_obj1id[eq], b2 = m->eq_obj2id[eq];
+    mjtNum dp[3], q1_inv[4];
+    mju_sub3(dp, d->xpos + 3 * b2, d->xpos + 3 * b1);
+    mju_rotVecMatT(local_model->eq_data + mjNEQDATA * eq + 3, dp, d->xmat + 9 * b1);
+    mju_negQuat(q1_inv, d->xquat + 4 * b1);
+    mju_mulQuat(local_model->eq_data + mjNEQDATA * eq + 6, q1_inv, d->xquat + 4 * b2);
+    local_model->eq_active[eq] = 1;
+  }
+  // The robot holds its initial pose when the run starts: motors deliver the gravity torques.
+  mj_forward(m, d);
+  Vec6 tau_act = Vec6::Zero();
+  for (int i = 0; i < kArmDof; ++i) {
+    tau_act[i] = std::clamp(d->qfrc_bias[arm.dof_adr(i)], -arm.torque_limit()[i], arm.torque_limit()[i]);
+    d->ctrl[arm.actuator(i)] = tau_act[i] / arm.gear(i);
+    drives[i].Preset(tau_act[i]);
+  }
   mj_forward(m, d);
 
   const FinalTarget target = FindFinalTarget(s);
   RunStats st;
   st.t_tail = 0.9 * s.duration;
-  if (!s.loads.empty()) {
-    st.t_load = s.loads[0].start;
-    for (const Phase& ph : s.phases) {
-      if (ph.start > st.t_load) st.t_next = std::min(st.t_next, ph.start);
-    }
-    for (size_t k = 1; k < s.loads.size(); ++k) {
-      if (s.loads[k].start > st.t_load) st.t_next = std::min(st.t_next, s.loads[k].start);
-    }
-  }
+  UpdateLoadWindow(loads, s, &st);
   st.moves.resize(target.moves.size());
   st.move_p0.resize(target.moves.size());
   st.move_q0.resize(target.moves.size());
@@ -357,7 +553,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   const long n_steps = std::lround(s.duration / s.timestep);
   int phase = -1;
   PhaseControl control(s, arm);
-  Vec6 q_ref = s.q0, tau_cmd = Vec6::Zero(), tau_act = Vec6::Zero();
+  Vec6 q_ref = s.q0, tau_cmd = tau_act;
   Vec3 p_ref = Vec3::Constant(kNaN);
   ArmState state;
   Vec3 load_f = Vec3::Zero(), load_t = Vec3::Zero();
@@ -385,11 +581,58 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       while (phase + 1 < static_cast<int>(s.phases.size()) &&
              t >= s.phases[phase + 1].start - 1e-12) {
         ++phase;
-        control.Start(phase, state);
+        control.Start(phase, state, t);
+        if (control.is_force_phase()) {
+          force_logs.emplace_back();
+          force_logs.back().phase = &s.phases[phase];
+        }
       }
 
+      // --- Force-torque feedback paths (sensor, eq. 12, ground truth).
+      ComputeFeedback(arm, m, d, state, tau_act, s.controller_period, !s.fixture.empty(),
+                      &sensor_model, &jac_scratch, &fb);
+
       // --- Compute errors and regulate (zero-order hold until the next sample).
-      tau_cmd = control.Update(state, t, &q_ref, &p_ref);
+      const bool was_touched = control.is_force_phase() && control.touched();
+      if (control.is_force_phase()) {
+        tau_cmd = control.UpdateForceTorque(state, fb, t);
+        q_ref = state.q;
+        p_ref.setConstant(kNaN);
+      } else {
+        tau_cmd = control.Update(state, t, &q_ref, &p_ref);
+      }
+      if (control.is_force_phase() && control.touched()) {
+        ForcePhaseLog& fl = force_logs.back();
+        const auto& ft = std::get<ForceTorquePhase>(fl.phase->spec);
+        if (!was_touched || std::isnan(fl.t0)) {
+          fl.t0 = t;
+          const bool from_free_space = ft.approach;
+          // y0: 0 at first touch (free space -> contact), else the initial setpoint.
+          auto unit = [](const Vec3& v) { return v.norm() > 0 ? Vec3(v.normalized()) : Vec3(Vec3::Zero()); };
+          fl.F0 = from_free_space ? Vec3::Zero() : Vec3(ft.force.initial * unit(control.F_p()));
+          fl.T0 = from_free_space ? Vec3::Zero() : Vec3(ft.torque.initial * unit(control.T_p()));
+          if (!first_touch_done) {
+            first_touch_done = true;
+            for (size_t k = 0; k < loads.size(); ++k) {
+              if (s.loads[k].after_touch) loads[k].start = t + s.loads[k].start;
+            }
+            UpdateLoadWindow(loads, s, &st);
+          }
+        }
+        const Vec3& Fr = ft.computed_feedback ? fb.computed.f : fb.sensor.f;
+        const Vec3& Tr = ft.computed_feedback ? fb.computed.t : fb.sensor.t;
+        fl.t.push_back(t);
+        fl.F.push_back(Fr);
+        fl.T.push_back(Tr);
+        fl.F1 = ft.force.magnitude * (control.F_p().norm() > 0 ? Vec3(control.F_p().normalized()) : Vec3::Zero());
+        fl.T1 = ft.torque.magnitude * (control.T_p().norm() > 0 ? Vec3(control.T_p().normalized()) : Vec3::Zero());
+        fl.sensor_err_f += (fb.sensor.f - fb.truth.f).squaredNorm();
+        fl.sensor_err_t += (fb.sensor.t - fb.truth.t).squaredNorm();
+        fl.computed_err_f += (fb.computed.f - fb.truth.f).squaredNorm();
+        fl.computed_err_t += (fb.computed.t - fb.truth.t).squaredNorm();
+        ++fl.n_fb;
+        fl.t_end = t;
+      }
       const Vec6 q_err = q_ref - state.q;
 
       // --- Metrics (online).
@@ -429,10 +672,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
                                                                      &st.contour_index));
       }
       Vec6 tau_ikine = Vec6::Constant(kNaN), tau_load = Vec6::Constant(kNaN);
-      if (!s.loads.empty()) {
-        tau_ikine = IkineFt(s.loads, load_ids, arm, m, d, t, &jac_scratch);
+      if (!loads.empty()) {
+        tau_ikine = IkineFt(loads, load_ids, arm, m, d, t, &jac_scratch);
         tau_load = state.bias - tau_act;  // static estimate: qacc ~ 0 while the tool is held
-        for (const LoadEvent& l : s.loads) {
+        for (const LoadEvent& l : loads) {
           // Compare once the load has settled (100 ms after it starts, while it lasts).
           if (t >= l.start + 0.1 && t < l.start + l.duration && l.Shape(t) == 1.0) {
             st.ikine_err_sq += (tau_ikine - tau_load).cwiseAbs2();
@@ -464,6 +707,20 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
           for (int i = 0; i < kArmDof; ++i) *r++ = (*v)[i];
         }
         for (int i = 0; i < 3; ++i) *r++ = p_ref[i];
+        const bool ft_phase = control.is_force_phase();
+        const Wrench& W_r = ft_phase && std::get<ForceTorquePhase>(s.phases[phase].spec).computed_feedback
+                                ? fb.computed : fb.sensor;
+        const Vec3 F_p = ft_phase ? control.F_p() : Vec3::Constant(kNaN);
+        const Vec3 T_p = ft_phase ? control.T_p() : Vec3::Constant(kNaN);
+        const Vec3 dF = F_p - W_r.f, dT = T_p - W_r.t;
+        for (const Vec3* v : std::initializer_list<const Vec3*>{&F_p, &T_p, &W_r.f, &W_r.t, &fb.sensor.f, &fb.sensor.t, &fb.computed.f, &fb.computed.t, &fb.truth.f, &fb.truth.t, &dF, &dT}) {
+          for (int i = 0; i < 3; ++i) *r++ = (*v)[i];
+        }
+        *r++ = W_r.f.norm();
+        *r++ = W_r.t.norm();
+        *r++ = dF.norm();
+        *r++ = dT.norm();
+        *r++ = ft_phase && control.touched() ? 1.0 : 0.0;
         log->WriteRow(row.data());
       }
       ++sample;
@@ -481,7 +738,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       }
       d->ctrl[arm.actuator(i)] = tau_act[i] / arm.gear(i);
     }
-    ApplyLoads(s.loads, load_ids, m, d, t, &load_f, &load_t);
+    ApplyLoads(loads, load_ids, m, d, t, &load_f, &load_t);
     mj_step2(m, d);
 
     const std::string warning = NewWarning(d, warnings_before);
@@ -574,6 +831,86 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   mt["ikine_ft_error_Nm"] =
       OrNull((st.ikine_err_sq / std::max<long>(st.ikine_samples, 1)).cwiseSqrt().maxCoeff(),
              st.ikine_samples > 0);
+
+  // Force-torque phases (the seed's Figs. 4-6); top-level values are the worst over phases.
+  nlohmann::json ft_phases = nlohmann::json::array();
+  struct Worst {
+    std::optional<double> v;
+    void Add(const std::optional<double>& x) {
+      if (x) v = std::max(v.value_or(-INFINITY), *x);
+    }
+  };
+  Worst f_os, f_sse, f_settle, f_rms, f_peak, f_rec, f_spread, t_os, t_sse, t_settle, t_rms, t_peak,
+      t_rec, t_spread, ratio, fb_sf, fb_cf, fb_st, fb_ct;
+  bool any_force_phase = false;
+  for (const ForcePhaseLog& fl : force_logs) {
+    if (fl.t.empty()) continue;
+    any_force_phase = true;
+    // The load of this phase: the first one starting after contact, before the phase ends.
+    double t_L = NAN, F_L = 0, T_L = 0, t_L_end = fl.t_end;
+    for (const LoadEvent& l : loads) {
+      if (l.start >= fl.t0 && l.start <= fl.t_end && (std::isnan(t_L) || l.start < t_L)) {
+        t_L = l.start;
+        F_L = l.force.norm();
+        T_L = l.torque.norm();
+        t_L_end = std::min(fl.t_end, l.start + l.duration);  // its release is the next event
+      }
+    }
+    for (const LoadEvent& l : loads) {
+      if (!std::isnan(t_L) && l.start > t_L) t_L_end = std::min(t_L_end, l.start);
+    }
+    const double t_settle_end = std::isnan(t_L) ? fl.t_end : t_L;
+    const VectorStepMetrics fm =
+        AnalyzeVectorStep(fl.t, fl.F, fl.F0, fl.F1, fl.t0, t_settle_end, fl.t_end, t_L, F_L, t_L_end);
+    // Torque recovery band: 2% of the load's torque, or of the torque setpoint if it has none.
+    const double T_band_base = T_L > 0 ? T_L : std::max(fl.T1.norm(), 0.1);
+    const VectorStepMetrics tm = AnalyzeVectorStep(fl.t, fl.T, fl.T0, fl.T1, fl.t0, t_settle_end,
+                                                   fl.t_end, t_L, T_band_base, t_L_end);
+    const double n_fb = static_cast<double>(std::max<long>(fl.n_fb, 1));
+    const double sf = std::sqrt(fl.sensor_err_f / n_fb), cf = std::sqrt(fl.computed_err_f / n_fb);
+    const double stq = std::sqrt(fl.sensor_err_t / n_fb), ctq = std::sqrt(fl.computed_err_t / n_fb);
+    std::optional<double> r;
+    if (fm.settling_time_s && tm.settling_time_s && *tm.settling_time_s > 0) {
+      r = *fm.settling_time_s / *tm.settling_time_s;
+    }
+    f_os.Add(fm.overshoot_pct), f_sse.Add(fm.steady_state_error_pct), f_settle.Add(fm.settling_time_s);
+    f_rms.Add(fm.error_rms), f_peak.Add(fm.disturbance_peak), f_rec.Add(fm.recovery_time_s);
+    f_spread.Add(fm.axis_spread_pct);
+    t_os.Add(tm.overshoot_pct), t_sse.Add(tm.steady_state_error_pct), t_settle.Add(tm.settling_time_s);
+    t_rms.Add(tm.error_rms), t_peak.Add(tm.disturbance_peak), t_rec.Add(tm.recovery_time_s);
+    t_spread.Add(tm.axis_spread_pct);
+    ratio.Add(r);
+    fb_sf.Add(sf), fb_cf.Add(cf), fb_st.Add(stq), fb_ct.Add(ctq);
+    ft_phases.push_back({{"phase", fl.phase->name},
+                         {"t_contact_s", fl.t0},
+                         {"t_load_s", OrNull(t_L, !std::isnan(t_L))},
+                         {"force_never_settles", fm.never_settles},
+                         {"torque_never_settles", tm.never_settles},
+                         {"force_settling_time_s", OrNull(fm.settling_time_s)},
+                         {"torque_settling_time_s", OrNull(tm.settling_time_s)}});
+  }
+  auto put = [&](const char* name, const Worst& w) { mt[name] = OrNull(w.v); };
+  put("force_overshoot_pct", f_os);
+  put("force_steady_state_error_pct", f_sse);
+  put("force_settling_time_s", f_settle);
+  put("force_error_rms_N", f_rms);
+  put("force_disturbance_peak_N", f_peak);
+  put("force_recovery_time_s", f_rec);
+  put("force_axis_settling_spread_pct", f_spread);
+  put("torque_overshoot_pct", t_os);
+  put("torque_steady_state_error_pct", t_sse);
+  put("torque_settling_time_s", t_settle);
+  put("torque_error_rms_Nm", t_rms);
+  put("torque_disturbance_peak_Nm", t_peak);
+  put("torque_recovery_time_s", t_rec);
+  put("torque_axis_settling_spread_pct", t_spread);
+  put("force_torque_settling_ratio", ratio);
+  put("feedback_error_sensor_N", fb_sf);
+  put("feedback_error_computed_N", fb_cf);
+  put("feedback_error_sensor_Nm", fb_st);
+  put("feedback_error_computed_Nm", fb_ct);
+  mt["force_phases"] = ft_phases;
+  (void)any_force_phase;
 
   result.checks = CheckBounds(s.expect, mt);
   for (const CheckResult& c : result.checks) {

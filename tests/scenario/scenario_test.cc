@@ -134,7 +134,7 @@ TEST(Scenario, BadModelPathAndMissingParts) {
                 .find("model.mjcf: model file"),
             std::string::npos);
   const std::string site = ErrorOf(Replace(BaseScenario(), "tcp_site: tcp", "tcp_site: tip"));
-  EXPECT_NE(site.find("arm6.xml: site 'tip' not found (sites in the model: ft_site, tcp)"),
+  EXPECT_NE(site.find("arm6.xml: site 'tip' not found (sites in the model: flange, ft_site, tcp)"),
             std::string::npos)
       << site;
   const std::string sensor =

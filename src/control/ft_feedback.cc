@@ -1,0 +1,106 @@
+#include "control/ft_feedback.h"
+
+#include <Eigen/SVD>
+#include <cmath>
+
+namespace ftlab {
+
+Wrench ToolWrenchFromSensor(const Vec3& f_S, const Vec3& tau_S, const Mat3& R_WS,
+                            const Vec3& p_WS, const Vec3& p_WT, const Vec3& c_W, double m,
+                            const Vec3& g_W) {
+  const Vec3 f = R_WS * f_S;
+  Wrench w;
+  w.f = f + m * g_W;
+  w.t = R_WS * tau_S + (p_WS - p_WT).cross(f) + (c_W - p_WT).cross(m * g_W);
+  return w;
+}
+
+void SensorFromToolWrench(const Wrench& W, const Mat3& R_WS, const Vec3& p_WS, const Vec3& p_WT,
+                          const Vec3& c_W, double m, const Vec3& g_W, Vec3* f_S, Vec3* tau_S) {
+  const Vec3 f = W.f - m * g_W;
+  const Vec3 tau = W.t - (p_WS - p_WT).cross(f) - (c_W - p_WT).cross(m * g_W);
+  *f_S = R_WS.transpose() * f;
+  *tau_S = R_WS.transpose() * tau;
+}
+
+Wrench WrenchFromJointTorques(const Mat6& J, const Vec6& Q, double eps, double lambda_max) {
+  const Eigen::JacobiSVD<Mat6> svd(J);
+  const double s_min = svd.singularValues()(5);
+  const double lambda2 =
+      s_min < eps ? lambda_max * lambda_max * (1.0 - (s_min / eps) * (s_min / eps)) : 0.0;
+  const Vec6 W = J * (J.transpose() * J + lambda2 * Mat6::Identity()).ldlt().solve(Q);
+  return {W.head<3>(), W.tail<3>()};
+}
+
+FtSensorModel::FtSensorModel(const FtSensorSpec& spec) : spec_(spec), rng_(spec.seed) {}
+
+Wrench FtSensorModel::Measure(const Wrench& raw, double t, double dt) {
+  Wrench x = raw;
+  x.f += spec_.force_bias;
+  x.t += spec_.torque_bias;
+  for (int i = 0; i < 3; ++i) {
+    if (spec_.force_noise > 0) x.f[i] += spec_.force_noise * normal_(rng_);
+    if (spec_.torque_noise > 0) x.t[i] += spec_.torque_noise * normal_(rng_);
+  }
+  if (!started_ || spec_.filter_time_constant <= 0) {
+    filtered_ = x;
+  } else {
+    const double a = 1.0 - std::exp(-dt / spec_.filter_time_constant);
+    filtered_.f += a * (x.f - filtered_.f);
+    filtered_.t += a * (x.t - filtered_.t);
+  }
+  if (!started_ || spec_.sample_time <= 0 || t >= next_sample_ - 1e-12) {
+    held_ = filtered_;
+    next_sample_ = t + spec_.sample_time;
+  }
+  started_ = true;
+  return held_;
+}
+
+ForceTorqueRegulator::ForceTorqueRegulator(const FtRegulatorGains& gains) : gains_(gains) {
+  for (auto& p : pid_f_) p = DiscretePid(gains.force);
+  for (auto& p : pid_t_) p = DiscretePid(gains.torque);
+}
+
+void ForceTorqueRegulator::Reset(const Vec3& F, const Vec3& T) {
+  for (auto& p : pid_f_) p.Reset();
+  for (auto& p : pid_t_) p.Reset();
+  mf_[0] = mf_[1] = F;
+  mt_[0] = mt_[1] = T;
+}
+
+void ForceTorqueRegulator::Update(const Vec3& F_p, const Vec3& T_p, const Vec3& F_r,
+                                  const Vec3& T_r, Vec3* U_F, Vec3* U_T, bool regulate) {
+  const double tau_c = gains_.reference_time_constant;
+  const double tau_d = gains_.response_time_constant > 0 ? gains_.response_time_constant : tau_c;
+  const double ff = gains_.feedforward ? 1.0 : 0.0;
+  Vec3 ff_F = F_p, ff_T = T_p;
+  if (tau_c > 0) {
+    // Desired response 1/(tau_d s + 1)^2: two cascaded lags (exact discretisation), and the
+    // inverse of the environment's 1/(tau_c s + 1)^2 applied to it, from the cascade's states:
+    // dF_d = (x1 - x2)/tau_d, ddF_d = (F_p - 2 x1 + x2)/tau_d^2.
+    const double a = 1.0 - std::exp(-gains_.force.ts / tau_d);
+    auto shape = [&](const Vec3& r, Vec3* x) {
+      x[0] += a * (r - x[0]);
+      x[1] += a * (x[0] - x[1]);
+      return Vec3(x[1] + 2 * tau_c * (x[0] - x[1]) / tau_d +
+                  tau_c * tau_c * (r - 2 * x[0] + x[1]) / (tau_d * tau_d));
+    };
+    ff_F = shape(F_p, mf_);
+    ff_T = shape(T_p, mt_);
+  } else {
+    mf_[0] = mf_[1] = F_p;
+    mt_[0] = mt_[1] = T_p;
+  }
+  if (!regulate) {
+    *U_F = ff * ff_F;
+    *U_T = ff * ff_T;
+    return;
+  }
+  for (int i = 0; i < 3; ++i) {
+    (*U_F)[i] = pid_f_[i].Update(mf_[1][i], F_r[i], ff * ff_F[i]);
+    (*U_T)[i] = pid_t_[i].Update(mt_[1][i], T_r[i], ff * ff_T[i]);
+  }
+}
+
+}  // namespace ftlab

@@ -1,0 +1,49 @@
+// Batches of runs: regression checks of scenarios against their bounds, and parameter sweeps.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/runner.h"
+
+namespace ftlab {
+
+/// One scenario's outcome in `ftlab check`.
+struct CheckOutcome {
+  std::string file;
+  int exit_code = 0;           ///< 0 pass, 1 bound failed, 2 bad input, 3 diverged
+  std::string message;         ///< bad input / divergence text
+  std::vector<CheckResult> checks;
+};
+
+/// Scenario files named by `paths` (files, or folders whose *.yaml are taken, sorted); empty =
+/// the folder `default_dir`.
+std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
+                                          const std::string& default_dir);
+
+/// Runs each scenario without writing outputs and checks its expect: bounds.
+std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
+                                    const std::vector<std::string>& sets);
+
+/// "key=a,b,c" -> key and values (each a YAML scalar or flow list, split on top-level commas).
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+SweepAxis ParseSweepAxis(const std::string& spec);  ///< throws ScenarioError
+
+struct SweepRow {
+  std::vector<std::string> values;  ///< one per axis
+  int exit_code = 0;
+  std::string message;
+  nlohmann::json metrics;
+};
+
+/// Runs the Cartesian product of the axes' values (each a --set override on top of `sets`).
+std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
+                               const std::vector<std::string>& sets);
+
+/// The sweep as CSV: axis keys, exit_code, then every scalar metric (empty cell for null).
+std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
+
+}  // namespace ftlab
