@@ -21,6 +21,7 @@ ftlab_add_test(math_tests
   control/joint_pd_test.cc
   control/pid_test.cc
   control/position_regulator_test.cc
+  control/ft_feedback_test.cc
   drives/dc_motor_test.cc
   plan/profile_test.cc
   LIBS ftlab_math)
@@ -30,6 +31,7 @@ ftlab_add_test(lib_tests
   scenario/scenario_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc
+  sim/ft_physics_test.cc
   ik/ik_solver_test.cc
   plan/program_test.cc
   LIBS ftlab_lib)

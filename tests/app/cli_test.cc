@@ -1,6 +1,7 @@
 // The ftlab binary end to end: exit codes 0/1/2/3 and one-line messages naming the file and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -115,6 +116,34 @@ TEST(CliIk, ConvergedExits0UnreachableExits1) {
   EXPECT_EQ(test::RunFtlab("ik --model mjcf/arm6.xml --site nope --pos 0 0 0 --orient rpy 0 0 0")
                 .exit_code,
             2);
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+TEST(CliCheck, ShippedScenariosPassAndARegressionExits1) {
+  auto r = test::RunFtlab("check");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("scenarios: "), std::string::npos);
+  EXPECT_NE(r.output.find("0 failed"), std::string::npos) << r.output;
+  r = test::RunFtlab("check scenarios/fig5_torque.yaml --set phases.0.gains.feedforward=false "
+                     "--set phases.0.gains.torque.ki=20 --set phases.0.gains.force.ki=20");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAIL"), std::string::npos);
+}
+
+TEST(CliSweep, WritesOneRowPerVariant) {
+  const std::string out = test::TempDir("sweep");
+  const auto r = test::RunFtlab("sweep scenarios/hold.yaml --vary duration=0.6,0.8 "
+                                "--vary 'loads.0.force=[0,10,0],[0,20,0]' --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = test::ReadFile(out + "/sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);  // header + 2 x 2 variants
+  EXPECT_EQ(csv.rfind("duration,loads.0.force,exit_code,", 0), 0u) << csv.substr(0, 80);
+  EXPECT_NE(csv.find("\"[0,20,0]\""), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <sstream>
 
 #include "test_util.h"
@@ -107,6 +108,78 @@ TEST(Regression, EveryShippedScenarioMeetsItsBounds) {
     ++count;
   }
   EXPECT_GE(count, 2);
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+RunResult RunFile(const std::string& rel, const std::vector<std::string>& sets, const std::string& out) {
+  Scenario s = LoadScenario(test::SourcePath(rel), sets);
+  const ArmModel arm = PrepareScenario(&s);
+  RunOptions o;
+  o.out_dir = out;
+  o.write_outputs = !out.empty();
+  return RunScenario(s, arm, o);
+}
+
+TEST(ForceControl, DetunedVariantsFailTheirBounds) {
+  // Without feed-forward and with a sluggish integral the torque operation misses its goals.
+  const RunResult slow = RunFile("scenarios/fig5_torque.yaml",
+                                 {"phases.0.gains.feedforward=false", "phases.0.gains.force.ki=20",
+                                  "phases.0.gains.torque.ki=20"}, "");
+  EXPECT_EQ(slow.ExitCode(), 1);
+  // An aggressive proportional gain on the force makes the contact ring: overshoot.
+  const RunResult ringing = RunFile("scenarios/fig4_force.yaml", {"phases.0.gains.force.kp=3"}, "");
+  EXPECT_EQ(ringing.ExitCode(), 1);
+  bool overshoot_failed = false;
+  for (const auto& c : ringing.checks) {
+    if (c.bound.metric == "force_overshoot_pct" && !c.pass) overshoot_failed = true;
+  }
+  EXPECT_TRUE(overshoot_failed);
+}
+
+TEST(ForceControl, MetricsRecomputeFromTheTimeSeries) {
+  const std::string out = test::TempDir("fig5");
+  const RunResult r = RunFile("scenarios/fig5_torque.yaml", {}, out);
+  ASSERT_EQ(r.ExitCode(), 0) << r.diagnostic;
+  // Independent recomputation from timeseries.csv of the force step 0 -> 10 N along -z at t0 = 0:
+  // overshoot (z is the only stepping component) until the load at t_L = 0.05 s (after it, the
+  // deviation is the disturbance metric), and the RMS of |F_r - F_p| over the phase.
+  std::ifstream csv(out + "/timeseries.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  auto col = [&](const std::string& n) {
+    return std::find(names.begin(), names.end(), n) - names.begin();
+  };
+  const size_t tt = col("t[s]"), fz = col("F_rz[N]"), dfx = col("dFx[N]"), dfy = col("dFy[N]"),
+               dfz = col("dFz[N]");
+  double worst = 0, sum2 = 0;
+  long n = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    if (v[tt] <= 0.05) worst = std::max(worst, -(v[fz] - (-10.0)));  // the step goes to -z
+    sum2 += v[dfx] * v[dfx] + v[dfy] * v[dfy] + v[dfz] * v[dfz];
+    ++n;
+  }
+  EXPECT_NEAR(r.metrics["force_overshoot_pct"].get<double>(), 100.0 * std::max(0.0, worst) / 10.0,
+              1e-9);
+  EXPECT_NEAR(r.metrics["force_error_rms_N"].get<double>(), std::sqrt(sum2 / n), 1e-9);
+}
+
+TEST(ForceControl, StiffnessChangesWithinTenfoldKeepTheGoals) {
+  // A corner of the README's sweep: the softest surface still settles within 50 ms, no overshoot.
+  const RunResult soft = RunFile("scenarios/fig4_force.yaml",
+                                 {"environment.contact_time_constant=0.02"}, "");
+  EXPECT_EQ(soft.ExitCode(), 0);
+  EXPECT_LT(soft.metrics["force_settling_time_s"].get<double>(), 0.05);
 }
 
 }  // namespace

@@ -1,0 +1,125 @@
+#include "control/ft_feedback.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace ftlab {
+namespace {
+
+TEST(FtFeedback, ToolWrenchFromSensorByHand) {
+  // Sensor frame rotated 90 deg about z; site 0.1 m above the TCP; tool COM 0.05 m above it.
+  Mat3 R;
+  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Vec3 p_S(0, 0, 0.1), p_T(0, 0, 0), c(0, 0, 0.05), g(0, 0, -9.81);
+  const double m = 0.5;
+  // At rest without contact the sensor carries the weight: +m g up (in W), no torque about c.
+  const Vec3 f_S_rest = R.transpose() * Vec3(0, 0, m * 9.81);
+  Wrench w = ToolWrenchFromSensor(f_S_rest, Vec3::Zero(), R, p_S, p_T, c, m, g);
+  EXPECT_LT(w.f.norm(), 1e-12);
+  EXPECT_LT(w.t.norm(), 1e-12);
+  // Pressing down on a surface with 10 N at the TCP: the sensor carries 10 N + weight upward,
+  // and a 2 N lateral push at the TCP shows as a torque at the site of 0.1 m x 2 N.
+  const Vec3 F_env_on_tool(2.0, 0.0, 10.0);  // reaction from the surface
+  const Vec3 f_parent_W = -F_env_on_tool - m * g;
+  const Vec3 tau_parent_site_W = -(p_T - p_S).cross(F_env_on_tool) - (c - p_S).cross(m * g);
+  w = ToolWrenchFromSensor(R.transpose() * f_parent_W, R.transpose() * tau_parent_site_W, R, p_S,
+                           p_T, c, m, g);
+  EXPECT_LT((w.f - (-F_env_on_tool)).norm(), 1e-12);  // tool on environment
+  EXPECT_LT(w.t.norm(), 1e-12);                       // point force at the TCP: no torque about it
+  // And back.
+  Vec3 f_S, tau_S;
+  SensorFromToolWrench(w, R, p_S, p_T, c, m, g, &f_S, &tau_S);
+  EXPECT_LT((R * f_S - f_parent_W).norm(), 1e-12);
+  EXPECT_LT((R * tau_S - tau_parent_site_W).norm(), 1e-12);
+}
+
+TEST(FtFeedback, WrenchFromJointTorquesIsTheInverseTransposeAwayFromSingularities) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n;
+  for (int k = 0; k < 20; ++k) {
+    Mat6 J;
+    for (int i = 0; i < 36; ++i) J(i) = n(rng);
+    const Vec6 W = Vec6::NullaryExpr([&](Eigen::Index) { return n(rng); });
+    const Vec6 Q = J.transpose() * W;
+    if (Eigen::JacobiSVD<Mat6>(J).singularValues()(5) < 0.05) continue;
+    const Wrench w = WrenchFromJointTorques(J, Q);
+    EXPECT_LT((w.f - W.head<3>()).norm() + (w.t - W.tail<3>()).norm(), 1e-9);
+  }
+  // At a singularity the damped inverse stays bounded.
+  Mat6 J = Mat6::Identity();
+  J(5, 5) = 0.0;
+  const Wrench w = WrenchFromJointTorques(J, Vec6::Ones());
+  EXPECT_TRUE(w.f.allFinite() && w.t.allFinite());
+  EXPECT_LT(w.t.norm(), 10.0);
+}
+
+TEST(FtFeedback, SensorModelBiasFilterAndHold) {
+  FtSensorSpec spec;
+  spec.force_bias = Vec3(0.5, 0, 0);
+  spec.filter_time_constant = 0.01;
+  spec.sample_time = 0.002;
+  FtSensorModel s(spec);
+  Wrench raw;
+  raw.f = Vec3(10, 0, 0);
+  // First sample passes (bias included), then the low-pass holds it: constant input stays.
+  EXPECT_NEAR(s.Measure(raw, 0.0, 0.001).f.x(), 10.5, 1e-12);
+  raw.f = Vec3(20, 0, 0);  // step
+  const double a = 1 - std::exp(-0.001 / 0.01);
+  EXPECT_NEAR(s.Measure(raw, 0.001, 0.001).f.x(), 10.5, 1e-12);  // held until t = 0.002
+  const double y2 = 10.5 + a * (20.5 - 10.5);
+  const double y3 = y2 + a * (20.5 - y2);
+  EXPECT_NEAR(s.Measure(raw, 0.002, 0.001).f.x(), y3, 1e-12);  // filtered twice, then sampled
+  // Noise is seeded: two models with one seed agree, and its spread is as specified.
+  FtSensorSpec noisy;
+  noisy.force_noise = 0.2;
+  FtSensorModel a1(noisy), a2(noisy);
+  double sum2 = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double x = a1.Measure(Wrench{}, k * 1e-3, 1e-3).f.y();
+    EXPECT_EQ(x, a2.Measure(Wrench{}, k * 1e-3, 1e-3).f.y());
+    sum2 += x * x;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / 20000), 0.2, 0.005);
+}
+
+TEST(FtRegulator, FeedforwardInvertsTheModelAndSettlesToTheSetpoint) {
+  FtRegulatorGains g;
+  g.force.ts = g.torque.ts = 1e-3;
+  g.reference_time_constant = 0.01;
+  g.response_time_constant = 0.005;
+  ForceTorqueRegulator reg(g);
+  Vec3 U_F, U_T;
+  // Step of 10 N: the first command is the shaped feed-forward, by hand from the cascade states
+  // after one sample, x1 = a*10, x2 = a*x1 (a = 1 - exp(-ts/tau_d)).
+  const double a = 1 - std::exp(-1e-3 / 0.005), x1 = a * 10, x2 = a * x1;
+  const double u0 = x2 + 2 * 0.01 * (x1 - x2) / 0.005 + 1e-4 * (10 - 2 * x1 + x2) / 2.5e-5;
+  reg.Update(Vec3(10, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), &U_F, &U_T, false);
+  EXPECT_NEAR(U_F.x(), u0, 1e-9);
+  // Driving the ideal environment 1/(tau_c s + 1)^2 with it gives the desired response (and no
+  // integral action is needed): after 10 tau_d it is at the setpoint without overshoot.
+  ForceTorqueRegulator reg2(g);
+  double y1 = 0, y2 = 0, peak = 0;
+  const double ac = 1 - std::exp(-1e-4 / 0.01);
+  for (int k = 0; k < 100; ++k) {
+    reg2.Update(Vec3(10, 0, 0), Vec3::Zero(), Vec3(y2, 0, 0), Vec3::Zero(), &U_F, &U_T, true);
+    for (int sub = 0; sub < 10; ++sub) {
+      y1 += ac * (U_F.x() - y1);
+      y2 += ac * (y1 - y2);
+    }
+    peak = std::max(peak, y2);
+  }
+  EXPECT_NEAR(y2, 10.0, 0.05);
+  EXPECT_LT(peak, 10.0 * 1.01);
+  // Without the model, the command is the setpoint plus the PID (here: feed-forward only).
+  FtRegulatorGains plain;
+  plain.force.ts = plain.torque.ts = 1e-3;
+  ForceTorqueRegulator reg3(plain);
+  reg3.Update(Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3::Zero(), Vec3::Zero(), &U_F, &U_T, false);
+  EXPECT_EQ(U_F, Vec3(1, 2, 3));
+  EXPECT_EQ(U_T, Vec3(4, 5, 6));
+}
+
+}  // namespace
+}  // namespace ftlab
