@@ -38,3 +38,6 @@ ftlab_add_test(lib_tests
 
 ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)
 add_dependencies(cli_tests ftlab)
+
+# Regression: every shipped scenario against its expect: bounds, through the CLI.
+add_test(NAME ftlab_check COMMAND ftlab check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
