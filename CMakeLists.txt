@@ -23,6 +23,7 @@ find_package(Ceres REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -65,8 +66,15 @@ target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Ei
                                        nlohmann_json::nlohmann_json)
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 
+# Offscreen rendering (OSMesa only: MuJoCo's GL loader tries EGL first and fails with both).
+add_library(ftlab_render STATIC src/render/renderer.cc src/render/video.cc src/render/replay.cc)
+target_include_directories(ftlab_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ftlab_render PUBLIC ftlab_lib PkgConfig::OSMESA Threads::Threads)
+target_compile_options(ftlab_render PRIVATE -Wall -Wextra)
+
 add_executable(ftlab src/app/main.cc)
-target_link_libraries(ftlab PRIVATE ftlab_lib CLI11::CLI11)
+target_link_libraries(ftlab PRIVATE ftlab_lib ftlab_render CLI11::CLI11)
+target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
 
 # Benchmarks (run by hand; see README): the IK on the TRAC-IK protocol beside orocos KDL.
@@ -76,6 +84,8 @@ if(FTLAB_BUILD_BENCH)
   add_executable(ftlab_bench_ik bench/ik_bench.cc)
   target_include_directories(ftlab_bench_ik PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(ftlab_bench_ik PRIVATE ftlab_lib CLI11::CLI11 ${orocos_kdl_LIBRARIES})
+  add_executable(ftlab_bench_render bench/render_bench.cc)
+  target_link_libraries(ftlab_bench_render PRIVATE ftlab_render CLI11::CLI11)
 endif()
 
 if(FTLAB_BUILD_TESTS)

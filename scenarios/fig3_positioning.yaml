@@ -60,6 +60,9 @@ loads:
     force: [0, 0, -20]       # N, world frame, at the TCP
     start: 4.85              # t_L = 0.05 s after the contact hold begins
     duration: 0.5
+render:
+  camera: {lookat: [0.4, 0.1, 0.35], distance: 1.6, azimuth: 120, elevation: -20}
+  fps: 30
 expect:
   position_error_final_m: {max: 1.0e-4}
   orientation_error_final_rad: {max: 1.0e-3}

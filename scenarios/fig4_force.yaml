@@ -46,6 +46,10 @@ loads:
     relative_to: touch
     start: 0.05
     duration: 0.3
+render:
+  camera: {lookat: [0.45, 0.0, 0.32], distance: 0.9, azimuth: 90, elevation: -12}
+  fps: 30
+  slow_motion: 2
 expect:
   force_overshoot_pct: {max: 0.5}
   force_steady_state_error_pct: {max: 0.1}

@@ -46,6 +46,10 @@ loads:
     relative_to: touch       # contact from the start: t_L counts from the phase start
     start: 0.05
     duration: 0.15
+render:
+  camera: {lookat: [0.55, 0.0, 0.5], distance: 0.9, azimuth: 60, elevation: -20}
+  fps: 30
+  slow_motion: 4
 expect:
   force_overshoot_pct: {max: 0.5}
   torque_overshoot_pct: {max: 0.5}

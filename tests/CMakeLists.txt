@@ -41,3 +41,6 @@ add_dependencies(cli_tests ftlab)
 
 # Regression: every shipped scenario against its expect: bounds, through the CLI.
 add_test(NAME ftlab_check COMMAND ftlab check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+ftlab_add_test(render_tests render/render_test.cc LIBS ftlab_render)
+add_dependencies(render_tests ftlab)

@@ -2,7 +2,10 @@
 // bound failed, 2 bad input or usage, 3 simulation diverged.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -15,6 +18,9 @@
 #include "scenario/scenario.h"
 #include "sim/arm_model.h"
 #include "sim/mujoco_errors.h"
+#include "render/replay.h"
+#include "render/renderer.h"
+#include "render/video.h"
 #include "sim/batch.h"
 #include "sim/runner.h"
 
@@ -51,6 +57,22 @@ double ParseNumber(const std::string& text) {
   }
   if (used != text.size()) throw std::invalid_argument("'" + text + "' is not a number");
   return x;
+}
+
+// Runs scripts/plot_run.py on a run folder with a Python that has matplotlib (Debian's).
+int RunPlots(const std::string& run_dir) {
+  const char* script_env = std::getenv("FTLAB_PLOT_SCRIPT");
+  std::string script = script_env ? script_env : std::string(FTLAB_SOURCE_DIR) + "/scripts/plot_run.py";
+  std::string python = "/usr/bin/python3";
+  if (access(python.c_str(), X_OK) != 0) python = ftlab::FindProgram("python3");
+  if (python.empty()) {
+    std::fprintf(stderr, "ftlab: --plots needs python3 with matplotlib (Debian: python3-matplotlib)\n");
+    return 2;
+  }
+  const std::string cmd = "'" + python + "' '" + script + "' '" + run_dir + "'";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) std::fprintf(stderr, "ftlab: plotting failed: %s\n", cmd.c_str());
+  return rc == 0 ? 0 : 2;
 }
 
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
@@ -90,6 +112,24 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
   run->add_option("--out", out_dir, "Output folder (default: outputs.dir, runs/<name>)");
   run->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
+  bool video = false, frames = false, plots = false;
+  run->add_flag("--video", video, "Also write video.mp4 (render: settings of the scenario)");
+  run->add_flag("--frames", frames, "Also write PNG frames to frames/");
+  run->add_flag("--plots", plots, "Also write PNG plots to plots/ (scripts/plot_run.py)");
+
+  std::string render_dir, render_camera;
+  double render_fps = 0, render_slowmo = 0;
+  int render_w = 0, render_h = 0;
+  bool no_msaa = false;
+  auto* render = app.add_subcommand("render", "Re-render a finished run from its saved states");
+  render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
+  render->add_option("--camera", render_camera, "MJCF camera name (default: the scenario's)");
+  render->add_option("--fps", render_fps, "Frames per second")->check(CLI::PositiveNumber);
+  render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(CLI::PositiveNumber);
+  render->add_option("--width", render_w, "Width (pixels)")->check(CLI::PositiveNumber);
+  render->add_option("--height", render_h, "Height (pixels)")->check(CLI::PositiveNumber);
+  render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
+  render->add_flag("--frames", frames, "Write PNG frames instead of video.mp4");
 
   std::vector<std::string> validate_paths;
   auto* validate = app.add_subcommand("validate", "Check scenarios (and their models) without running");
@@ -157,6 +197,19 @@ int main(int argc, char** argv) {
       options.out_dir = out_dir;
       const ftlab::RunResult r = ftlab::RunScenario(s, arm, options);
       PrintSummary(s, r);
+      if (r.status != ftlab::RunResult::Status::kDiverged && (video || frames)) {
+        ftlab::RenderOutputs ro;
+        if (video) ro.video_path = r.out_dir + "/video.mp4";
+        if (frames) ro.frames_dir = r.out_dir + "/frames";
+        const auto st = ftlab::RenderRun(r.out_dir, s.render, ro);
+        std::printf("rendered %ld frames (%.0f fps end to end)%s%s\n", st.frames,
+                    st.frames / std::max(st.total_s, 1e-9), video ? ": video.mp4" : "",
+                    frames ? " frames/" : "");
+      }
+      if (r.status != ftlab::RunResult::Status::kDiverged && plots) {
+        const int code = RunPlots(r.out_dir);
+        if (code != 0) return 2;
+      }
       if (r.status == ftlab::RunResult::Status::kDiverged) {
         std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (no results written)\n",
                      scenario_path.c_str(), r.diagnostic.c_str());
@@ -204,6 +257,27 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
       return r.converged ? 0 : 1;
+    }
+    if (*render) {
+      ftlab::Scenario s = ftlab::LoadScenario(render_dir + "/scenario.yaml");
+      ftlab::RenderSpec spec = s.render;
+      if (!render_camera.empty()) spec.camera.name = render_camera;
+      if (render_fps > 0) spec.fps = render_fps;
+      if (render_slowmo > 0) spec.slow_motion = render_slowmo;
+      if (render_w > 0) spec.width = render_w;
+      if (render_h > 0) spec.height = render_h;
+      if (no_msaa) spec.multisample = false;
+      ftlab::RenderOutputs ro;
+      if (frames) {
+        ro.frames_dir = render_dir + "/frames";
+      } else {
+        ro.video_path = render_dir + "/video.mp4";
+      }
+      const auto st = ftlab::RenderRun(render_dir, spec, ro);
+      std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
+                  (frames ? ro.frames_dir : ro.video_path).c_str(),
+                  st.frames / std::max(st.total_s, 1e-9));
+      return 0;
     }
     if (*check) {
       const auto outcomes = ftlab::RunChecks(ftlab::CollectScenarios(check_paths, "scenarios"), sets);
@@ -261,6 +335,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const ftlab::RenderError& e) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return kExitBadInput;
   } catch (const ftlab::IoError& e) {

@@ -450,6 +450,30 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
 
   {
+    MapReader r = top.Map("render", true);
+    RenderSpec& rs = s.render;
+    {
+      MapReader c = r.Map("camera", true);
+      rs.camera.name = c.String("name", std::string());
+      rs.camera.lookat = ReadVec3(c, "lookat", rs.camera.lookat);
+      rs.camera.distance = c.Number("distance", rs.camera.distance, Range::Positive());
+      rs.camera.azimuth = c.Number("azimuth", rs.camera.azimuth, Range::Any());
+      rs.camera.elevation = c.Number("elevation", rs.camera.elevation, Range::Closed(-90, 90));
+      rs.camera.track_tool = c.Bool("track_tool", false);
+      c.Done();
+    }
+    rs.width = r.Integer("width", rs.width, Range::Count(16, 8192));
+    rs.height = r.Integer("height", rs.height, Range::Count(16, 8192));
+    rs.fps = r.Number("fps", rs.fps, Range{0.0, 1000.0, true});
+    rs.slow_motion = r.Number("slow_motion", rs.slow_motion, Range{0.0, 1e4, true});
+    rs.multisample = r.Bool("multisample", rs.multisample);
+    rs.overlays = r.Bool("overlays", rs.overlays);
+    rs.shadows = r.Bool("shadows", rs.shadows);
+    rs.reflections = r.Bool("reflections", rs.reflections);
+    r.Done();
+  }
+
+  {
     MapReader e = top.Map("expect", true);
     for (const std::string& metric : e.Keys()) {
       if (!IsKnownMetric(metric)) {

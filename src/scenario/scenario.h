@@ -15,6 +15,7 @@
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
 #include "plan/program.h"
+#include "render/render_spec.h"
 #include "scenario/yaml_reader.h"
 #include "sim/arm_model.h"
 
@@ -154,6 +155,7 @@ struct Scenario {
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;
+  RenderSpec render;            ///< `render:` (used by --video, --frames and ftlab render)
   YAML::Node resolved;          ///< every value explicit, after --set overrides
   std::vector<IkReport> ik_reports;  ///< filled by PrepareScenario
 };

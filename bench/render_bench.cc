@@ -1,0 +1,38 @@
+// Rendering benchmark: 640x480 render-only and end-to-end (render + H.264 encode) frame rates,
+// MSAA off and 4x, on a finished run, printed with their ratio in one run.
+//   ftlab_bench_render RUN_DIR [--frames 300]
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "render/replay.h"
+#include "scenario/scenario.h"
+
+int main(int argc, char** argv) {
+  std::string run_dir;
+  double seconds = 10.0;
+  CLI::App app{"ftlab rendering benchmark"};
+  app.add_option("run_dir", run_dir, "A finished run folder")->required();
+  app.add_option("--video-seconds", seconds, "Video length per measurement (s at 30 fps)");
+  CLI11_PARSE(app, argc, argv);
+  const ftlab::Scenario s = ftlab::LoadScenario(run_dir + "/scenario.yaml");
+  std::printf("%-10s %14s %14s %10s\n", "MSAA", "render fps", "end-to-end fps", "ratio");
+  for (bool msaa : {false, true}) {
+    ftlab::RenderSpec spec = s.render;
+    spec.width = 640;
+    spec.height = 480;
+    spec.multisample = msaa;
+    spec.fps = 30;
+    spec.slow_motion = seconds / s.duration;  // the run stretched to `seconds` of video
+    const auto only = ftlab::RenderRun(run_dir, spec, {});
+    ftlab::RenderOutputs out;
+    out.video_path = "/tmp/ftlab_bench_render.mp4";
+    const auto both = ftlab::RenderRun(run_dir, spec, out);
+    const double fps_only = only.frames / only.total_s, fps_both = both.frames / both.total_s;
+    std::printf("%-10s %14.1f %14.1f %10.2f   (inside the renderer: %.1f fps; load %.2f s)\n",
+                msaa ? "4x" : "off", fps_only, fps_both, fps_both / fps_only,
+                only.frames / only.render_s, only.total_s - only.render_s);
+  }
+  std::remove("/tmp/ftlab_bench_render.mp4");
+  return 0;
+}

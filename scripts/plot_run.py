@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""Plots of an ftlab run in the style of the seed's Figs. 3-6.
+
+    scripts/plot_run.py RUN_DIR        # a run folder (timeseries.csv, metrics.json)
+    scripts/plot_run.py SWEEP_DIR      # a sweep folder (sweep.csv): its error table
+
+Writes PNG files to RUN_DIR/plots/: position.png (TCP X/Y/Z with the plan, RPY angles),
+joints.png, force.png and torque.png (components with setpoints, t_L marked) and moduli.png
+(|F|, |T| and their dynamic errors |dF|, |dT|: the seed's Fig. 6). Needs numpy and matplotlib
+(Debian: python3-numpy python3-matplotlib; run with /usr/bin/python3 where another python3 comes
+first on PATH).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = [r for r in reader]
+    cols = {}
+    for i, name in enumerate(header):
+        key = name.split("[")[0]
+        vals = []
+        for r in rows:
+            try:
+                vals.append(float(r[i]))
+            except ValueError:
+                vals.append(math.nan)
+        cols[key] = vals
+    return cols
+
+
+def has(cols, key):
+    return key in cols and any(not math.isnan(v) for v in cols[key])
+
+
+def mark_loads(ax, t_loads):
+    for t in t_loads:
+        ax.axvline(t, color="0.4", linestyle=":", linewidth=1)
+        ax.text(t, ax.get_ylim()[1], " t_L", va="top", fontsize=8, color="0.3")
+
+
+def save(fig, out_dir, name):
+    fig.tight_layout()
+    path = os.path.join(out_dir, name)
+    fig.savefig(path + ".partial.png", dpi=110)
+    os.replace(path + ".partial.png", path)
+    plt.close(fig)
+    return path
+
+
+def plot_run(run_dir):
+    cols = read_csv(os.path.join(run_dir, "timeseries.csv"))
+    metrics = {}
+    mpath = os.path.join(run_dir, "metrics.json")
+    if os.path.exists(mpath):
+        with open(mpath) as f:
+            metrics = json.load(f).get("metrics", {})
+    t_loads = [p["t_load_s"] for p in metrics.get("force_phases", []) if p.get("t_load_s") is not None]
+    out = os.path.join(run_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    t = cols["t"]
+    written = []
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for axis, color in zip("xyz", ("C0", "C1", "C2")):
+        a1.plot(t, cols["tcp_" + axis], color=color, label=axis.upper())
+        if has(cols, "tcp_ref_" + axis):
+            a1.plot(t, cols["tcp_ref_" + axis], color=color, linestyle="--", linewidth=1)
+    a1.set_ylabel("TCP position [m]")
+    a1.legend(loc="best", fontsize=8)
+    a1.set_title("Tool position (dashed: planned) and orientation")
+    for name in ("roll", "pitch", "yaw"):
+        a2.plot(t, [math.degrees(v) for v in cols["tcp_" + name]], label=name)
+    a2.set_ylabel("RPY [deg]")
+    a2.set_xlabel("t [s]")
+    a2.legend(loc="best", fontsize=8)
+    written.append(save(fig, out, "position.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for i in range(1, 7):
+        ax.plot(t, [math.degrees(v) for v in cols["q%d" % i]], label="q%d" % i)
+        if has(cols, "q_ref%d" % i):
+            ax.plot(t, [math.degrees(v) for v in cols["q_ref%d" % i]], linestyle="--", linewidth=0.8, color="0.5")
+    ax.set_ylabel("joint position [deg]")
+    ax.set_xlabel("t [s]")
+    ax.set_title("Joint positions (dashed: program q_p)")
+    ax.legend(loc="best", fontsize=8, ncol=3)
+    written.append(save(fig, out, "joints.png"))
+
+    if has(cols, "F_rx"):
+        for kind, unit, name in (("F", "N", "force"), ("T", "N*m", "torque")):
+            fig, ax = plt.subplots(figsize=(8, 4))
+            for axis, color in zip("xyz", ("C0", "C1", "C2")):
+                ax.plot(t, cols[kind + "_r" + axis], color=color, label=kind + "_r" + axis)
+                ax.plot(t, cols[kind + "_p" + axis], color=color, linestyle="--", linewidth=1,
+                        label=kind + "_p" + axis)
+            ax.set_ylabel("%s [%s]" % (name, unit))
+            ax.set_xlabel("t [s]")
+            ax.set_title("%s components (dashed: setpoints)" % name.capitalize())
+            ax.legend(loc="best", fontsize=8, ncol=2)
+            mark_loads(ax, t_loads)
+            written.append(save(fig, out, name + ".png"))
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+        a1.plot(t, cols["F_mod"], label="|F|")
+        a1.plot(t, cols["dF_mod"], label="|dF|")
+        a1.set_ylabel("[N]")
+        a1.legend(loc="best", fontsize=8)
+        a1.set_title("Moduli of the force and torque vectors and their dynamic errors")
+        mark_loads(a1, t_loads)
+        a2.plot(t, cols["T_mod"], label="|T|")
+        a2.plot(t, cols["dT_mod"], label="|dT|")
+        a2.set_ylabel("[N*m]")
+        a2.set_xlabel("t [s]")
+        a2.legend(loc="best", fontsize=8)
+        mark_loads(a2, t_loads)
+        written.append(save(fig, out, "moduli.png"))
+    return written
+
+
+def plot_sweep(sweep_dir):
+    with open(os.path.join(sweep_dir, "sweep.csv"), newline="") as f:
+        reader = csv.DictReader(f)
+        rows = list(reader)
+        fields = reader.fieldnames
+    axis_cols = fields[: fields.index("exit_code")]
+    labels = [", ".join(r[c] for c in axis_cols) for r in rows]
+    wanted = [c for c in fields if c.endswith(("overshoot_pct", "steady_state_error_pct",
+                                              "settling_time_s", "disturbance_peak_N",
+                                              "disturbance_peak_Nm"))]
+    wanted = [c for c in wanted if any(r[c] for r in rows)]
+    out = os.path.join(sweep_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    n = max(1, len(wanted))
+    fig, axes = plt.subplots(n, 1, figsize=(8, 1.8 * n + 1), sharex=True, squeeze=False)
+    for ax, c in zip(axes[:, 0], wanted):
+        vals = [float(r[c]) if r[c] else math.nan for r in rows]
+        ax.plot(range(len(rows)), vals, marker="o")
+        ax.set_ylabel(c, fontsize=7)
+    axes[-1, 0].set_xticks(range(len(rows)))
+    axes[-1, 0].set_xticklabels(labels, rotation=30, fontsize=7)
+    axes[0, 0].set_title("Dynamic-error metrics per variant (" + ", ".join(axis_cols) + ")")
+    return [save(fig, out, "sweep.png")]
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    d = sys.argv[1]
+    try:
+        if os.path.exists(os.path.join(d, "sweep.csv")):
+            written = plot_sweep(d)
+        else:
+            written = plot_run(d)
+    except (OSError, KeyError, ValueError) as e:
+        print("plot_run.py: %s: %s" % (d, e), file=sys.stderr)
+        return 2
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

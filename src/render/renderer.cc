@@ -1,0 +1,121 @@
+#include "render/renderer.h"
+
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace ftlab {
+
+struct OffscreenRenderer::Impl {
+  MjModelPtr model;  // private copy: its offsamples setting is ours
+  OSMesaContext ctx = nullptr;
+  std::vector<unsigned char> gl_buffer;  // OSMesa's window buffer (unused: we draw offscreen)
+  mjvScene scn;
+  mjvCamera cam;
+  mjvOption opt;
+  mjrContext con;
+  std::vector<unsigned char> rgb, flipped;
+};
+
+OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height, bool multisample,
+                                     bool shadows, bool reflections)
+    : impl_(std::make_unique<Impl>()), width_(width), height_(height), shadows_(shadows),
+      reflections_(reflections) {
+  if (width < 16 || height < 16 || width > m->vis.global.offwidth ||
+      height > m->vis.global.offheight) {
+    throw RenderError("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is outside 16.." + std::to_string(m->vis.global.offwidth) + "x" +
+                      std::to_string(m->vis.global.offheight) +
+                      " (the model's <visual><global offwidth offheight>)");
+  }
+  Impl& im = *impl_;
+  im.model.reset(mj_copyModel(nullptr, m));
+  im.model->vis.quality.offsamples = multisample ? 4 : 0;
+  im.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!im.ctx) throw RenderError("OSMesa context creation failed");
+  im.gl_buffer.resize(static_cast<size_t>(width) * height * 4);
+  if (!OSMesaMakeCurrent(im.ctx, im.gl_buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    OSMesaDestroyContext(im.ctx);
+    throw RenderError("OSMesaMakeCurrent failed");
+  }
+  mjv_defaultScene(&im.scn);
+  mjv_defaultCamera(&im.cam);
+  mjv_defaultOption(&im.opt);
+  mjr_defaultContext(&im.con);
+  mjv_makeScene(im.model.get(), &im.scn, 2000);
+  mjr_makeContext(im.model.get(), &im.con, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &im.con);
+  if (im.con.currentBuffer != mjFB_OFFSCREEN) throw RenderError("no offscreen buffer");
+  im.rgb.resize(static_cast<size_t>(width) * height * 3);
+  im.flipped.resize(im.rgb.size());
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  Impl& im = *impl_;
+  mjr_freeContext(&im.con);
+  mjv_freeScene(&im.scn);
+  if (im.ctx) OSMesaDestroyContext(im.ctx);
+}
+
+namespace {
+
+void AddArrow(mjvScene* scn, const Vec3& from, const Vec3& vec, const float rgba[4], double width) {
+  if (scn->ngeom >= scn->maxgeom || vec.norm() < 1e-6) return;
+  mjvGeom* g = scn->geoms + scn->ngeom++;
+  const mjtNum size[3] = {width, width, vec.norm()};
+  mjv_initGeom(g, mjGEOM_ARROW, size, nullptr, nullptr, rgba);
+  const Vec3 to = from + vec;
+  mjv_makeConnector(g, mjGEOM_ARROW, width, from.x(), from.y(), from.z(), to.x(), to.y(), to.z());
+}
+
+}  // namespace
+
+const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, const CameraSpec& c,
+                                                            const Overlay& ov, int tcp_site) {
+  Impl& im = *impl_;
+  const mjModel* m = im.model.get();
+  if (!c.name.empty()) {
+    const int id = mj_name2id(m, mjOBJ_CAMERA, c.name.c_str());
+    if (id < 0) throw RenderError("camera '" + c.name + "' not found in the model");
+    im.cam.type = mjCAMERA_FIXED;
+    im.cam.fixedcamid = id;
+  } else {
+    im.cam.type = mjCAMERA_FREE;
+    const Vec3 look = c.track_tool ? Vec3(d->site_xpos + 3 * tcp_site) : c.lookat;
+    for (int i = 0; i < 3; ++i) im.cam.lookat[i] = look[i];
+    im.cam.distance = c.distance;
+    im.cam.azimuth = c.azimuth;
+    im.cam.elevation = c.elevation;
+  }
+  mjv_updateScene(m, const_cast<mjData*>(d), &im.opt, nullptr, &im.cam, mjCAT_ALL, &im.scn);
+  im.scn.flags[mjRND_SHADOW] = shadows_;
+  im.scn.flags[mjRND_REFLECTION] = reflections_;
+  if (ov.has_force) {
+    const Vec3 p(d->site_xpos + 3 * tcp_site);
+    const float red[4] = {0.9f, 0.1f, 0.1f, 1}, green[4] = {0.1f, 0.8f, 0.2f, 0.6f};
+    const float blue[4] = {0.1f, 0.3f, 0.95f, 1}, cyan[4] = {0.2f, 0.8f, 0.9f, 0.6f};
+    // Force arrows end at the TCP (the push on the surface stays visible outside it).
+    AddArrow(&im.scn, p - ov.F_commanded * ov.force_scale, ov.F_commanded * ov.force_scale, green, 0.006);
+    AddArrow(&im.scn, p - ov.F_measured * ov.force_scale, ov.F_measured * ov.force_scale, red, 0.004);
+    AddArrow(&im.scn, p, ov.T_commanded * ov.torque_scale, cyan, 0.006);
+    AddArrow(&im.scn, p, ov.T_measured * ov.torque_scale, blue, 0.004);
+  }
+  const mjrRect viewport = {0, 0, width_, height_};
+  mjr_render(viewport, &im.scn, &im.con);
+  if (!ov.hud_left.empty()) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, ov.hud_left.c_str(), nullptr, &im.con);
+  }
+  if (!ov.hud_right.empty()) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, ov.hud_right.c_str(), nullptr, &im.con);
+  }
+  mjr_readPixels(im.rgb.data(), nullptr, viewport, &im.con);
+  // mjr_readPixels rows are bottom-up.
+  const size_t row = static_cast<size_t>(width_) * 3;
+  for (int y = 0; y < height_; ++y) {
+    std::memcpy(im.flipped.data() + y * row, im.rgb.data() + (height_ - 1 - y) * row, row);
+  }
+  return im.flipped;
+}
+
+}  // namespace ftlab

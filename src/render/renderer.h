@@ -1,0 +1,59 @@
+// Offscreen rendering of a MuJoCo scene through OSMesa (no display needed), with force/torque
+// arrows and a text HUD.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/types.h"
+#include "render/render_spec.h"
+#include "sim/arm_model.h"
+
+namespace ftlab {
+
+/// Rendering failure (no GL context, size beyond the offscreen buffer). Maps to exit code 2.
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Arrows at the TCP (base frame quantities, drawn in the world) and HUD lines.
+struct Overlay {
+  bool has_force = false;
+  Vec3 F_measured = Vec3::Zero(), F_commanded = Vec3::Zero();  ///< N
+  Vec3 T_measured = Vec3::Zero(), T_commanded = Vec3::Zero();  ///< N*m
+  double force_scale = 0.01;   ///< m per N
+  double torque_scale = 0.1;   ///< m per N*m
+  std::string hud_left, hud_right;  ///< text, lines separated by '\n'
+};
+
+/// One OSMesa context + MuJoCo render context for a model, at a fixed size. Not thread-safe: one
+/// renderer per thread. The model's <visual><global offwidth offheight> bound the size.
+class OffscreenRenderer {
+ public:
+  /// multisample: 4x MSAA (offsamples = 4) or none; shadows/reflections: MuJoCo's shadow maps
+  /// and floor reflections (5x slower together on llvmpipe). Throws RenderError.
+  OffscreenRenderer(const mjModel* m, int width, int height, bool multisample,
+                    bool shadows = false, bool reflections = false);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  /// Renders d (kinematics must be current) and returns RGB rows top-down (width*height*3).
+  const std::vector<unsigned char>& Render(const mjData* d, const CameraSpec& camera,
+                                           const Overlay& overlay, int tcp_site);
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int width_, height_;
+  bool shadows_, reflections_;
+};
+
+}  // namespace ftlab
