@@ -93,11 +93,12 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
   im.scn.flags[mjRND_REFLECTION] = reflections_;
   if (ov.has_force) {
     const Vec3 p(d->site_xpos + 3 * tcp_site);
-    const float red[4] = {0.9f, 0.1f, 0.1f, 1}, green[4] = {0.1f, 0.8f, 0.2f, 0.6f};
+    const float red[4] = {0.95f, 0.55f, 0.0f, 1}, green[4] = {0.1f, 0.9f, 0.2f, 0.35f};
     const float blue[4] = {0.1f, 0.3f, 0.95f, 1}, cyan[4] = {0.2f, 0.8f, 0.9f, 0.6f};
-    // Force arrows end at the TCP (the push on the surface stays visible outside it).
-    AddArrow(&im.scn, p - ov.F_commanded * ov.force_scale, ov.F_commanded * ov.force_scale, green, 0.006);
-    AddArrow(&im.scn, p - ov.F_measured * ov.force_scale, ov.F_measured * ov.force_scale, red, 0.004);
+    // Force arrows end at the TCP (the push on the surface stays visible outside it) and are wider
+    // than the tool, which they often run along: commanded translucent green, measured orange.
+    AddArrow(&im.scn, p - ov.F_commanded * ov.force_scale, ov.F_commanded * ov.force_scale, green, 0.03);
+    AddArrow(&im.scn, p - ov.F_measured * ov.force_scale, ov.F_measured * ov.force_scale, red, 0.023);
     AddArrow(&im.scn, p, ov.T_commanded * ov.torque_scale, cyan, 0.006);
     AddArrow(&im.scn, p, ov.T_measured * ov.torque_scale, blue, 0.004);
   }
