@@ -9,9 +9,24 @@
 #include <fstream>
 #include <string>
 
+#include "sim/arm_model.h"
+
 namespace ftlab::test {
 
 inline std::string SourcePath(const std::string& rel) { return std::string(FTLAB_SOURCE_DIR) + "/" + rel; }
+
+/// Names of the shipped arm (mjcf/arm6.xml); without the FT parts for kinematics-only use.
+inline ArmNames ShippedArm(bool with_ft_sensor = true) {
+  ArmNames n;
+  n.mjcf = SourcePath("mjcf/arm6.xml");
+  n.tcp_site = "tcp";
+  if (with_ft_sensor) {
+    n.ft_site = "ft_site";
+    n.force_sensor = "ft_force";
+    n.torque_sensor = "ft_torque";
+  }
+  return n;
+}
 
 /// A fresh folder under the build tree, private to the running test (ctest runs tests in parallel
 /// processes).

@@ -325,26 +325,14 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-  } catch (const ftlab::ScenarioError& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const ftlab::ModelError& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const ftlab::OrientationError& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const ftlab::RenderError& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const ftlab::IoError& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
+    // Bad input (files, scenarios, models, orientations, outputs) is one clear line and exit 2.
+    const bool input = dynamic_cast<const ftlab::ScenarioError*>(&e) ||
+                       dynamic_cast<const ftlab::ModelError*>(&e) ||
+                       dynamic_cast<const ftlab::IoError*>(&e) ||
+                       dynamic_cast<const ftlab::RenderError*>(&e) ||
+                       dynamic_cast<const std::invalid_argument*>(&e);
+    std::fprintf(stderr, "ftlab: %s%s\n", input ? "" : "internal error: ", e.what());
     return kExitBadInput;
   }
   return 0;

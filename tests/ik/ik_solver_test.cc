@@ -16,12 +16,7 @@ const IkResidualForm kForms[] = {IkResidualForm::kOa, IkResidualForm::kAxisAngle
                                  IkResidualForm::kRpy, IkResidualForm::kRotationVector};
 const IkDerivatives kModes[] = {IkDerivatives::kJacobianFree, IkDerivatives::kAnalytic};
 
-ArmModel Arm() {
-  ArmNames n;
-  n.mjcf = test::SourcePath("mjcf/arm6.xml");
-  n.tcp_site = "tcp";  // kinematics only
-  return ArmModel::Load(n);
-}
+ArmModel Arm() { return ArmModel::Load(test::ShippedArm(false)); }
 
 Vec6 RandomQ(const ArmModel& arm, std::mt19937_64& rng) {
   Vec6 q;

@@ -10,12 +10,7 @@
 namespace ftlab {
 namespace {
 
-ArmModel Arm() {
-  ArmNames n;
-  n.mjcf = test::SourcePath("mjcf/arm6.xml");
-  n.tcp_site = "tcp";
-  return ArmModel::Load(n);
-}
+ArmModel Arm() { return ArmModel::Load(test::ShippedArm(false)); }
 
 TEST(Program, CartesianLineStaysOnTheLineAndInterpolatesOrientation) {
   const ArmModel arm = Arm();

@@ -14,12 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ArmModel Arm() {
-  ArmNames n;
-  n.mjcf = test::SourcePath("mjcf/arm6.xml");
-  n.tcp_site = "tcp";
-  return ArmModel::Load(n);
-}
+ArmModel Arm() { return ArmModel::Load(test::ShippedArm(false)); }
 
 // Decodes frame `index` of a video to RGB with ffmpeg.
 std::vector<unsigned char> DecodeFrame(const std::string& video, int index, int w, int h) {

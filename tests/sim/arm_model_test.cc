@@ -11,15 +11,7 @@
 namespace ftlab {
 namespace {
 
-ArmNames ShippedNames() {
-  ArmNames n;
-  n.mjcf = test::SourcePath("mjcf/arm6.xml");
-  n.tcp_site = "tcp";
-  n.ft_site = "ft_site";
-  n.force_sensor = "ft_force";
-  n.torque_sensor = "ft_torque";
-  return n;
-}
+ArmNames ShippedNames() { return test::ShippedArm(); }
 
 TEST(ArmModel, ShippedModelResolvesByName) {
   const ArmModel arm = ArmModel::Load(ShippedNames());

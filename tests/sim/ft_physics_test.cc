@@ -15,15 +15,7 @@
 namespace ftlab {
 namespace {
 
-ArmModel Arm() {
-  ArmNames n;
-  n.mjcf = test::SourcePath("mjcf/arm6.xml");
-  n.tcp_site = "tcp";
-  n.ft_site = "ft_site";
-  n.force_sensor = "ft_force";
-  n.torque_sensor = "ft_torque";
-  return ArmModel::Load(n);
-}
+ArmModel Arm() { return ArmModel::Load(test::ShippedArm()); }
 
 // The arm at the fig. 4 contact pose (TCP 2 mm before the face, tool along a = RPY(0,85,0)).
 Vec6 ContactPoseQ(const ArmModel& arm, double x) {
