@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Set up (packages + build), then run one scenario and say where its results are.
-#   scripts/run.sh [SCENARIO] [ftlab run options...]     (default: scenarios/hold.yaml)
+#   scripts/run.sh [SCENARIO] [ftlab run options...]     (default: scenarios/fig4_force.yaml)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"
-scenario="${1:-scenarios/hold.yaml}"
+scenario="${1:-scenarios/fig4_force.yaml}"
 [ $# -gt 0 ] && shift
 cd "$here"
 set +e
