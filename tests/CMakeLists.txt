@@ -29,6 +29,7 @@ ftlab_add_test(math_tests
 ftlab_add_test(lib_tests
   io/atomic_file_test.cc
   scenario/scenario_test.cc
+  scenario/scenario_mutation_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc
   sim/ft_physics_test.cc

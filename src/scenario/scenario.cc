@@ -268,6 +268,52 @@ JointPdPhase ReadJointPd(MapReader& r) {
   return p;
 }
 
+// yaml-cpp parses recursively: refuse sizes and nesting no scenario needs before it sees them.
+void CheckYamlShape(const std::string& path, const std::string& text) {
+  constexpr size_t kMaxBytes = 1 << 20;
+  constexpr int kMaxFlowDepth = 64;
+  constexpr size_t kMaxIndent = 256;
+  if (text.size() > kMaxBytes) {
+    throw ScenarioError(path + ": " + std::to_string(text.size()) +
+                        " bytes; expected a scenario of at most 1 MiB");
+  }
+  int depth = 0, line = 1;
+  size_t col = 0;
+  bool in_quote = false, leading = true;
+  char quote = 0;
+  for (char c : text) {
+    if (c == '\n') {
+      ++line, col = 0, leading = true, in_quote = false;
+      continue;
+    }
+    ++col;
+    if (leading && c == ' ') {
+      if (col > kMaxIndent) {
+        throw ScenarioError(path + ":" + std::to_string(line) + ": indentation deeper than " +
+                            std::to_string(kMaxIndent) + " columns");
+      }
+      continue;
+    }
+    leading = false;
+    if (in_quote) {
+      if (c == quote) in_quote = false;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      in_quote = true, quote = c;
+    } else if (c == '#') {
+      in_quote = true, quote = '\n';  // a comment runs to the end of the line
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth) {
+        throw ScenarioError(path + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                            ": nesting deeper than " + std::to_string(kMaxFlowDepth) + " levels");
+      }
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
 }  // namespace
 
 double LoadEvent::Shape(double t) const {
@@ -291,6 +337,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     if (s.find('\0') != std::string::npos) {
       throw ScenarioError(path + ": not a text file (contains NUL bytes)");
     }
+    CheckYamlShape(path, s);
     try {
       root = YAML::Load(s);
     } catch (const YAML::ParserException& e) {
