@@ -258,6 +258,7 @@ class PhaseControl {
 
   // Called at the first sample of phase `k`.
   void Start(int k, const ArmState& state, double t) {
+    const bool after_force = phase_ && std::holds_alternative<ForceTorquePhase>(phase_->spec);
     phase_ = &s_.phases[k];
     t_start_ = t;
     if (const auto* pd = std::get_if<JointPdPhase>(&phase_->spec)) {
@@ -278,6 +279,10 @@ class PhaseControl {
       have_regulator_ = false;  // a later position phase restarts its regulator
       return;
     }
+    // A hold after force control holds where the contact left the arm (not the older target).
+    hold_q_ = std::holds_alternative<HoldPhase>(phase_->spec) && !after_force
+                  ? std::get<HoldPhase>(phase_->spec).q_hold
+                  : state.q;
     const PositionGains& g = std::holds_alternative<MovePhase>(phase_->spec)
                                  ? std::get<MovePhase>(phase_->spec).gains
                                  : std::get<HoldPhase>(phase_->spec).gains;
@@ -356,7 +361,7 @@ class PhaseControl {
       qdd_p = prog.qdd[k];
       *p_ref = prog.p_BT[k];
     } else {
-      q_p = std::get<HoldPhase>(phase_->spec).q_hold;
+      q_p = hold_q_;
       p_ref->setConstant(kNaN);
     }
     *q_ref = q_p;
@@ -368,7 +373,7 @@ class PhaseControl {
   const ArmModel& arm_;
   const Phase* phase_ = nullptr;
   double t_start_ = 0.0;
-  Vec6 q_ref_ = Vec6::Zero();
+  Vec6 q_ref_ = Vec6::Zero(), hold_q_ = Vec6::Zero();
   JointPositionRegulator regulator_;
   PositionGains gains_;
   bool have_regulator_ = false;
