@@ -28,10 +28,12 @@ int main(int argc, char** argv) {
     ftlab::RenderOutputs out;
     out.video_path = "/tmp/ftlab_bench_render.mp4";
     const auto both = ftlab::RenderRun(run_dir, spec, out);
-    const double fps_only = only.frames / only.total_s, fps_both = both.frames / both.total_s;
-    std::printf("%-10s %14.1f %14.1f %10.2f   (inside the renderer: %.1f fps; load %.2f s)\n",
-                msaa ? "4x" : "off", fps_only, fps_both, fps_both / fps_only,
-                only.frames / only.render_s, only.total_s - only.render_s);
+    // Steady-state rates: the one-time load (scenario, model, CSV) is left out of both.
+    const double load = only.total_s - only.render_s;
+    const double fps_only = only.frames / only.render_s;
+    const double fps_both = both.frames / (both.total_s - load);
+    std::printf("%-10s %14.1f %14.1f %10.2f   (one-time load %.2f s)\n", msaa ? "4x" : "off",
+                fps_only, fps_both, fps_both / fps_only, load);
   }
   std::remove("/tmp/ftlab_bench_render.mp4");
   return 0;

@@ -36,7 +36,7 @@
 
   <visual>
     <global offwidth="1280" offheight="720" azimuth="135" elevation="-20"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="2048" numslices="16" numstacks="8" numquads="2"/>
     <map force="0.01" torque="0.1"/>
   </visual>
 

@@ -56,7 +56,10 @@ class Replayer {
       d->qvel[arm_.dof_adr(i)] = r[qd_[i]];
     }
     d->time = r[t_];
-    mj_forward(arm_.model(), d);  // contacts shown as the physics had them
+    // Poses of bodies, cameras and lights are all a picture needs (not collision or constraints).
+    mj_kinematics(arm_.model(), d);
+    mj_comPos(arm_.model(), d);
+    mj_camlight(arm_.model(), d);
     Overlay ov;
     if (spec_.overlays && F_r_[0] >= 0 && std::isfinite(r[F_r_[0]])) {
       const Mat3 R_WB = BodyRotation(d, arm_.base_body());

@@ -33,7 +33,7 @@ FfmpegWriter::FfmpegWriter(Kind kind, const std::string& path, int width, int he
       << width << "x" << height << " -framerate " << fps << " -i - ";
   if (kind == Kind::kMp4) {
     tmp_path_ = path + ".partial.mp4";
-    cmd << "-c:v libx264 -preset veryfast -crf 18 -pix_fmt yuv420p -f mp4 '" << tmp_path_ << "'";
+    cmd << "-c:v libx264 -preset ultrafast -crf 18 -threads 1 -pix_fmt yuv420p -f mp4 '" << tmp_path_ << "'";
   } else {
     MakeDirectories(path);
     cmd << "-f image2 '" << path << "/frame_%05d.png'";
