@@ -35,8 +35,8 @@ phases:
       magnitude: 2
       direction: {form: rpy, degrees: true, values: [30, 45, 0], axis: a}
     gains:
-      force: {ki: 800}
-      torque: {ki: 800}
+      force: {ki: 1200}     # 1/s: chosen by the contact-stiffness sweep (README)
+      torque: {ki: 1200}
       translational_damping: 200
       rotational_damping: 5
 loads:
