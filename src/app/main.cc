@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ik/ik_json.h"
@@ -172,6 +173,8 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Run scenarios and check their expect: bounds (regression)");
   check->add_option("scenarios", check_paths, "Scenario files or folders (default: scenarios/)");
   check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
 
   std::string sweep_path;
   std::vector<std::string> vary;
@@ -181,6 +184,7 @@ int main(int argc, char** argv) {
       ->required();
   sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
   sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
+  sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -280,7 +284,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const auto outcomes = ftlab::RunChecks(ftlab::CollectScenarios(check_paths, "scenarios"), sets);
+      const auto outcomes = ftlab::RunChecks(ftlab::CollectScenarios(check_paths, "scenarios"), sets, jobs);
       int worst = 0;
       std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
       for (const auto& o : outcomes) {
@@ -302,7 +306,7 @@ int main(int argc, char** argv) {
       std::vector<ftlab::SweepAxis> axes;
       for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
       const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
-      const auto rows = ftlab::RunSweep(sweep_path, axes, sets);
+      const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs);
       const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
       ftlab::MakeDirectories(dir);
       ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <mutex>
 #include <limits>
 #include <sstream>
 
@@ -35,7 +36,13 @@ bool IsAncestor(const mjModel* m, int ancestor, int body) {
 ArmModel ArmModel::Load(const ArmNames& names) {
   InstallMujocoHandlers();
   char error[1024] = "";
-  mjModel* m = mj_loadXML(names.mjcf.c_str(), nullptr, error, sizeof(error));
+  mjModel* m = nullptr;
+  {
+    // MuJoCo 2.2.2 does not promise a thread-safe XML compiler; parallel runs load one at a time.
+    static std::mutex load_mutex;
+    std::lock_guard<std::mutex> lock(load_mutex);
+    m = mj_loadXML(names.mjcf.c_str(), nullptr, error, sizeof(error));
+  }
   if (!m) {
     throw ModelError(names.mjcf + ": cannot load MJCF: " + (error[0] ? error : "unknown error"));
   }

@@ -1,6 +1,8 @@
 #include "sim/batch.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -51,21 +53,35 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
   return files;
 }
 
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
+  if (jobs <= 1 || n <= 1) {
+    for (size_t i = 0; i < n; ++i) task(i);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(n)); ++j) {
+    pool.emplace_back([&] {
+      for (size_t i; (i = next.fetch_add(1)) < n;) task(i);
+    });
+  }
+  for (auto& t : pool) t.join();
+}
+
 std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
-                                    const std::vector<std::string>& sets) {
-  std::vector<CheckOutcome> out;
-  for (const std::string& f : files) {
-    CheckOutcome c;
-    c.file = f;
+                                    const std::vector<std::string>& sets, int jobs) {
+  std::vector<CheckOutcome> out(files.size());
+  ParallelFor(files.size(), jobs, [&](size_t i) {
+    CheckOutcome& c = out[i];
+    c.file = files[i];
     RunResult r;
-    c.exit_code = RunOne(f, sets, &r, &c.message);
+    c.exit_code = RunOne(files[i], sets, &r, &c.message);
     c.checks = r.checks;
     if (c.exit_code == 0 && c.checks.empty()) {
       c.exit_code = 1;
       c.message = "no expect: bounds (a shipped scenario must be regression-checked)";
     }
-    out.push_back(std::move(c));
-  }
+  });
   return out;
 }
 
@@ -96,19 +112,13 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
 }
 
 std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
-                               const std::vector<std::string>& sets) {
+                               const std::vector<std::string>& sets, int jobs) {
+  // The variants first (first axis fastest), then the runs.
   std::vector<SweepRow> rows;
   std::vector<size_t> idx(axes.size(), 0);
   while (true) {
     SweepRow row;
-    std::vector<std::string> all = sets;
-    for (size_t k = 0; k < axes.size(); ++k) {
-      row.values.push_back(axes[k].values[idx[k]]);
-      all.push_back(axes[k].key + "=" + axes[k].values[idx[k]]);
-    }
-    RunResult r;
-    row.exit_code = RunOne(file, all, &r, &row.message);
-    row.metrics = r.metrics;
+    for (size_t k = 0; k < axes.size(); ++k) row.values.push_back(axes[k].values[idx[k]]);
     rows.push_back(std::move(row));
     size_t k = 0;
     for (; k < axes.size(); ++k) {
@@ -117,6 +127,13 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
     }
     if (k == axes.size()) break;
   }
+  ParallelFor(rows.size(), jobs, [&](size_t i) {
+    std::vector<std::string> all = sets;
+    for (size_t k = 0; k < axes.size(); ++k) all.push_back(axes[k].key + "=" + rows[i].values[k]);
+    RunResult r;
+    rows[i].exit_code = RunOne(file, all, &r, &rows[i].message);
+    rows[i].metrics = r.metrics;
+  });
   return rows;
 }
 

@@ -1,6 +1,7 @@
 // Batches of runs: regression checks of scenarios against their bounds, and parameter sweeps.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,9 +22,10 @@ struct CheckOutcome {
 std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
                                           const std::string& default_dir);
 
-/// Runs each scenario without writing outputs and checks its expect: bounds.
+/// Runs each scenario without writing outputs and checks its expect: bounds, on `jobs` threads
+/// (each run owns its model copy and mjData); results are in input order, as with jobs = 1.
 std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
-                                    const std::vector<std::string>& sets);
+                                    const std::vector<std::string>& sets, int jobs = 1);
 
 /// "key=a,b,c" -> key and values (each a YAML scalar or flow list, split on top-level commas).
 struct SweepAxis {
@@ -39,9 +41,13 @@ struct SweepRow {
   nlohmann::json metrics;
 };
 
-/// Runs the Cartesian product of the axes' values (each a --set override on top of `sets`).
+/// Runs the Cartesian product of the axes' values (each a --set override on top of `sets`), on
+/// `jobs` threads; rows in the product's order whatever the thread count.
 std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
-                               const std::vector<std::string>& sets);
+                               const std::vector<std::string>& sets, int jobs = 1);
+
+/// Runs task(i) for i in [0, n) on `jobs` threads (<= 1: in this thread).
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task);
 
 /// The sweep as CSV: axis keys, exit_code, then every scalar metric (empty cell for null).
 std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);

@@ -148,3 +148,18 @@ TEST(CliSweep, WritesOneRowPerVariant) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+TEST(CliSweep, ParallelJobsGiveTheSameTable) {
+  const std::string a = test::TempDir("jobs1"), b = test::TempDir("jobs2");
+  const std::string vary = "sweep scenarios/hold.yaml --vary duration=0.6,0.7,0.8 --vary "
+                           "'phases.0.kp=[3000,3000,3000,300,300,300],[2000,2000,2000,200,200,200]'";
+  ASSERT_EQ(test::RunFtlab(vary + " --jobs 1 --out " + a).exit_code, 0);
+  ASSERT_EQ(test::RunFtlab(vary + " --jobs 2 --out " + b).exit_code, 0);
+  EXPECT_EQ(test::ReadFile(a + "/sweep.csv"), test::ReadFile(b + "/sweep.csv"));
+}
+
+}  // namespace
+}  // namespace ftlab
