@@ -1,5 +1,6 @@
 #include "control/ft_feedback.h"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -24,6 +25,10 @@ void SensorFromToolWrench(const Wrench& W, const Mat3& R_WS, const Vec3& p_WS, c
 }
 
 Wrench WrenchFromJointTorques(const Mat6& J, const Vec6& Q, double eps, double lambda_max) {
+  if (lambda_max <= 0) {  // undamped: the exact (J^T)^-1 Q, no singular values needed
+    const Vec6 W = J.transpose().partialPivLu().solve(Q);
+    return {W.head<3>(), W.tail<3>()};
+  }
   const Eigen::JacobiSVD<Mat6> svd(J);
   const double s_min = svd.singularValues()(5);
   const double lambda2 =

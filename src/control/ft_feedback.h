@@ -35,6 +35,7 @@ void SensorFromToolWrench(const Wrench& W, const Mat3& R_WS, const Vec3& p_WS, c
 /// J = (Jp; Jr) the 6x6 TCP Jacobian (rows: linear, angular; same frame as the result) and Q the
 /// joint torques the tool's wrench balances (N*m). lambda grows near singularities: lambda^2 =
 /// lambda_max^2 (1 - (s_min/eps)^2) when the smallest singular value s_min < eps, else 0.
+/// lambda_max = 0: the exact solve (J must be invertible).
 Wrench WrenchFromJointTorques(const Mat6& J, const Vec6& Q, double eps = 0.02,
                               double lambda_max = 0.05);
 

@@ -44,7 +44,11 @@ TorqueDrive::TorqueDrive(const MotorParams& motor, const CurrentLoopGains& gains
 void TorqueDrive::Integrate(double u, double joint_speed, double h) {
   // L di/dt = u - R i - k_e N w: exact over h with u and w constant.
   const double i_ss = (u - motor_.back_emf * motor_.gear_ratio * joint_speed) / motor_.resistance;
-  i_ = i_ss + (i_ - i_ss) * std::exp(-h * motor_.resistance / motor_.inductance);
+  if (h != decay_h_) {  // the step is almost always the current-loop period: exp() once
+    decay_h_ = h;
+    decay_ = std::exp(-h * motor_.resistance / motor_.inductance);
+  }
+  i_ = i_ss + (i_ - i_ss) * decay_;
 }
 
 void TorqueDrive::Step(double tau_ref, double joint_speed, double dt) {

@@ -74,7 +74,8 @@ class TorqueDrive {
   MotorParams motor_;
   CurrentLoopGains gains_;
   double i_ = 0.0, u_ = 0.0, integral_ = 0.0;
-  double phase_ = 0.0;  // time since the last PI sample, s
+  double phase_ = 0.0;  // time left until the next PI sample, s
+  double decay_h_ = -1.0, decay_ = 0.0;  // exp(-h R / L) for the last step h
 };
 
 }  // namespace ftlab

@@ -32,6 +32,29 @@ Vec3 ReadVec3(MapReader& r, const std::string& key, const Vec3& def) {
   return Vec3(r.Vector(key, 3, Eigen::VectorXd(def), Range::Any()));
 }
 
+// {form, values, degrees, extrinsic} -> rotation; *form_out gets the parsed form. The caller
+// calls o.Done() (it may read more keys from the same map first).
+Mat3 ReadOrientation(MapReader& o, OrientationForm* form_out) {
+  const std::string form_name = o.String("form", std::nullopt);
+  const bool extrinsic = o.Bool("extrinsic", false);
+  const bool degrees = o.Bool("degrees", false);
+  OrientationForm form;
+  try {
+    form = OrientationForm::Parse(form_name, extrinsic);
+  } catch (const OrientationError& e) {
+    o.Fail("form", e.what());
+  }
+  const Eigen::VectorXd v = o.Vector("values", form.value_count(), std::nullopt, Range::Any());
+  Mat3 R;
+  try {
+    R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
+  } catch (const OrientationError& e) {
+    o.Fail("values", e.what());
+  }
+  if (form_out) *form_out = form;
+  return R;
+}
+
 // pose: {position: [x, y, z], orientation: {form, values, degrees, extrinsic}, ik: {...},
 //        seed / seed_deg}
 PoseSpec ReadPose(MapReader& r) {
@@ -41,21 +64,8 @@ PoseSpec ReadPose(MapReader& r) {
   if (!r.Has("position")) r.Fail("position", "missing; expected a list of 3 numbers (m)");
   {
     MapReader o = r.Map("orientation");
-    const std::string form_name = o.String("form", std::nullopt);
-    const bool extrinsic = o.Bool("extrinsic", false);
-    const bool degrees = o.Bool("degrees", false);
     OrientationForm form;
-    try {
-      form = OrientationForm::Parse(form_name, extrinsic);
-    } catch (const OrientationError& e) {
-      o.Fail("form", e.what());
-    }
-    const Eigen::VectorXd v = o.Vector("values", form.value_count(), std::nullopt, Range::Any());
-    try {
-      p.R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
-    } catch (const OrientationError& e) {
-      o.Fail("values", e.what());
-    }
+    p.R = ReadOrientation(o, &form);
     p.form = form.name();
     p.ik.form = DefaultIkResidualForm(form);
     o.Done();
@@ -126,23 +136,8 @@ MovePhase ReadMove(MapReader& r) {
 Vec3 ReadDirection(MapReader& r, const std::string& key, const Vec3& def) {
   if (r.IsMap(key)) {
     MapReader m = r.Map(key);
-    const std::string form_name = m.String("form", std::nullopt);
-    const bool extrinsic = m.Bool("extrinsic", false);
-    const bool degrees = m.Bool("degrees", false);
+    const Mat3 R = ReadOrientation(m, nullptr);
     const std::string axis = m.String("axis", "a", {"n", "o", "a"});
-    OrientationForm form;
-    try {
-      form = OrientationForm::Parse(form_name, extrinsic);
-    } catch (const OrientationError& e) {
-      m.Fail("form", e.what());
-    }
-    const Eigen::VectorXd v = m.Vector("values", form.value_count(), std::nullopt, Range::Any());
-    Mat3 R;
-    try {
-      R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
-    } catch (const OrientationError& e) {
-      m.Fail("values", e.what());
-    }
     m.Done();
     return R.col(axis == "n" ? 0 : axis == "o" ? 1 : 2);
   }

@@ -301,6 +301,8 @@ class PhaseControl {
   double t_contact() const { return t_contact_; }  // NaN before contact
   const Vec3& F_p() const { return F_p_; }
   const Vec3& T_p() const { return T_p_; }
+  const Vec3& force_direction() const { return dir_F_; }   // unit, base frame
+  const Vec3& torque_direction() const { return dir_T_; }
 
   // Force-torque phase: eqs. 11-15 as named steps. `fb` holds the sample's feedback paths.
   Vec6 UpdateForceTorque(const ArmState& state, const FtFeedback& fb, double t) {
@@ -613,9 +615,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
           fl.t0 = t;
           const bool from_free_space = ft.approach;
           // y0: 0 at first touch (free space -> contact), else the initial setpoint.
-          auto unit = [](const Vec3& v) { return v.norm() > 0 ? Vec3(v.normalized()) : Vec3(Vec3::Zero()); };
-          fl.F0 = from_free_space ? Vec3::Zero() : Vec3(ft.force.initial * unit(control.F_p()));
-          fl.T0 = from_free_space ? Vec3::Zero() : Vec3(ft.torque.initial * unit(control.T_p()));
+          fl.F0 = from_free_space ? Vec3::Zero() : Vec3(ft.force.initial * control.force_direction());
+          fl.T0 = from_free_space ? Vec3::Zero() : Vec3(ft.torque.initial * control.torque_direction());
+          fl.F1 = ft.force.magnitude * control.force_direction();
+          fl.T1 = ft.torque.magnitude * control.torque_direction();
           if (!first_touch_done) {
             first_touch_done = true;
             for (size_t k = 0; k < loads.size(); ++k) {
@@ -629,8 +632,6 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         fl.t.push_back(t);
         fl.F.push_back(Fr);
         fl.T.push_back(Tr);
-        fl.F1 = ft.force.magnitude * (control.F_p().norm() > 0 ? Vec3(control.F_p().normalized()) : Vec3::Zero());
-        fl.T1 = ft.torque.magnitude * (control.T_p().norm() > 0 ? Vec3(control.T_p().normalized()) : Vec3::Zero());
         fl.sensor_err_f += (fb.sensor.f - fb.truth.f).squaredNorm();
         fl.sensor_err_t += (fb.sensor.t - fb.truth.t).squaredNorm();
         fl.computed_err_f += (fb.computed.f - fb.truth.f).squaredNorm();

@@ -58,16 +58,14 @@ TEST(JointPositionRegulator, InertiaCompensationGivesIdenticalDynamicsPerJoint) 
   Plant plant;
   plant.M = M;
   const Vec6 target = Vec6::Constant(0.1), zero = Vec6::Zero(), tau_max = Vec6::Constant(1e9);
-  double spread = 0, overshoot = 0;
+  double spread = 0;
   for (int k = 0; k < 800; ++k) {
     const Vec6 tau = reg.Update(target, zero, zero, plant.q, M, zero, tau_max);
     for (int s = 0; s < 10; ++s) plant.Step(tau, zero, 1e-4);
     spread = std::max(spread, plant.q.maxCoeff() - plant.q.minCoeff());
-    overshoot = std::max(overshoot, plant.q.maxCoeff() - 0.1);
   }
   EXPECT_LT(spread, 1e-9);  // identical to rounding
   EXPECT_NEAR(plant.q[3], 0.1, 1e-4);
-  (void)overshoot;  // a raw setpoint step through PID zeros overshoots; moves use programs
 }
 
 TEST(JointPositionRegulator, GainsFromBandwidth) {

@@ -159,16 +159,24 @@ TEST(ForceControl, MetricsRecomputeFromTheTimeSeries) {
   };
   const size_t tt = col("t[s]"), fz = col("F_rz[N]"), dfx = col("dFx[N]"), dfy = col("dFy[N]"),
                dfz = col("dFz[N]");
-  double worst = 0, sum2 = 0;
+  double worst = 0, sum2 = 0, settled_from = 0;
+  bool outside = false;
   long n = 0;
   while (std::getline(csv, line)) {
     std::vector<double> v;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
-    if (v[tt] <= 0.05) worst = std::max(worst, -(v[fz] - (-10.0)));  // the step goes to -z
+    if (v[tt] <= 0.05) {
+      worst = std::max(worst, -(v[fz] - (-10.0)));  // the step goes to -z
+      // 2% band of the 10 N step: settled from the sample after the last one outside it.
+      if (std::abs(v[fz] + 10.0) > 0.2) outside = true;
+      else if (outside) settled_from = v[tt], outside = false;
+    }
     sum2 += v[dfx] * v[dfx] + v[dfy] * v[dfy] + v[dfz] * v[dfz];
     ++n;
   }
+  EXPECT_GT(settled_from, 0.005);  // a real transient, not an instant step
+  EXPECT_NEAR(r.metrics["force_settling_time_s"].get<double>(), settled_from, 1e-9);
   EXPECT_NEAR(r.metrics["force_overshoot_pct"].get<double>(), 100.0 * std::max(0.0, worst) / 10.0,
               1e-9);
   EXPECT_NEAR(r.metrics["force_error_rms_N"].get<double>(), std::sqrt(sum2 / n), 1e-9);
