@@ -1,8 +1,14 @@
 // Cost of ftlab's run loop per physics step (sensing, feedback paths, regulators, J^T map, drives,
-// logging) against bare mj_step on the same model and state, printed as a ratio in one run.
-//   ftlab_bench_loop [SCENARIO...]   (default: the shipped contact scenarios)
+// logging, metrics, output files) against bare mj_step replaying the very same physics: the run
+// records its private model, initial state and per-step inputs (ctrl, xfrc_applied); the replay
+// steps a fresh copy with only mj_step and must end in the same state, bit for bit.
+//   ftlab_bench_loop [--timestep S] [--repeat N] [--no-outputs] [--set K=V]... [SCENARIO...]
+//   (default: the shipped scenarios, at their own timestep; the best of N=3 repeats each)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,34 +17,74 @@
 #include "sim/runner.h"
 
 int main(int argc, char** argv) {
-  std::vector<std::string> files(argv + 1, argv + argc);
+  std::vector<std::string> files;
+  std::vector<std::string> sets;
+  int repeat = 3;
+  bool outputs = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--timestep" && i + 1 < argc) {
+      sets.push_back(std::string("simulation.timestep=") + argv[++i]);
+    } else if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--no-outputs") {
+      outputs = false;
+    } else if (a == "--set" && i + 1 < argc) {
+      sets.push_back(argv[++i]);
+    } else {
+      files.push_back(a);
+    }
+  }
   if (files.empty()) {
-    files = {"scenarios/fig3_positioning.yaml", "scenarios/fig4_force.yaml", "scenarios/fig5_torque.yaml"};
+    files = {"scenarios/hold.yaml", "scenarios/fig3_positioning.yaml", "scenarios/fig4_force.yaml",
+             "scenarios/fig5_torque.yaml"};
   }
   using Clock = std::chrono::steady_clock;
-  std::printf("%-34s %12s %12s %8s %12s\n", "scenario", "ftlab us/st", "mj_step us", "ratio",
-              "realtime x");
+  const auto out = std::filesystem::temp_directory_path() / "ftlab_bench_loop";
+  std::printf("%-32s %6s %6s %10s %10s %6s %9s %10s %9s\n", "scenario", "dt ms", "steps",
+              "loop us/st", "mj_step us", "ratio", "realtime", "run ms", "fixed ms");
+  bool all_same = true;
   for (const std::string& f : files) {
-    ftlab::Scenario s = ftlab::LoadScenario(f);
+    ftlab::Scenario s = ftlab::LoadScenario(f, sets);
     const ftlab::ArmModel arm = ftlab::PrepareScenario(&s);
-    ftlab::RunOptions o;
-    o.out_dir = (std::filesystem::temp_directory_path() / "ftlab_bench_loop").string();
-    const auto t0 = Clock::now();
-    const ftlab::RunResult r = ftlab::RunScenario(s, arm, o);  // with its time series on disk
-    const double run_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    // Bare stepping of the same model from the same initial state, same number of steps.
-    ftlab::MjModelPtr m(mj_copyModel(nullptr, arm.model()));
-    m->opt.timestep = s.timestep;
-    ftlab::MjDataPtr d(mj_makeData(m.get()));
-    for (int i = 0; i < ftlab::kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = s.q0[i];
-    mj_forward(m.get(), d.get());
-    for (int i = 0; i < ftlab::kArmDof; ++i) d->ctrl[arm.actuator(i)] = d->qfrc_bias[arm.dof_adr(i)];
-    const auto t1 = Clock::now();
-    for (long k = 0; k < r.steps; ++k) mj_step(m.get(), d.get());
-    const double bare_s = std::chrono::duration<double>(Clock::now() - t1).count();
-    std::printf("%-34s %12.2f %12.2f %8.2f %12.0f\n", f.c_str(), 1e6 * run_s / r.steps,
-                1e6 * bare_s / r.steps, run_s / bare_s, r.sim_time_s / run_s);
+    double run_best = 1e300, bare_best = 1e300, loop_best = 1e300;
+    long steps = 0;
+    double sim_time = 0;
+    for (int r = 0; r < repeat; ++r) {
+      ftlab::PhysicsRecord rec;
+      ftlab::RunOptions o;
+      o.out_dir = out.string();
+      o.record = &rec;
+      o.write_outputs = outputs;
+      const ftlab::RunResult res = ftlab::RunScenario(s, arm, o);  // with all outputs on disk
+      run_best = std::min(run_best, res.wall_time_s);
+      loop_best = std::min(loop_best, res.loop_time_s);
+      steps = res.steps;
+      sim_time = res.sim_time_s;
+      // Bare replay: the same model, initial state and inputs; only mj_step.
+      const mjModel* m = rec.model.get();
+      ftlab::MjDataPtr d(mj_makeData(m));
+      mj_copyData(d.get(), m, rec.initial.get());
+      const size_t n_in = static_cast<size_t>(m->nu + 6 * m->nbody);
+      const mjtNum* in = rec.inputs.data();
+      const auto t0 = Clock::now();
+      for (long k = 0; k < steps; ++k, in += n_in) {
+        std::memcpy(d->ctrl, in, sizeof(mjtNum) * m->nu);
+        std::memcpy(d->xfrc_applied, in + m->nu, sizeof(mjtNum) * 6 * m->nbody);
+        mj_step(m, d.get());
+      }
+      bare_best = std::min(bare_best, std::chrono::duration<double>(Clock::now() - t0).count());
+      const bool same =
+          std::equal(rec.final_qpos.begin(), rec.final_qpos.end(), d->qpos) &&
+          std::equal(rec.final_qvel.begin(), rec.final_qvel.end(), d->qvel);
+      all_same = all_same && same;
+    }
+    std::printf("%-32s %6.3f %6ld %10.2f %10.2f %6.2f %8.0fx %10.1f %9.1f\n", f.c_str(),
+                1e3 * s.timestep, steps, 1e6 * loop_best / steps, 1e6 * bare_best / steps,
+                loop_best / bare_best, sim_time / loop_best, 1e3 * run_best,
+                1e3 * (run_best - loop_best));
   }
-  std::filesystem::remove_all(std::filesystem::temp_directory_path() / "ftlab_bench_loop");
-  return 0;
+  std::filesystem::remove_all(out);
+  std::printf("replay reproduces every run's final state bit for bit: %s\n", all_same ? "yes" : "NO");
+  return all_same ? 0 : 1;
 }

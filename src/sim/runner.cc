@@ -547,6 +547,13 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     drives[i].Preset(tau_act[i]);
   }
   mj_forward(m, d);
+  PhysicsRecord* rec = options.record;
+  if (rec) {
+    rec->model.reset(mj_copyModel(nullptr, m));
+    rec->initial.reset(mj_makeData(m));
+    mj_copyData(rec->initial.get(), m, d);
+    rec->inputs.clear();
+  }
 
   const FinalTarget target = FindFinalTarget(s);
   RunStats st;
@@ -568,6 +575,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   for (int w = 0; w < mjNWARNING; ++w) warnings_before[w] = d->warning[w].number;
   long sample = 0;
 
+  const auto loop_start = std::chrono::steady_clock::now();
   for (long step = 0; step < n_steps; ++step) {
     mj_step1(m, d);  // positions, velocities, inertia, bias forces at the current time
     const double t = d->time;
@@ -745,6 +753,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       d->ctrl[arm.actuator(i)] = tau_act[i] / arm.gear(i);
     }
     ApplyLoads(loads, load_ids, m, d, t, &load_f, &load_t);
+    if (rec) {
+      rec->inputs.insert(rec->inputs.end(), d->ctrl, d->ctrl + m->nu);
+      rec->inputs.insert(rec->inputs.end(), d->xfrc_applied, d->xfrc_applied + 6 * m->nbody);
+    }
     mj_step2(m, d);
 
     const std::string warning = NewWarning(d, warnings_before);
@@ -758,6 +770,8 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     }
     result.steps = step + 1;
   }
+  result.loop_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
 
   if (result.status == RunResult::Status::kDiverged) {
     // `log` is dropped uncommitted: no timeseries.csv appears.
@@ -766,6 +780,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     return result;
   }
   result.sim_time_s = d->time;
+  if (rec) {
+    rec->final_qpos.assign(d->qpos, d->qpos + m->nq);
+    rec->final_qvel.assign(d->qvel, d->qvel + m->nv);
+  }
 
   // --- Metrics (deterministic: sim quantities only).
   nlohmann::json& mt = result.metrics;

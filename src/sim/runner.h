@@ -12,9 +12,20 @@
 
 namespace ftlab {
 
+/// What the physics saw during a run, for replaying it with bare mj_step (the loop benchmark):
+/// the run's private model (timestep, contact stiffness, engaged fixture), the state after the
+/// initial mj_forward, and per physics step the inputs (ctrl, then xfrc_applied).
+struct PhysicsRecord {
+  MjModelPtr model;
+  MjDataPtr initial;
+  std::vector<mjtNum> inputs;   ///< (nu + 6 nbody) per step
+  std::vector<mjtNum> final_qpos, final_qvel;
+};
+
 struct RunOptions {
   std::string out_dir;          ///< "" = the scenario's outputs.dir
   bool write_outputs = true;    ///< false: simulate and compute metrics only
+  PhysicsRecord* record = nullptr;  ///< not null: fill it (costs memory; benchmarks only)
 };
 
 struct CheckResult {
@@ -33,6 +44,8 @@ struct RunResult {
   long steps = 0;               ///< physics steps taken
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;     ///< not deterministic; kept out of `metrics`
+  double loop_time_s = 0.0;     ///< of wall_time_s: the stepping loop (the rest is set-up,
+                                ///< metrics and committing the outputs)
 
   /// 0 ok, 1 an expect bound failed, 3 diverged.
   int ExitCode() const;
