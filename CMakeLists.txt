@@ -40,6 +40,7 @@ add_library(ftlab_math STATIC
   src/metrics/metric_names.cc
   src/metrics/positioning.cc
   src/metrics/vector_step.cc
+  src/metrics/streaming.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen)
@@ -63,7 +64,7 @@ add_library(ftlab_lib STATIC
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp
-                                       nlohmann_json::nlohmann_json)
+                                       nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 
 # Offscreen rendering (OSMesa only: MuJoCo's GL loader tries EGL first and fails with both).

@@ -25,15 +25,29 @@ void SensorFromToolWrench(const Wrench& W, const Mat3& R_WS, const Vec3& p_WS, c
 }
 
 Wrench WrenchFromJointTorques(const Mat6& J, const Vec6& Q, double eps, double lambda_max) {
-  if (lambda_max <= 0) {  // undamped: the exact (J^T)^-1 Q, no singular values needed
-    const Vec6 W = J.transpose().partialPivLu().solve(Q);
-    return {W.head<3>(), W.tail<3>()};
-  }
+  return WrenchMap(J, eps, lambda_max).Damped(Q);
+}
+
+WrenchMap::WrenchMap(const Mat6& J, double eps, double lambda_max) : J_(J) {
+  J_inv_T_ = J.transpose().partialPivLu().inverse();
+  if (lambda_max <= 0) return;  // undamped
+  const double inv_norm = J_inv_T_.norm();  // ||J^-1||_F >= ||J^-1||_2 = 1 / s_min
+  if (std::isfinite(inv_norm) && inv_norm * eps <= 1.0) return;  // s_min >= eps for sure
   const Eigen::JacobiSVD<Mat6> svd(J);
   const double s_min = svd.singularValues()(5);
-  const double lambda2 =
-      s_min < eps ? lambda_max * lambda_max * (1.0 - (s_min / eps) * (s_min / eps)) : 0.0;
-  const Vec6 W = J * (J.transpose() * J + lambda2 * Mat6::Identity()).ldlt().solve(Q);
+  if (s_min >= eps) return;
+  lambda2_ = lambda_max * lambda_max * (1.0 - (s_min / eps) * (s_min / eps));
+  damped_ = J * (J.transpose() * J + lambda2_ * Mat6::Identity()).ldlt().solve(Mat6::Identity());
+}
+
+Wrench WrenchMap::Exact(const Vec6& Q) const {
+  const Vec6 W = J_inv_T_ * Q;
+  return {W.head<3>(), W.tail<3>()};
+}
+
+Wrench WrenchMap::Damped(const Vec6& Q) const {
+  if (lambda2_ <= 0) return Exact(Q);
+  const Vec6 W = damped_ * Q;
   return {W.head<3>(), W.tail<3>()};
 }
 

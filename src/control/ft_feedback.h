@@ -39,6 +39,27 @@ void SensorFromToolWrench(const Wrench& W, const Mat3& R_WS, const Vec3& p_WS, c
 Wrench WrenchFromJointTorques(const Mat6& J, const Vec6& Q, double eps = 0.02,
                               double lambda_max = 0.05);
 
+/// Eq. 12 for one Jacobian, factorised once for several torque vectors (the run loop maps the
+/// drive torques and the constraint torques through the same J each sample). The singular values
+/// are needed only near a singularity: s_min >= 1/||J^-1||_F is a cheap lower bound from the LU
+/// inverse, and the SVD runs only when that bound is below eps.
+class WrenchMap {
+ public:
+  explicit WrenchMap(const Mat6& J, double eps = 0.02, double lambda_max = 0.05);
+  /// (J^T)^-1 Q, undamped (non-finite if J is singular).
+  Wrench Exact(const Vec6& Q) const;
+  /// The damped least-squares map of WrenchFromJointTorques.
+  Wrench Damped(const Vec6& Q) const;
+  /// lambda^2 of the damped map (0 away from singularities).
+  double lambda2() const { return lambda2_; }
+
+ private:
+  Mat6 J_;
+  Mat6 J_inv_T_;  ///< (J^T)^-1
+  double lambda2_ = 0.0;
+  Mat6 damped_;   ///< J (J^T J + lambda^2 I)^-1, when lambda2_ > 0
+};
+
 /// Realism of a force/torque sensor, applied to its raw reading in its own frame.
 struct FtSensorSpec {
   Vec3 force_bias = Vec3::Zero();   ///< N

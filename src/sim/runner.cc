@@ -14,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/timeseries_writer.h"
 #include "metrics/positioning.h"
+#include "metrics/streaming.h"
 #include "metrics/vector_step.h"
 #include "orientation/rotation.h"
 #include "sim/arm_state.h"
@@ -96,10 +97,8 @@ struct RunStats {
   // ikine-FT prediction J^T W_L against the measured load torques, after each load settles.
   Vec6 ikine_err_sq = Vec6::Zero();
   long ikine_samples = 0;
-  // Positioning windows, one per move phase.
-  std::vector<PositioningSeries> moves;
-  std::vector<Vec3> move_p0;
-  std::vector<Vec6> move_q0;
+  // Positioning windows, one per move phase (started at the window's first sample).
+  std::vector<PositioningAccumulator> moves;
   double contour_max = 0.0;
   size_t contour_index = 0;
 };
@@ -228,7 +227,8 @@ void ComputeFeedback(const ArmModel& arm, const mjModel* m, mjData* d, const Arm
   mj_mulM(m, d, Mqacc, d->qacc);
   Vec6 Q_c;
   for (int i = 0; i < kArmDof; ++i) Q_c[i] = -(Mqacc[arm.dof_adr(i)] - d->qfrc_smooth[arm.dof_adr(i)]);
-  const Wrench truth_B = WrenchFromJointTorques(fb->J, Q_c, 1e-6, 0.0);
+  const WrenchMap eq12(fb->J);
+  const Wrench truth_B = eq12.Exact(Q_c);
   fb->truth = truth_B;
   // Sensor path: MuJoCo's site sensors, or with a weld fixture the reading the physics implies.
   Wrench raw{state.f_S, state.tau_S};
@@ -245,7 +245,7 @@ void ComputeFeedback(const ArmModel& arm, const mjModel* m, mjData* d, const Arm
   for (int i = 0; i < kArmDof; ++i) {
     Q_r[i] = tau_act[i] + d->qfrc_passive[arm.dof_adr(i)] - state.bias[i];
   }
-  fb->computed = WrenchFromJointTorques(fb->J, Q_r);
+  fb->computed = eq12.Damped(Q_r);
 }
 
 Vec3 RotationError(const Mat3& R_ref, const Mat3& R) { return MatrixToRotationVector(R_ref * R.transpose()); }
@@ -387,17 +387,44 @@ class PhaseControl {
   double t_contact_ = NAN, F0_ = 0.0;
 };
 
-// Samples of one force-torque phase from its contact time t0, for the METRICS.md analysis.
+// The load a force-torque phase is judged against: the first one starting in [t0, t_end] (NaN:
+// none), its moduli, and the end of its window (its release or the next load; exclusive).
+struct PhaseLoad {
+  double t_L = NAN, F_L = 0, T_L = 0, t_L_end = NAN;
+};
+
+PhaseLoad FindPhaseLoad(const std::vector<LoadEvent>& loads, double t0, double t_end) {
+  PhaseLoad pl;
+  pl.t_L_end = t_end;
+  for (const LoadEvent& l : loads) {
+    if (l.start >= t0 && l.start <= t_end && (std::isnan(pl.t_L) || l.start < pl.t_L)) {
+      pl.t_L = l.start;
+      pl.F_L = l.force.norm();
+      pl.T_L = l.torque.norm();
+      pl.t_L_end = std::min(t_end, l.start + l.duration);
+    }
+  }
+  for (const LoadEvent& l : loads) {
+    if (!std::isnan(pl.t_L) && l.start > pl.t_L) pl.t_L_end = std::min(pl.t_L_end, l.start);
+  }
+  return pl;
+}
+
+// One force-torque phase from its contact time t0, analysed online per METRICS.md.
 struct ForcePhaseLog {
   const Phase* phase = nullptr;
-  double t0 = NAN, t_end = NAN;
-  Vec3 F0 = Vec3::Zero(), T0 = Vec3::Zero();  // y0: initial setpoint (0 at first touch)
-  Vec3 F1 = Vec3::Zero(), T1 = Vec3::Zero();  // y1: final setpoint
-  std::vector<double> t;
-  std::vector<Vec3> F, T;
+  double t0 = NAN, t_end = NAN;       // contact time; the phase's scheduled end
+  Vec3 F1 = Vec3::Zero(), T1 = Vec3::Zero();  // y1: final setpoints
+  PhaseLoad load;
+  VectorStepAccumulator F, T;
+  long samples = 0;
   double sensor_err_f = 0, sensor_err_t = 0, computed_err_f = 0, computed_err_t = 0;
-  long n_fb = 0;
 };
+
+// Scheduled end of phase k: the next phase's start, or the run's end.
+double PhaseEnd(const Scenario& s, int k) {
+  return k + 1 < static_cast<int>(s.phases.size()) ? s.phases[k + 1].start : s.duration;
+}
 
 // One move phase's positioning step: from the phase start until the next move starts, a load
 // starts, or the run ends.
@@ -560,8 +587,6 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   st.t_tail = 0.9 * s.duration;
   UpdateLoadWindow(loads, s, &st);
   st.moves.resize(target.moves.size());
-  st.move_p0.resize(target.moves.size());
-  st.move_q0.resize(target.moves.size());
   const Vec3 gravity_W = Eigen::Map<const Vec3>(m->opt.gravity);
 
   const long n_steps = std::lround(s.duration / s.timestep);
@@ -621,10 +646,11 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         const auto& ft = std::get<ForceTorquePhase>(fl.phase->spec);
         if (!was_touched || std::isnan(fl.t0)) {
           fl.t0 = t;
+          fl.t_end = PhaseEnd(s, phase);
           const bool from_free_space = ft.approach;
           // y0: 0 at first touch (free space -> contact), else the initial setpoint.
-          fl.F0 = from_free_space ? Vec3::Zero() : Vec3(ft.force.initial * control.force_direction());
-          fl.T0 = from_free_space ? Vec3::Zero() : Vec3(ft.torque.initial * control.torque_direction());
+          const Vec3 F0 = from_free_space ? Vec3::Zero() : Vec3(ft.force.initial * control.force_direction());
+          const Vec3 T0 = from_free_space ? Vec3::Zero() : Vec3(ft.torque.initial * control.torque_direction());
           fl.F1 = ft.force.magnitude * control.force_direction();
           fl.T1 = ft.torque.magnitude * control.torque_direction();
           if (!first_touch_done) {
@@ -634,18 +660,23 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
             }
             UpdateLoadWindow(loads, s, &st);
           }
+          // Settling and steady state up to the load; its response until the next event.
+          fl.load = FindPhaseLoad(loads, fl.t0, fl.t_end);
+          const PhaseLoad& pl = fl.load;
+          const double t_settle_end = std::isnan(pl.t_L) ? fl.t_end : pl.t_L;
+          // Torque recovery band: 2% of the load's torque, or of the torque setpoint if it has none.
+          const double T_band_base = pl.T_L > 0 ? pl.T_L : std::max(fl.T1.norm(), 0.1);
+          fl.F = VectorStepAccumulator(F0, fl.F1, fl.t0, t_settle_end, fl.t_end, pl.t_L, pl.F_L, pl.t_L_end);
+          fl.T = VectorStepAccumulator(T0, fl.T1, fl.t0, t_settle_end, fl.t_end, pl.t_L, T_band_base,
+                                       pl.t_L_end);
         }
-        const Vec3& Fr = ft.computed_feedback ? fb.computed.f : fb.sensor.f;
-        const Vec3& Tr = ft.computed_feedback ? fb.computed.t : fb.sensor.t;
-        fl.t.push_back(t);
-        fl.F.push_back(Fr);
-        fl.T.push_back(Tr);
+        fl.F.Add(t, ft.computed_feedback ? fb.computed.f : fb.sensor.f);
+        fl.T.Add(t, ft.computed_feedback ? fb.computed.t : fb.sensor.t);
+        ++fl.samples;
         fl.sensor_err_f += (fb.sensor.f - fb.truth.f).squaredNorm();
         fl.sensor_err_t += (fb.sensor.t - fb.truth.t).squaredNorm();
         fl.computed_err_f += (fb.computed.f - fb.truth.f).squaredNorm();
         fl.computed_err_t += (fb.computed.t - fb.truth.t).squaredNorm();
-        ++fl.n_fb;
-        fl.t_end = t;
       }
       const Vec6 q_err = q_ref - state.q;
 
@@ -673,11 +704,20 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         const MoveWindow& w = target.moves[k];
         if (t < w.t0 - 1e-12 || t > w.t_end + 1e-12) continue;
         in_move = true;
-        PositioningSeries& ps = st.moves[k];
-        if (ps.t.empty()) st.move_p0[k] = state.p_BT, st.move_q0[k] = state.q;
-        ps.t.push_back(t);
-        ps.p.push_back(state.p_BT);
-        ps.q.push_back(state.q);
+        PositioningAccumulator& acc = st.moves[k];
+        if (acc.empty()) {  // the step starts from where the arm is at the window's first sample
+          const Vec6 q1 = w.program->q.back();
+          Vec6 q_extreme = q1;  // furthest planned value in each joint's step direction
+          for (const Vec6& qp : w.program->q) {
+            for (int j = 0; j < kArmDof; ++j) {
+              const double dir = q1[j] >= state.q[j] ? 1.0 : -1.0;
+              if ((qp[j] - q_extreme[j]) * dir > 0) q_extreme[j] = qp[j];
+            }
+          }
+          acc = PositioningAccumulator(state.p_BT, w.program->p_BT.back(), state.q, q1, q_extreme,
+                                       w.t0, w.t_end);
+        }
+        acc.Add(t, state.p_BT, state.q);
       }
       if (in_move) {
         const size_t lo = st.contour_index > 50 ? st.contour_index - 50 : 0;
@@ -810,18 +850,8 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   };
   for (size_t k = 0; k < target.moves.size(); ++k) {
     const MoveWindow& w = target.moves[k];
-    if (st.moves[k].t.empty()) continue;
-    const Vec6 q1 = w.program->q.back();
-    Vec6 q_extreme = q1;  // furthest planned value in each joint's step direction
-    for (const Vec6& qp : w.program->q) {
-      for (int j = 0; j < kArmDof; ++j) {
-        const double dir = q1[j] >= st.move_q0[k][j] ? 1.0 : -1.0;
-        if ((qp[j] - q_extreme[j]) * dir > 0) q_extreme[j] = qp[j];
-      }
-    }
-    const PositioningMetrics pm = AnalyzePositioning(
-        st.moves[k], st.move_p0[k], w.program->p_BT.back(), st.move_q0[k], q1, q_extreme, w.t0,
-        w.t_end);
+    if (st.moves[k].empty()) continue;
+    const PositioningMetrics pm = st.moves[k].Result();
     worst(&overshoot, pm.position_overshoot_pct);
     worst(&spread, pm.settling_spread_xyz_pct);
     worst(&joint_overshoot, pm.joint_overshoot_pct);
@@ -868,29 +898,12 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       t_rec, t_spread, ratio, fb_sf, fb_cf, fb_st, fb_ct;
   bool any_force_phase = false;
   for (const ForcePhaseLog& fl : force_logs) {
-    if (fl.t.empty()) continue;
+    if (fl.samples == 0) continue;
     any_force_phase = true;
-    // The load of this phase: the first one starting after contact, before the phase ends.
-    double t_L = NAN, F_L = 0, T_L = 0, t_L_end = fl.t_end;
-    for (const LoadEvent& l : loads) {
-      if (l.start >= fl.t0 && l.start <= fl.t_end && (std::isnan(t_L) || l.start < t_L)) {
-        t_L = l.start;
-        F_L = l.force.norm();
-        T_L = l.torque.norm();
-        t_L_end = std::min(fl.t_end, l.start + l.duration);  // its release is the next event
-      }
-    }
-    for (const LoadEvent& l : loads) {
-      if (!std::isnan(t_L) && l.start > t_L) t_L_end = std::min(t_L_end, l.start);
-    }
-    const double t_settle_end = std::isnan(t_L) ? fl.t_end : t_L;
-    const VectorStepMetrics fm =
-        AnalyzeVectorStep(fl.t, fl.F, fl.F0, fl.F1, fl.t0, t_settle_end, fl.t_end, t_L, F_L, t_L_end);
-    // Torque recovery band: 2% of the load's torque, or of the torque setpoint if it has none.
-    const double T_band_base = T_L > 0 ? T_L : std::max(fl.T1.norm(), 0.1);
-    const VectorStepMetrics tm = AnalyzeVectorStep(fl.t, fl.T, fl.T0, fl.T1, fl.t0, t_settle_end,
-                                                   fl.t_end, t_L, T_band_base, t_L_end);
-    const double n_fb = static_cast<double>(std::max<long>(fl.n_fb, 1));
+    const double t_L = fl.load.t_L;
+    const VectorStepMetrics fm = fl.F.Result();
+    const VectorStepMetrics tm = fl.T.Result();
+    const double n_fb = static_cast<double>(std::max<long>(fl.samples, 1));
     const double sf = std::sqrt(fl.sensor_err_f / n_fb), cf = std::sqrt(fl.computed_err_f / n_fb);
     const double stq = std::sqrt(fl.sensor_err_t / n_fb), ctq = std::sqrt(fl.computed_err_t / n_fb);
     std::optional<double> r;

@@ -55,6 +55,41 @@ TEST(FtFeedback, WrenchFromJointTorquesIsTheInverseTransposeAwayFromSingularitie
   EXPECT_LT(w.t.norm(), 10.0);
 }
 
+// J = U diag(s) V^T with a known smallest singular value on both sides of eps (and inside the band
+// where the cheap bound cannot decide): the map must equal the documented damped formula computed
+// from that known s_min, and the exact map must be J^-T.
+TEST(FtFeedback, WrenchMapMatchesTheDampedFormulaForKnownSingularValues) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n;
+  const double eps = 0.02, lambda_max = 0.05;
+  for (double s_min : {1e-5, 1e-3, 0.01, 0.019, 0.021, 0.03, 0.045, 0.06, 0.5}) {
+    const Mat6 U = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return n(rng); }).householderQr().householderQ();
+    const Mat6 V = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return n(rng); }).householderQr().householderQ();
+    Vec6 sv;
+    sv << 2.0, 1.5, 1.0, 0.7, 0.6, s_min;
+    const Mat6 J = U * sv.asDiagonal() * V.transpose();
+    const Vec6 Q = Vec6::NullaryExpr([&](Eigen::Index) { return n(rng); });
+    const double lambda2 =
+        s_min < eps ? lambda_max * lambda_max * (1 - (s_min / eps) * (s_min / eps)) : 0.0;
+    const Vec6 ref = J * (J.transpose() * J + lambda2 * Mat6::Identity()).inverse() * Q;
+    const WrenchMap map(J, eps, lambda_max);
+    EXPECT_NEAR(map.lambda2(), lambda2, 1e-12) << "s_min " << s_min;
+    const Wrench w = map.Damped(Q);
+    Vec6 got;
+    got << w.f, w.t;
+    EXPECT_LT((got - ref).norm(), 1e-9 * std::max(1.0, ref.norm())) << "s_min " << s_min;
+    const Wrench w2 = WrenchFromJointTorques(J, Q, eps, lambda_max);
+    EXPECT_EQ(w2.f, w.f);
+    EXPECT_EQ(w2.t, w.t);
+    if (s_min >= 1e-3) {
+      const Wrench e = map.Exact(Q);
+      Vec6 exact;
+      exact << e.f, e.t;
+      EXPECT_LT((J.transpose() * exact - Q).norm(), 1e-9 / s_min) << "s_min " << s_min;
+    }
+  }
+}
+
 TEST(FtFeedback, SensorModelBiasFilterAndHold) {
   FtSensorSpec spec;
   spec.force_bias = Vec3(0.5, 0, 0);
