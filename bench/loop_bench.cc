@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--timestep" && i + 1 < argc) {
-      sets.push_back(std::string("simulation.timestep=") + argv[++i]);
+      sets.push_back(std::string("physics.timestep=") + argv[++i]);
     } else if (a == "--repeat" && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--no-outputs") {

@@ -32,7 +32,7 @@
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" solver="Newton" cone="elliptic" iterations="50"
           tolerance="1e-10" gravity="0 0 -9.81"/>
-  <size njmax="500" nconmax="100"/>
+  <size njmax="150" nconmax="25"/>
 
   <visual>
     <global offwidth="1280" offheight="720" azimuth="135" elevation="-20"/>

@@ -579,7 +579,6 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     rec->model.reset(mj_copyModel(nullptr, m));
     rec->initial.reset(mj_makeData(m));
     mj_copyData(rec->initial.get(), m, d);
-    rec->inputs.clear();
   }
 
   const FinalTarget target = FindFinalTarget(s);
@@ -590,6 +589,8 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   const Vec3 gravity_W = Eigen::Map<const Vec3>(m->opt.gravity);
 
   const long n_steps = std::lround(s.duration / s.timestep);
+  const size_t n_inputs = static_cast<size_t>(m->nu + 6 * m->nbody);
+  if (rec) rec->inputs.assign(n_inputs * static_cast<size_t>(n_steps), 0.0);  // touched before timing
   int phase = -1;
   PhaseControl control(s, arm);
   Vec6 q_ref = s.q0, tau_cmd = tau_act;
@@ -794,8 +795,9 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
     }
     ApplyLoads(loads, load_ids, m, d, t, &load_f, &load_t);
     if (rec) {
-      rec->inputs.insert(rec->inputs.end(), d->ctrl, d->ctrl + m->nu);
-      rec->inputs.insert(rec->inputs.end(), d->xfrc_applied, d->xfrc_applied + 6 * m->nbody);
+      mjtNum* in = rec->inputs.data() + n_inputs * static_cast<size_t>(step);
+      mju_copy(in, d->ctrl, m->nu);
+      mju_copy(in + m->nu, d->xfrc_applied, 6 * m->nbody);
     }
     mj_step2(m, d);
 
@@ -984,6 +986,10 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
                   {"timestep_s", s.timestep},
                   {"controller_period_s", s.controller_period},
                   {"wall_time_s", result.wall_time_s},
+                  {"loop_time_s", result.loop_time_s},
+                  {"max_contacts", d->maxuse_con},       // against the MJCF's nconmax
+                  {"max_constraint_rows", d->maxuse_efc},  // against njmax
+                  {"max_stack_mjtnums", d->maxuse_stack},
                   {"realtime_factor", result.sim_time_s / std::max(result.wall_time_s, 1e-9)}};
     log->Commit();
     WriteFileAtomic((fs::path(result.out_dir) / "scenario.yaml").string(), ResolvedYaml(s));
