@@ -188,6 +188,20 @@ std::string NewWarning(const mjData* d, const int* before) {
   return "";
 }
 
+// Peak resident memory of this process so far (VmHWM), MB; null where /proc is missing.
+nlohmann::json PeakRssMb() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return nullptr;
+  char line[256];
+  nlohmann::json out = nullptr;
+  while (std::fgets(line, sizeof(line), f)) {
+    long kb = 0;
+    if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) out = kb / 1024.0;
+  }
+  std::fclose(f);
+  return out;
+}
+
 nlohmann::json OrNull(double x, bool applies) { return applies ? nlohmann::json(x) : nullptr; }
 nlohmann::json OrNull(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
@@ -990,6 +1004,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
                   {"max_contacts", d->maxuse_con},       // against the MJCF's nconmax
                   {"max_constraint_rows", d->maxuse_efc},  // against njmax
                   {"max_stack_mjtnums", d->maxuse_stack},
+                  {"peak_rss_mb", PeakRssMb()},  // the whole process, at the end of the run
                   {"realtime_factor", result.sim_time_s / std::max(result.wall_time_s, 1e-9)}};
     log->Commit();
     WriteFileAtomic((fs::path(result.out_dir) / "scenario.yaml").string(), ResolvedYaml(s));
