@@ -1,6 +1,9 @@
 #include "sim/batch.h"
 
 #include <algorithm>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <atomic>
 #include <thread>
 #include <filesystem>
@@ -58,6 +61,14 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
     for (size_t i = 0; i < n; ++i) task(i);
     return;
   }
+#ifdef __GLIBC__
+  // Every run allocates megabyte blocks (mjData, model copy, plans). glibc serves those with fresh
+  // mmap'd pages and returns them on free; the page faults of parallel runs then serialise on the
+  // process's memory-map lock (measured: 1.5-1.7x on 2 cores for short runs, 1.9x with this).
+  // Keeping them in the heap lets later runs reuse already-mapped pages.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   std::atomic<size_t> next{0};
   std::vector<std::thread> pool;
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(n)); ++j) {
