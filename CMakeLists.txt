@@ -41,9 +41,10 @@ add_library(ftlab_math STATIC
   src/metrics/positioning.cc
   src/metrics/vector_step.cc
   src/metrics/streaming.cc
+  src/common/progress.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen)
+target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 
 # Everything that touches MuJoCo, files or scenarios.

@@ -19,6 +19,7 @@ ftlab_add_test(math_tests
   orientation/rotation_test.cc
   metrics/step_metrics_test.cc
   metrics/streaming_test.cc
+  common/progress_test.cc
   control/joint_pd_test.cc
   control/pid_test.cc
   control/position_regulator_test.cc

@@ -54,10 +54,9 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs "ftlab ARGS" from the source folder, with stdin closed (a hang on stdin would show).
-inline CommandResult RunFtlab(const std::string& args) {
-  const std::string cmd = "cd '" + std::string(FTLAB_SOURCE_DIR) + "' && '" + FTLAB_BINARY + "' " +
-                          args + " </dev/null 2>&1";
+/// Runs a shell command line from the source folder, stdin closed, stdout and stderr captured.
+inline CommandResult RunShell(const std::string& command) {
+  const std::string cmd = "cd '" + std::string(FTLAB_SOURCE_DIR) + "' && " + command + " </dev/null 2>&1";
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -66,6 +65,11 @@ inline CommandResult RunFtlab(const std::string& args) {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs "ftlab ARGS" from the source folder, with stdin closed (a hang on stdin would show).
+inline CommandResult RunFtlab(const std::string& args) {
+  return RunShell("'" + std::string(FTLAB_BINARY) + "' " + args);
 }
 
 }  // namespace ftlab::test

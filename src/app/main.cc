@@ -179,9 +179,13 @@ int main(int argc, char** argv) {
   std::string sweep_path;
   std::vector<std::string> vary;
   auto* sweep = app.add_subcommand("sweep", "Run variants of a scenario and tabulate their metrics");
-  sweep->add_option("scenario", sweep_path, "Scenario YAML file")->required();
-  sweep->add_option("--vary", vary, "KEY.PATH=V1,V2,... (repeatable: the Cartesian product)")
-      ->required();
+  std::string shard_spec, merge_dir;
+  sweep->add_option("scenario", sweep_path, "Scenario YAML file (not with --merge)");
+  sweep->add_option("--vary", vary, "KEY.PATH=V1,V2,... (repeatable: the Cartesian product)");
+  sweep->add_option("--shard", shard_spec,
+                    "K/N: run only the K-th of N disjoint slices and write DIR/part-K-of-N.json");
+  sweep->add_option("--merge", merge_dir,
+                    "Join DIR/part-*-of-N.json into DIR/sweep.csv (no runs)");
   sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
   sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
   sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
@@ -284,7 +288,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const auto outcomes = ftlab::RunChecks(ftlab::CollectScenarios(check_paths, "scenarios"), sets, jobs);
+      const auto files = ftlab::CollectScenarios(check_paths, "scenarios");
+      ftlab::Progress progress("check", static_cast<long>(files.size()));
+      const auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
+      progress.Done();
       int worst = 0;
       std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
       for (const auto& o : outcomes) {
@@ -303,21 +310,51 @@ int main(int argc, char** argv) {
       return worst;
     }
     if (*sweep) {
+      auto print_rows = [](const std::vector<ftlab::SweepAxis>& axes,
+                           const std::vector<ftlab::SweepRow>& rows) {
+        int worst = 0;
+        for (const auto& r : rows) {
+          std::string label;
+          for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
+          std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
+          worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
+        }
+        return worst;
+      };
+      if (!merge_dir.empty()) {
+        if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
+          throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
+        }
+        const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
+        ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
+        const int worst = print_rows(t.axes, t.rows);
+        std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
+        return worst;
+      }
+      if (sweep_path.empty()) throw ftlab::ScenarioError("sweep: a scenario file is required (or --merge DIR)");
+      if (vary.empty()) throw ftlab::ScenarioError("sweep: at least one --vary KEY=V1,V2,... is required");
       std::vector<ftlab::SweepAxis> axes;
       for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
+      const ftlab::Shard shard = shard_spec.empty() ? ftlab::Shard{} : ftlab::ParseShard(shard_spec);
       const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
-      const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs);
       const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
+      const size_t total = ftlab::SweepSize(axes);
+      const long mine = static_cast<long>(
+          total > static_cast<size_t>(shard.k - 1) ? (total - shard.k + shard.n) / shard.n : 0);
+      ftlab::Progress progress("sweep", mine);
+      const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
+      progress.Done();
       ftlab::MakeDirectories(dir);
-      ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
-      int worst = 0;
-      for (const auto& r : rows) {
-        std::string label;
-        for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
-        std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
-        worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
+      const int worst = print_rows(axes, rows);
+      if (shard_spec.empty()) {
+        ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
+        std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
+      } else {
+        const std::string part = dir + "/" + ftlab::SweepPartName(shard);
+        ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
+        std::printf("results: %s (%zu of %zu variants; join the parts with ftlab sweep --merge %s)\n",
+                    part.c_str(), rows.size(), total, dir.c_str());
       }
-      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
       return worst;
     }
     if (*validate) {

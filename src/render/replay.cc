@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common/progress.h"
 #include "io/atomic_file.h"
 #include "render/renderer.h"
 #include "render/video.h"
@@ -152,6 +153,7 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
   const long n = std::lround(rp.duration() * spec.fps * spec.slow_motion);
   const int tcol = rp.series().Col("t");
   size_t row = 0;
+  Progress progress("video", n);  // on a terminal only
   for (long k = 0; k < n; ++k) {
     const double t = k / (spec.fps * spec.slow_motion);
     while (row + 1 < rp.series().rows.size() && rp.series().rows[row + 1][tcol] <= t + 1e-12) ++row;
@@ -161,7 +163,9 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
     if (video) video->Push(img);
     if (frames) frames->Push(img);
     ++st.frames;
+    progress.Tick();
   }
+  progress.Done();
   if (video) video->Finish();
   if (frames) frames->Finish();
   st.total_s = std::chrono::duration<double>(Clock::now() - start).count();

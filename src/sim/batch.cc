@@ -6,7 +6,9 @@
 #endif
 #include <atomic>
 #include <thread>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -56,9 +58,13 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
   return files;
 }
 
-void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
+                 Progress* progress) {
   if (jobs <= 1 || n <= 1) {
-    for (size_t i = 0; i < n; ++i) task(i);
+    for (size_t i = 0; i < n; ++i) {
+      task(i);
+      if (progress) progress->Tick();
+    }
     return;
   }
 #ifdef __GLIBC__
@@ -73,14 +79,18 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task) {
   std::vector<std::thread> pool;
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(n)); ++j) {
     pool.emplace_back([&] {
-      for (size_t i; (i = next.fetch_add(1)) < n;) task(i);
+      for (size_t i; (i = next.fetch_add(1)) < n;) {
+        task(i);
+        if (progress) progress->Tick();
+      }
     });
   }
   for (auto& t : pool) t.join();
 }
 
 std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
-                                    const std::vector<std::string>& sets, int jobs) {
+                                    const std::vector<std::string>& sets, int jobs,
+                                    Progress* progress) {
   std::vector<CheckOutcome> out(files.size());
   ParallelFor(files.size(), jobs, [&](size_t i) {
     CheckOutcome& c = out[i];
@@ -92,7 +102,7 @@ std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
       c.exit_code = 1;
       c.message = "no expect: bounds (a shipped scenario must be regression-checked)";
     }
-  });
+  }, progress);
   return out;
 }
 
@@ -122,21 +132,37 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
   return a;
 }
 
+Shard ParseShard(const std::string& spec) {
+  Shard sh;
+  char extra = 0;
+  if (std::sscanf(spec.c_str(), "%d/%d%c", &sh.k, &sh.n, &extra) != 2 || sh.n < 1 || sh.k < 1 ||
+      sh.k > sh.n) {
+    throw ScenarioError("--shard " + spec + ": expected K/N with 1 <= K <= N (e.g. 2/8)");
+  }
+  return sh;
+}
+
+size_t SweepSize(const std::vector<SweepAxis>& axes) {
+  size_t n = 1;
+  for (const auto& a : axes) n *= a.values.size();
+  return n;
+}
+
 std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
-                               const std::vector<std::string>& sets, int jobs) {
-  // The variants first (first axis fastest), then the runs.
+                               const std::vector<std::string>& sets, int jobs, const Shard& shard,
+                               Progress* progress) {
+  // The shard's variants first (first axis fastest), then the runs.
   std::vector<SweepRow> rows;
-  std::vector<size_t> idx(axes.size(), 0);
-  while (true) {
+  const size_t total = SweepSize(axes);
+  for (size_t i = static_cast<size_t>(shard.k - 1); i < total; i += static_cast<size_t>(shard.n)) {
     SweepRow row;
-    for (size_t k = 0; k < axes.size(); ++k) row.values.push_back(axes[k].values[idx[k]]);
-    rows.push_back(std::move(row));
-    size_t k = 0;
-    for (; k < axes.size(); ++k) {
-      if (++idx[k] < axes[k].values.size()) break;
-      idx[k] = 0;
+    row.index = i;
+    size_t rest = i;
+    for (const SweepAxis& a : axes) {
+      row.values.push_back(a.values[rest % a.values.size()]);
+      rest /= a.values.size();
     }
-    if (k == axes.size()) break;
+    rows.push_back(std::move(row));
   }
   ParallelFor(rows.size(), jobs, [&](size_t i) {
     std::vector<std::string> all = sets;
@@ -144,8 +170,128 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
     RunResult r;
     rows[i].exit_code = RunOne(file, all, &r, &rows[i].message);
     rows[i].metrics = r.metrics;
-  });
+  }, progress);
   return rows;
+}
+
+namespace {
+
+constexpr const char* kPartFormat = "ftlab-sweep-part/1";
+
+// FNV-1a over the scenario file's bytes, the axes and the overrides: parts of one sweep agree.
+std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
+                             const std::vector<std::string>& sets) {
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  for (const auto& a : axes) {
+    text += '\0' + a.key;
+    for (const auto& v : a.values) text += '\1' + v;
+  }
+  for (const auto& x : sets) text += '\2' + x;
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+std::string SweepPartName(const Shard& shard) {
+  return "part-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".json";
+}
+
+std::string SweepPartJson(const std::string& file, const std::vector<SweepAxis>& axes,
+                          const std::vector<std::string>& sets, const Shard& shard,
+                          const std::vector<SweepRow>& rows) {
+  nlohmann::json doc;
+  doc["format"] = kPartFormat;
+  doc["scenario"] = file;
+  doc["fingerprint"] = SweepFingerprint(file, axes, sets);
+  doc["shard"] = {shard.k, shard.n};
+  doc["total"] = SweepSize(axes);
+  nlohmann::json ax = nlohmann::json::array();
+  for (const auto& a : axes) ax.push_back({{"key", a.key}, {"values", a.values}});
+  doc["axes"] = ax;
+  doc["sets"] = sets;
+  nlohmann::json rs = nlohmann::json::array();
+  for (const auto& r : rows) {
+    rs.push_back({{"index", r.index},
+                  {"values", r.values},
+                  {"exit_code", r.exit_code},
+                  {"message", r.message},
+                  {"metrics", r.metrics}});
+  }
+  doc["rows"] = rs;
+  return doc.dump(1) + "\n";
+}
+
+SweepTable MergeSweepParts(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("part-", 0) == 0 && e.path().extension() == ".json") files.push_back(e.path().string());
+  }
+  if (ec) throw ScenarioError(dir + ": cannot read folder: " + ec.message());
+  if (files.empty()) throw ScenarioError(dir + ": no part-K-of-N.json files to merge");
+  std::sort(files.begin(), files.end());
+  SweepTable t;
+  std::string fingerprint;
+  int n = 0;
+  size_t total = 0;
+  std::vector<std::string> shard_file;
+  std::vector<bool> have;
+  for (const std::string& f : files) {
+    nlohmann::json doc;
+    try {
+      std::ifstream in(f, std::ios::binary);
+      doc = nlohmann::json::parse(in);
+      if (doc.value("format", "") != kPartFormat) throw std::runtime_error("not a sweep part");
+      const int k = doc.at("shard").at(0).get<int>(), nn = doc.at("shard").at(1).get<int>();
+      if (fingerprint.empty()) {
+        fingerprint = doc.at("fingerprint").get<std::string>();
+        n = nn;
+        total = doc.at("total").get<size_t>();
+        t.scenario = doc.at("scenario").get<std::string>();
+        for (const auto& a : doc.at("axes")) {
+          t.axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+        }
+        shard_file.assign(n + 1, "");
+        have.assign(total, false);
+        t.rows.resize(total);
+      } else if (doc.at("fingerprint").get<std::string>() != fingerprint || nn != n) {
+        throw std::runtime_error("belongs to a different sweep than " + files.front() +
+                                 " (scenario, axes, --set or N differ)");
+      }
+      if (k < 1 || k > n) throw std::runtime_error("shard " + std::to_string(k) + " out of 1.." + std::to_string(n));
+      if (!shard_file[k].empty()) throw std::runtime_error("shard " + std::to_string(k) + " also in " + shard_file[k]);
+      shard_file[k] = f;
+      for (const auto& r : doc.at("rows")) {
+        const size_t i = r.at("index").get<size_t>();
+        if (i >= total || have[i]) throw std::runtime_error("variant " + std::to_string(i) + " out of range or doubled");
+        have[i] = true;
+        SweepRow& row = t.rows[i];
+        row.index = i;
+        row.values = r.at("values").get<std::vector<std::string>>();
+        row.exit_code = r.at("exit_code").get<int>();
+        row.message = r.at("message").get<std::string>();
+        row.metrics = r.at("metrics");
+      }
+    } catch (const std::exception& e) {
+      throw ScenarioError(f + ": " + e.what());
+    }
+  }
+  for (int k = 1; k <= n; ++k) {
+    if (shard_file[k].empty()) {
+      throw ScenarioError(dir + ": shard " + std::to_string(k) + " of " + std::to_string(n) +
+                          " is missing (" + SweepPartName({k, n}) + ")");
+    }
+  }
+  for (size_t i = 0; i < total; ++i) {
+    if (!have[i]) throw ScenarioError(dir + ": variant " + std::to_string(i) + " is in no part");
+  }
+  return t;
 }
 
 std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {

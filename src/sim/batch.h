@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.h"
 #include "sim/runner.h"
 
 namespace ftlab {
@@ -25,7 +26,8 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
 /// Runs each scenario without writing outputs and checks its expect: bounds, on `jobs` threads
 /// (each run owns its model copy and mjData); results are in input order, as with jobs = 1.
 std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
-                                    const std::vector<std::string>& sets, int jobs = 1);
+                                    const std::vector<std::string>& sets, int jobs = 1,
+                                    Progress* progress = nullptr);
 
 /// "key=a,b,c" -> key and values (each a YAML scalar or flow list, split on top-level commas).
 struct SweepAxis {
@@ -35,19 +37,51 @@ struct SweepAxis {
 SweepAxis ParseSweepAxis(const std::string& spec);  ///< throws ScenarioError
 
 struct SweepRow {
+  size_t index = 0;                 ///< position in the full product (first axis fastest)
   std::vector<std::string> values;  ///< one per axis
   int exit_code = 0;
   std::string message;
   nlohmann::json metrics;
 };
 
-/// Runs the Cartesian product of the axes' values (each a --set override on top of `sets`), on
-/// `jobs` threads; rows in the product's order whatever the thread count.
-std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
-                               const std::vector<std::string>& sets, int jobs = 1);
+/// Shard K of N (1 <= K <= N) of a sweep: the variants with index % N == K - 1. Disjoint, together
+/// complete, and balanced in length when an axis is sorted.
+struct Shard {
+  int k = 1, n = 1;
+};
+Shard ParseShard(const std::string& spec);  ///< "K/N"; throws ScenarioError
 
-/// Runs task(i) for i in [0, n) on `jobs` threads (<= 1: in this thread).
-void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task);
+/// The number of variants (product of the axes' lengths).
+size_t SweepSize(const std::vector<SweepAxis>& axes);
+
+/// Runs the shard's variants of the Cartesian product of the axes' values (each a --set override
+/// on top of `sets`), on `jobs` threads; rows in the product's order whatever the thread count.
+std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
+                               const std::vector<std::string>& sets, int jobs = 1,
+                               const Shard& shard = {}, Progress* progress = nullptr);
+
+/// One shard's results as a self-describing JSON document ("part-K-of-N.json"): the sweep's
+/// fingerprint (scenario file bytes, axes, --set overrides), the shard, and its rows with their
+/// full metrics (doubles round-trip exactly).
+std::string SweepPartJson(const std::string& file, const std::vector<SweepAxis>& axes,
+                          const std::vector<std::string>& sets, const Shard& shard,
+                          const std::vector<SweepRow>& rows);
+/// File name of a part: "part-K-of-N.json".
+std::string SweepPartName(const Shard& shard);
+
+struct SweepTable {
+  std::vector<SweepAxis> axes;
+  std::vector<SweepRow> rows;  ///< the whole product, in order
+  std::string scenario;
+};
+/// Joins the part-*-of-*.json files in `dir`. Throws ScenarioError naming the file when parts
+/// belong to different sweeps, one of N is missing or doubled, or a variant is missing.
+SweepTable MergeSweepParts(const std::string& dir);
+
+/// Runs task(i) for i in [0, n) on `jobs` threads (<= 1: in this thread); ticks `progress` after
+/// each task.
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
+                 Progress* progress = nullptr);
 
 /// The sweep as CSV: axis keys, exit_code, then every scalar metric (empty cell for null).
 std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);

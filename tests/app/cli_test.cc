@@ -163,3 +163,93 @@ TEST(CliSweep, ParallelJobsGiveTheSameTable) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+const char* kShardVary =
+    " --vary phases.0.gains.torque.ki=800,1200,1600 --vary phases.0.gains.force.ki=800,1200";
+
+// All shards merged give the unsharded table, byte for byte; a missing or foreign part is refused.
+TEST(CliSweep, ShardsMergedEqualTheUnshardedTable) {
+  const std::string whole = test::TempDir("whole"), parts = test::TempDir("parts");
+  const std::string base = std::string("sweep scenarios/fig5_torque.yaml") + kShardVary;
+  ASSERT_EQ(test::RunFtlab(base + " --out " + whole).exit_code, 0);
+  for (int k = 1; k <= 4; ++k) {  // 6 variants in 4 shards: 2, 2, 1, 1
+    const auto r = test::RunFtlab(base + " --jobs 1 --shard " + std::to_string(k) + "/4 --out " + parts);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("part-" + std::to_string(k) + "-of-4.json"), std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(parts + "/sweep.csv"));  // parts only, until merged
+  const auto m = test::RunFtlab("sweep --merge " + parts);
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  const std::string merged = test::ReadFile(parts + "/sweep.csv");
+  EXPECT_EQ(merged, test::ReadFile(whole + "/sweep.csv"));
+  EXPECT_EQ(std::count(merged.begin(), merged.end(), '\n'), 1 + 6);
+
+  // A missing shard.
+  std::filesystem::remove(parts + "/part-3-of-4.json");
+  auto bad = test::RunFtlab("sweep --merge " + parts);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("shard 3 of 4 is missing"), std::string::npos) << bad.output;
+  // A part of another sweep (different --set) in the same folder.
+  ASSERT_EQ(test::RunFtlab(base + " --set duration=0.25 --shard 3/4 --out " + parts).exit_code, 0);
+  bad = test::RunFtlab("sweep --merge " + parts);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("part-3-of-4.json: belongs to a different sweep"), std::string::npos)
+      << bad.output;
+  EXPECT_EQ(test::RunFtlab("sweep scenarios/fig5_torque.yaml" + std::string(kShardVary) +
+                           " --shard 5/4").exit_code, 2);
+}
+
+// The Slurm script end to end, with a stand-in sbatch that runs the array's tasks one after
+// another (with the SLURM_ARRAY_* variables Slurm sets) and then the merge job.
+TEST(CliSweep, SlurmScriptRunsShardsAndMerges) {
+  const std::string dir = test::TempDir("slurm"), whole = test::TempDir("whole");
+  std::filesystem::create_directories(dir + "/bin");
+  test::WriteFile(dir + "/bin/sbatch", R"(#!/usr/bin/env bash
+array="" wrap="" args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --array=*) array=${1#--array=} ;;
+    --wrap=*) wrap=${1#--wrap=} ;;
+    --parsable|--job-name=*|--cpus-per-task=*|--output=*|--dependency=*) ;;
+    *) args+=("$1") ;;
+  esac
+  shift
+done
+echo "array=$array wrap=$wrap" >> "$(dirname "$0")/calls.log"
+if [ -n "$wrap" ]; then bash -c "$wrap" > /dev/null || exit 1; echo 43; exit 0; fi
+lo=${array%-*} hi=${array#*-}
+for ((k = lo; k <= hi; k++)); do
+  SLURM_ARRAY_TASK_ID=$k SLURM_ARRAY_TASK_MIN=$lo SLURM_ARRAY_TASK_COUNT=$((hi - lo + 1)) \
+    SLURM_CPUS_PER_TASK=2 "${args[@]}" > /dev/null || exit 1
+done
+echo 42
+)");
+  std::filesystem::permissions(dir + "/bin/sbatch", std::filesystem::perms::owner_all);
+  const std::string scenario = std::string("scenarios/fig5_torque.yaml") + kShardVary;
+  ASSERT_EQ(test::RunFtlab("sweep " + scenario + " --out " + whole).exit_code, 0);
+  const auto r = test::RunShell("PATH='" + dir + "/bin':\"$PATH\" FTLAB='" + FTLAB_BINARY +
+                                "' scripts/sweep_slurm.sh submit 3 " + dir + "/out " + scenario);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("submitted array job 42 (3 tasks) and merge job 43"), std::string::npos)
+      << r.output;
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/part-" + std::to_string(k) + "-of-3.json"));
+  }
+  EXPECT_EQ(test::ReadFile(dir + "/out/sweep.csv"), test::ReadFile(whole + "/sweep.csv"));
+  const std::string calls = test::ReadFile(dir + "/bin/calls.log");
+  EXPECT_NE(calls.find("array=1-3"), std::string::npos) << calls;
+  EXPECT_NE(calls.find("sweep --merge"), std::string::npos) << calls;
+}
+
+// Progress lines go to a terminal only: piped output (CI, logs) stays clean.
+TEST(CliProgress, QuietWhenStderrIsNotATerminal) {
+  const auto r = test::RunFtlab("check scenarios/hold.yaml");
+  EXPECT_EQ(r.output.find("\r"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("ETA"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftlab
