@@ -59,6 +59,7 @@ add_library(ftlab_lib STATIC
   src/sim/arm_state.cc
   src/sim/runner.cc
   src/sim/batch.cc
+  src/sim/interrupt.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
   src/plan/program.cc

@@ -12,6 +12,7 @@ model:
 physics:
   timestep: 0.001
   controller_period: 0.002
+  max_joint_speed: 15.0    # rad/s: a joint-PD step (no planned move) swings wrist 2 at 12.9 rad/s, 4x UR's pi
 duration: 2.5
 initial:
   pose:

@@ -23,6 +23,7 @@
 #include "render/renderer.h"
 #include "render/video.h"
 #include "sim/batch.h"
+#include "sim/interrupt.h"
 #include "sim/runner.h"
 
 namespace {
@@ -79,6 +80,7 @@ int RunPlots(const std::string& run_dir) {
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
               r.sim_time_s, r.steps, r.wall_time_s, r.sim_time_s / std::max(r.wall_time_s, 1e-9));
+  if (r.status == ftlab::RunResult::Status::kInterrupted) return;
   if (r.status == ftlab::RunResult::Status::kDiverged) {
     std::printf("DIVERGED: %s\n", r.diagnostic.c_str());
     return;
@@ -102,6 +104,7 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ftlab::InstallInterruptHandlers();
   ftlab::InstallMujocoHandlers();
   CLI::App app{"ftlab: robot force-torque testbed on MuJoCo"};
   app.require_subcommand(1);
@@ -205,6 +208,11 @@ int main(int argc, char** argv) {
       options.out_dir = out_dir;
       const ftlab::RunResult r = ftlab::RunScenario(s, arm, options);
       PrintSummary(s, r);
+      if (r.status == ftlab::RunResult::Status::kInterrupted) {
+        std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
+                     r.diagnostic.c_str());
+        return r.ExitCode();
+      }
       if (r.status != ftlab::RunResult::Status::kDiverged && (video || frames)) {
         ftlab::RenderOutputs ro;
         if (video) ro.video_path = r.out_dir + "/video.mp4";
@@ -292,6 +300,7 @@ int main(int argc, char** argv) {
       ftlab::Progress progress("check", static_cast<long>(files.size()));
       const auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
       progress.Done();
+      if (ftlab::InterruptRequested()) throw ftlab::Interrupted("check interrupted");
       int worst = 0;
       std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
       for (const auto& o : outcomes) {
@@ -344,6 +353,7 @@ int main(int argc, char** argv) {
       ftlab::Progress progress("sweep", mine);
       const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
       progress.Done();
+      if (ftlab::InterruptRequested()) throw ftlab::Interrupted("sweep interrupted (no table written)");
       ftlab::MakeDirectories(dir);
       const int worst = print_rows(axes, rows);
       if (shard_spec.empty()) {
@@ -366,6 +376,9 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+  } catch (const ftlab::Interrupted& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return 128 + ftlab::InterruptSignal();
   } catch (const std::exception& e) {
     // Bad input (files, scenarios, models, orientations, outputs) is one clear line and exit 2.
     const bool input = dynamic_cast<const ftlab::ScenarioError*>(&e) ||

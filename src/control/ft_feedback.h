@@ -69,6 +69,10 @@ struct FtSensorSpec {
   double filter_time_constant = 0.0;  ///< s, first-order low-pass (0 = none)
   double sample_time = 0.0;         ///< s, sample-and-hold (0 = every controller sample)
   uint64_t seed = 1;                ///< noise is deterministic
+  /// Rated range per axis of the raw reading (a sensor of the ATI Axia80 / Robotiq FT 300 class);
+  /// a run whose sensor load exceeds it stops as an overload (0 = no check).
+  double force_range = 500.0;       ///< N
+  double torque_range = 50.0;       ///< N*m
 };
 
 /// Bias + noise, then a first-order low-pass (exact discretisation), then sample-and-hold.

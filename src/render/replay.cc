@@ -9,6 +9,7 @@
 #include "common/progress.h"
 #include "io/atomic_file.h"
 #include "render/renderer.h"
+#include "sim/interrupt.h"
 #include "render/video.h"
 #include "scenario/scenario.h"
 #include "sim/arm_state.h"
@@ -164,6 +165,7 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
     if (frames) frames->Push(img);
     ++st.frames;
     progress.Tick();
+    if (InterruptRequested()) throw Interrupted("rendering interrupted at frame " + std::to_string(k + 1));
   }
   progress.Done();
   if (video) video->Finish();

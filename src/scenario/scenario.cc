@@ -214,6 +214,8 @@ FtSensorSpec ReadSensor(MapReader& m) {
   s.filter_time_constant = m.Number("filter_time_constant", 0.0, Range::NonNegative());
   s.sample_time = m.Number("sample_time", 0.0, Range::NonNegative());
   s.seed = static_cast<uint64_t>(m.Integer("seed", 1, Range::Count(0, 2e9)));
+  s.force_range = m.Number("force_range", 500.0, Range::NonNegative());
+  s.torque_range = m.Number("torque_range", 50.0, Range::NonNegative());
   m.Done();
   return s;
 }
@@ -394,6 +396,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
                                       std::to_string(s.timestep) + " s)");
     }
     s.substeps = static_cast<int>(std::round(ratio));
+    s.max_joint_speed = p.Number("max_joint_speed", 2 * M_PI, Range::NonNegative());
     p.Done();
   }
 

@@ -140,6 +140,7 @@ struct Scenario {
   double timestep = 0.001;      ///< s, physics step (overrides the MJCF's)
   double controller_period = 0.002;  ///< s, multiple of timestep; zero-order hold between samples
   int substeps = 2;             ///< controller_period / timestep
+  double max_joint_speed = 2 * M_PI;  ///< rad/s; faster is a fault (exit 3; 0 = no check)
   Vec6 q0 = Vec6::Zero();       ///< rad
   std::optional<PoseSpec> initial_pose;  ///< solved into q0 by PrepareScenario
   Vec6 qd0 = Vec6::Zero();      ///< rad/s

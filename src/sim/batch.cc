@@ -1,4 +1,5 @@
 #include "sim/batch.h"
+#include "sim/interrupt.h"
 
 #include <algorithm>
 #ifdef __GLIBC__
@@ -27,7 +28,10 @@ int RunOne(const std::string& file, const std::vector<std::string>& sets, RunRes
     RunOptions o;
     o.write_outputs = false;
     *out = RunScenario(s, arm, o);
-    if (out->status == RunResult::Status::kDiverged) *message = out->diagnostic;
+    if (out->status == RunResult::Status::kDiverged ||
+        out->status == RunResult::Status::kInterrupted) {
+      *message = out->diagnostic;
+    }
     return out->ExitCode();
   } catch (const ScenarioError& e) {
     *message = e.what();
@@ -61,7 +65,7 @@ std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
 void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
                  Progress* progress) {
   if (jobs <= 1 || n <= 1) {
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0; i < n && !InterruptRequested(); ++i) {
       task(i);
       if (progress) progress->Tick();
     }
@@ -79,7 +83,7 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
   std::vector<std::thread> pool;
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(n)); ++j) {
     pool.emplace_back([&] {
-      for (size_t i; (i = next.fetch_add(1)) < n;) {
+      for (size_t i; !InterruptRequested() && (i = next.fetch_add(1)) < n;) {
         task(i);
         if (progress) progress->Tick();
       }

@@ -18,6 +18,7 @@
 #include "metrics/vector_step.h"
 #include "orientation/rotation.h"
 #include "sim/arm_state.h"
+#include "sim/interrupt.h"
 #include "sim/mujoco_errors.h"
 
 namespace ftlab {
@@ -213,6 +214,7 @@ struct FtFeedback {
   Mat6 J = Mat6::Zero();      // TCP Jacobian in B, rows (linear; angular)
   Vec6 twist = Vec6::Zero();  // TCP (v; w) in B
   Wrench sensor, computed, truth;
+  Wrench raw;  // the sensor's raw reading in S (before its realism model)
 };
 
 void ComputeFeedback(const ArmModel& arm, const mjModel* m, mjData* d, const ArmState& state,
@@ -250,6 +252,7 @@ void ComputeFeedback(const ArmModel& arm, const mjModel* m, mjData* d, const Arm
     const Wrench truth_W{R_WB * truth_B.f, R_WB * truth_B.t};
     SensorFromToolWrench(truth_W, R_WS, p_WS, p_WT, c_W, mass, g_W, &raw.f, &raw.t);
   }
+  fb->raw = raw;
   const Wrench meas = sensor_model->Measure(raw, d->time, dt);
   const Wrench sensor_W = ToolWrenchFromSensor(meas.f, meas.t, R_WS, p_WS, p_WT, c_W, mass, g_W);
   fb->sensor = {R_WB.transpose() * sensor_W.f, R_WB.transpose() * sensor_W.t};
@@ -489,6 +492,7 @@ int RunResult::ExitCode() const {
     case Status::kOk: return 0;
     case Status::kExpectFailed: return 1;
     case Status::kDiverged: return 3;
+    case Status::kInterrupted: return 128 + (InterruptSignal() ? InterruptSignal() : 2);
   }
   return 3;
 }
@@ -632,6 +636,23 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         break;
       }
 
+      // --- Faults a real arm would stop on: joint overspeed (below).
+      if (s.max_joint_speed > 0) {
+        Eigen::Index j = 0;
+        const double qd_max = state.qd.cwiseAbs().maxCoeff(&j);
+        if (qd_max > s.max_joint_speed) {
+          char buf[200];
+          std::snprintf(buf, sizeof(buf),
+                        "joint '%s' overspeed: |qd| = %.3g rad/s > physics.max_joint_speed %.3g at "
+                        "t = %.6f s (unstable gains?)",
+                        arm.joint_names()[j].c_str(), qd_max, s.max_joint_speed, t);
+          result.status = RunResult::Status::kDiverged;
+          result.diagnostic = buf;
+          result.sim_time_s = t;
+          break;
+        }
+      }
+
       // --- Phase switch: a phase starts from where the arm is.
       while (phase + 1 < static_cast<int>(s.phases.size()) &&
              t >= s.phases[phase + 1].start - 1e-12) {
@@ -646,6 +667,25 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       // --- Force-torque feedback paths (sensor, eq. 12, ground truth).
       ComputeFeedback(arm, m, d, state, tau_act, s.controller_period, !s.fixture.empty(),
                       &sensor_model, &jac_scratch, &fb);
+
+      // FT sensor overload: the raw load on the sensor beyond its rated range, per axis.
+      if (arm.has_ft_sensor()) {
+        const double f = fb.raw.f.cwiseAbs().maxCoeff(), tq = fb.raw.t.cwiseAbs().maxCoeff();
+        const bool over_f = s.sensor.force_range > 0 && f > s.sensor.force_range;
+        const bool over_t = s.sensor.torque_range > 0 && tq > s.sensor.torque_range;
+        if (over_f || over_t) {
+          char buf[200];
+          std::snprintf(buf, sizeof(buf),
+                        "FT sensor overload: |%s| = %.4g %s > sensor.%s %.4g at t = %.6f s",
+                        over_f ? "F" : "T", over_f ? f : tq, over_f ? "N" : "N*m",
+                        over_f ? "force_range" : "torque_range",
+                        over_f ? s.sensor.force_range : s.sensor.torque_range, t);
+          result.status = RunResult::Status::kDiverged;
+          result.diagnostic = buf;
+          result.sim_time_s = t;
+          break;
+        }
+      }
 
       // --- Compute errors and regulate (zero-order hold until the next sample).
       const bool was_touched = control.is_force_phase() && control.touched();
@@ -825,11 +865,20 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       break;
     }
     result.steps = step + 1;
+    if (InterruptRequested()) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "interrupted (signal %d) at t = %.6f s", InterruptSignal(), d->time);
+      result.status = RunResult::Status::kInterrupted;
+      result.diagnostic = buf;
+      result.sim_time_s = d->time;
+      break;
+    }
   }
   result.loop_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
 
-  if (result.status == RunResult::Status::kDiverged) {
+  if (result.status == RunResult::Status::kDiverged ||
+      result.status == RunResult::Status::kInterrupted) {
     // `log` is dropped uncommitted: no timeseries.csv appears.
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -35,7 +35,7 @@ struct CheckResult {
 };
 
 struct RunResult {
-  enum class Status { kOk, kExpectFailed, kDiverged };
+  enum class Status { kOk, kExpectFailed, kDiverged, kInterrupted };
   Status status = Status::kOk;
   std::string diagnostic;       ///< why it diverged (quantity, time)
   nlohmann::json metrics;       ///< metric name -> number or null (deterministic)
@@ -47,7 +47,8 @@ struct RunResult {
   double loop_time_s = 0.0;     ///< of wall_time_s: the stepping loop (the rest is set-up,
                                 ///< metrics and committing the outputs)
 
-  /// 0 ok, 1 an expect bound failed, 3 diverged.
+  /// 0 ok, 1 an expect bound failed, 3 diverged, 128 + signal when interrupted (130 SIGINT,
+  /// 143 SIGTERM).
   int ExitCode() const;
 };
 

@@ -1,9 +1,15 @@
 // The ftlab binary end to end: exit codes 0/1/2/3 and one-line messages naming the file and key.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "test_util.h"
@@ -249,6 +255,119 @@ TEST(CliProgress, QuietWhenStderrIsNotATerminal) {
   const auto r = test::RunFtlab("check scenarios/hold.yaml");
   EXPECT_EQ(r.output.find("\r"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("ETA"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// MJCF problems through the whole CLI: each broken model is a clean exit 2 whose message names the
+// model file (and what is wrong); seeded truncations and byte garbage never crash or hang.
+TEST(CliMjcfMutation, BrokenModelsAreCleanErrorsNamingTheFile) {
+  const std::string dir = test::TempDir("mjcf");
+  const std::string xml = test::ReadFile(test::SourcePath("mjcf/arm6.xml"));
+  std::string scenario = test::ReadFile(test::SourcePath("scenarios/fig5_torque.yaml"));
+  const size_t at = scenario.find("../mjcf/arm6.xml");
+  ASSERT_NE(at, std::string::npos);
+  auto edit = [&](const std::string& from, const std::string& to) {
+    std::string x = xml;
+    const size_t p = x.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    if (p != std::string::npos) x.replace(p, from.size(), to);
+    return x;
+  };
+  struct Case {
+    std::string name, xml, expect;  // expect: a phrase of the message ("" = any clean error)
+  };
+  std::vector<Case> cases = {
+      {"slide_joint", edit("<joint name=\"elbow\" class=\"size3\"", "<joint name=\"elbow\" type=\"slide\" class=\"size3\""), "is not a hinge"},
+      {"five_joints", std::regex_replace(edit("<joint name=\"wrist_3\" class=\"size1\"/>", ""),
+                                         std::regex("<motor name=\"wrist_3\"[^>]*>|<keyframe>[^]*</keyframe>"), ""),
+       "expected 6 joints"},
+      {"seven_joints", edit("<joint name=\"wrist_3\" class=\"size1\"/>",
+                            "<joint name=\"wrist_3\" class=\"size1\"/><joint name=\"extra\" class=\"size1\" axis=\"1 0 0\"/>"),
+       ""},
+      {"no_force_sensor", edit("<force name=\"ft_force\" site=\"ft_site\"/>", ""), "force sensor 'ft_force' not found"},
+      {"no_torque_sensor", edit("<torque name=\"ft_torque\" site=\"ft_site\"/>", ""), "torque sensor 'ft_torque' not found"},
+      {"sensor_on_tcp", edit("<torque name=\"ft_torque\" site=\"ft_site\"/>", "<torque name=\"ft_torque\" site=\"tcp\"/>"), "is on site 'tcp'"},
+      {"no_motor", edit("<motor name=\"elbow\" joint=\"elbow\" class=\"size3\"/>", ""), "has no <motor> actuator"},
+      {"no_tcp", edit("<site name=\"tcp\"", "<site name=\"tool_tip\""), "site 'tcp' not found"},
+      {"not_xml", "this is not XML\n", "cannot load MJCF"},
+      {"empty", "", "cannot load MJCF"},
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<size_t> pos(0, xml.size() - 1);
+  for (int k = 0; k < 8; ++k) cases.push_back({"truncated" + std::to_string(k), xml.substr(0, pos(rng)), ""});
+  for (int k = 0; k < 8; ++k) {
+    std::string g = xml;
+    for (int j = 0; j < 4; ++j) g[pos(rng)] = static_cast<char>(rng() & 0xff);
+    cases.push_back({"garbage" + std::to_string(k), g, "?"});  // may still be a valid model
+  }
+  // The model file missing altogether.
+  {
+    std::string s = scenario;
+    s.replace(at, 16, dir + "/missing.xml");
+    test::WriteFile(dir + "/missing.yaml", s);
+    const auto r = test::RunFtlab("validate " + dir + "/missing.yaml");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("missing.xml"), std::string::npos) << r.output;
+  }
+  for (const Case& c : cases) {
+    const std::string model = test::WriteFile(dir + "/" + c.name + ".xml", c.xml);
+    std::string s = scenario;
+    s.replace(at, 16, model);
+    const std::string path = test::WriteFile(dir + "/" + c.name + ".yaml", s);
+    const auto r = test::RunFtlab("validate " + path);
+    if (c.expect == "?" && r.exit_code == 0) continue;  // garbage that left a valid model
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find(c.name + ".xml"), std::string::npos) << c.name << ": " << r.output;
+    if (!c.expect.empty() && c.expect != "?") {
+      EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.name << ": " << r.output;
+    }
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << c.name << ": " << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// SIGINT / SIGTERM during a run: exit 128 + signal, and no output file at all - neither under a
+// final name (that would look complete) nor as .partial litter.
+int InterruptRun(int sig, const std::string& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_RDWR);
+    dup2(null, 0), dup2(null, 1), dup2(null, 2);
+    if (chdir(FTLAB_SOURCE_DIR) != 0) _exit(99);
+    execl(FTLAB_BINARY, FTLAB_BINARY, "run", "scenarios/fig3_positioning.yaml", "--set",
+          "duration=600", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  // Wait until the run is stepping (its time series is being written), then interrupt.
+  for (int i = 0; i < 3000 && !std::filesystem::exists(out + "/timeseries.csv.partial"); ++i) {
+    usleep(10000);
+  }
+  EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv.partial"));
+  usleep(100000);
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+TEST(CliInterrupt, SigintAndSigtermLeaveNoOutputs) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = test::TempDir("run" + std::to_string(sig));
+    EXPECT_EQ(InterruptRun(sig, out), 128 + sig);
+    std::vector<std::string> left;
+    for (const auto& e : std::filesystem::directory_iterator(out)) left.push_back(e.path().filename());
+    EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
+  }
 }
 
 }  // namespace

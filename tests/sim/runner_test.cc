@@ -132,13 +132,36 @@ TEST(ForceControl, DetunedVariantsFailTheirBounds) {
                                   "phases.0.gains.torque.ki=20"}, "");
   EXPECT_EQ(slow.ExitCode(), 1);
   // An aggressive proportional gain on the force makes the contact ring: overshoot.
-  const RunResult ringing = RunFile("scenarios/fig4_force.yaml", {"phases.0.gains.force.kp=3"}, "");
+  const RunResult ringing = RunFile("scenarios/fig4_force.yaml", {"phases.0.gains.force.kp=1"}, "");
   EXPECT_EQ(ringing.ExitCode(), 1);
   bool overshoot_failed = false;
   for (const auto& c : ringing.checks) {
     if (c.bound.metric == "force_overshoot_pct" && !c.pass) overshoot_failed = true;
   }
   EXPECT_TRUE(overshoot_failed);
+}
+
+// Unstable gains are physics faults (exit 3, the quantity and the time), never a pass or a mere
+// failed bound: an unstable force loop overloads the FT sensor; a joint loop far beyond its
+// sampling rate chatters at the torque limits until a joint overspeeds.
+TEST(ForceControl, UnstableGainsStopAsFaults) {
+  const RunResult force = RunFile("scenarios/fig4_force.yaml", {"phases.0.gains.force.kp=3"}, "");
+  EXPECT_EQ(force.ExitCode(), 3);
+  EXPECT_NE(force.diagnostic.find("FT sensor overload: |F| = "), std::string::npos) << force.diagnostic;
+  EXPECT_NE(force.diagnostic.find("> sensor.force_range 500 at t = "), std::string::npos) << force.diagnostic;
+  const RunResult torque = RunFile("scenarios/fig5_torque.yaml",
+                                   {"phases.0.gains.torque.ki=1e6", "phases.0.gains.force.ki=1e6"}, "");
+  EXPECT_EQ(torque.ExitCode(), 3);
+  EXPECT_NE(torque.diagnostic.find("FT sensor overload"), std::string::npos) << torque.diagnostic;
+  const RunResult joint = RunFile("scenarios/hold.yaml", {"phases.0.kp=[3e6,3e6,3e6,3e5,3e5,3e5]"}, "");
+  EXPECT_EQ(joint.ExitCode(), 3);
+  EXPECT_NE(joint.diagnostic.find("overspeed: |qd| = "), std::string::npos) << joint.diagnostic;
+  EXPECT_NE(joint.diagnostic.find("rad/s > physics.max_joint_speed 6.28 at t = "), std::string::npos)
+      << joint.diagnostic;
+  // The guards can be widened (0 = off): the same joint gains then only fail their bounds.
+  const RunResult unguarded = RunFile("scenarios/hold.yaml", {"phases.0.kp=[3e6,3e6,3e6,3e5,3e5,3e5]",
+                                                              "physics.max_joint_speed=0"}, "");
+  EXPECT_EQ(unguarded.ExitCode(), 1);
 }
 
 TEST(ForceControl, MetricsRecomputeFromTheTimeSeries) {
