@@ -60,6 +60,7 @@ add_library(ftlab_lib STATIC
   src/sim/runner.cc
   src/sim/batch.cc
   src/sim/interrupt.cc
+  src/tune/tune.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
   src/plan/program.cc

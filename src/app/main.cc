@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -24,6 +25,7 @@
 #include "render/video.h"
 #include "sim/batch.h"
 #include "sim/interrupt.h"
+#include "tune/tune.h"
 #include "sim/runner.h"
 
 namespace {
@@ -193,6 +195,26 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
   sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
 
+  std::string tune_path, tune_loop = "force", tune_out;
+  double tune_span = 16.0;
+  auto* tune = app.add_subcommand(
+      "tune", "Search a loop's gain for no overshoot and fastest settling; write a scenario fragment");
+  tune->add_option("scenario", tune_path, "Scenario YAML file")->required();
+  tune->add_option("--loop", tune_loop, "position | force | torque")
+      ->check(CLI::IsMember({"position", "force", "torque"}));
+  tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
+  tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
+  tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
+      ->check(CLI::Range(1.0, 1e6));
+  tune->add_option("--out", tune_out, "Fragment file (default: runs/<name>_tune/<loop>_gains.yaml)");
+
+  std::vector<std::string> set_files;
+  for (auto* sub : {run, validate, check, sweep, tune}) {
+    sub->add_option("--set-file", set_files,
+                    "Overrides from a scenario fragment (key.path: value per line, as tune writes; "
+                    "--set wins)");
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -201,6 +223,50 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (!set_files.empty()) {
+      std::vector<std::string> all;
+      for (const auto& f : set_files) {
+        const auto o = ftlab::ReadOverridesFile(f);
+        all.insert(all.end(), o.begin(), o.end());
+      }
+      all.insert(all.end(), sets.begin(), sets.end());
+      sets = all;
+    }
+    if (*tune) {
+      ftlab::TuneOptions o;
+      o.loop = ftlab::ParseTuneLoop(tune_loop);
+      o.sets = sets;
+      o.jobs = jobs;
+      o.span = tune_span;
+      o.progress = isatty(fileno(stderr));
+      const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
+      const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
+      const std::string out = tune_out.empty()
+                                  ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
+                                  : tune_out;
+      ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
+      const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
+      ftlab::WriteFileAtomic(out, fragment);
+      std::printf("%-36s %16s %16s\n", "metric", "before", "after");
+      auto cell = [](const nlohmann::json& m, const std::string& k) {
+        const auto it = m.find(k);
+        return it == m.end() ? std::string("n/a") : it->dump();
+      };
+      std::printf("%-36s %16s %16s\n", "gain", Num(r.before.value).c_str(), Num(r.after.value).c_str());
+      for (const auto& k : r.criteria_metrics) {
+        std::printf("%-36s %16s %16s\n", k.c_str(), cell(r.before.metrics, k).substr(0, 16).c_str(),
+                    cell(r.after.metrics, k).substr(0, 16).c_str());
+      }
+      std::printf("%-36s %16s %16s\n", "cost (s, + penalties)", Num(r.before.cost).c_str(),
+                  Num(r.after.cost).c_str());
+      for (const auto& v : r.after.violations) std::printf("after still violates: %s\n", v.c_str());
+      std::printf("equally good (the criteria cannot tell them apart): %s .. %s\n",
+                  Num(r.plateau_lo).c_str(), Num(r.plateau_hi).c_str());
+      std::printf("%zu runs; keys: ", r.history.size() + 1);
+      for (const auto& k : r.keys) std::printf("%s ", k.c_str());
+      std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
+      return 0;
+    }
     if (*run) {
       ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
       const ftlab::ArmModel arm = ftlab::PrepareScenario(&s);

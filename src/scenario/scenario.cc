@@ -321,6 +321,31 @@ double LoadEvent::Shape(double t) const {
   return std::clamp(std::min(up, down), 0.0, 1.0);
 }
 
+std::vector<std::string> ReadOverridesFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open overrides file");
+  std::stringstream text;
+  text << in.rdbuf();
+  CheckYamlShape(path, text.str());
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  std::vector<std::string> out;
+  if (root.IsNull()) return out;
+  if (!root.IsMap()) throw ScenarioError(path + ": expected a map of key.path: value overrides");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key.empty()) throw ScenarioError(path + ": empty key");
+    YAML::Emitter e;
+    e << YAML::Flow << kv.second;
+    out.push_back(key + "=" + e.c_str());
+  }
+  return out;
+}
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;

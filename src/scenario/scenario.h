@@ -166,6 +166,10 @@ struct Scenario {
 /// MJCF (see CheckScenarioModel).
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// A scenario fragment: a YAML map of dotted key paths to values (as `ftlab tune` writes), read
+/// as --set overrides "key=value" in file order. Throws ScenarioError naming the file.
+std::vector<std::string> ReadOverridesFile(const std::string& path);
+
 /// Loads the scenario's model, solves its pose targets with the IK (into q0 / target_q, reports in
 /// s->ik_reports) and checks what depends on the model (joint limits, load sites). Throws
 /// ModelError / ScenarioError (an unreachable pose names its key and the best pose's errors).

@@ -15,13 +15,11 @@
 #include <sstream>
 
 namespace ftlab {
-namespace {
 
 namespace fs = std::filesystem;
 
-// Runs one scenario; bad input and divergence become exit codes with their message.
-int RunOne(const std::string& file, const std::vector<std::string>& sets, RunResult* out,
-           std::string* message) {
+int RunVariant(const std::string& file, const std::vector<std::string>& sets, RunResult* out,
+               std::string* message) {
   try {
     Scenario s = LoadScenario(file, sets);
     const ArmModel arm = PrepareScenario(&s);
@@ -40,8 +38,6 @@ int RunOne(const std::string& file, const std::vector<std::string>& sets, RunRes
   }
   return 2;
 }
-
-}  // namespace
 
 std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,
                                           const std::string& default_dir) {
@@ -100,7 +96,7 @@ std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
     CheckOutcome& c = out[i];
     c.file = files[i];
     RunResult r;
-    c.exit_code = RunOne(files[i], sets, &r, &c.message);
+    c.exit_code = RunVariant(files[i], sets, &r, &c.message);
     c.checks = r.checks;
     if (c.exit_code == 0 && c.checks.empty()) {
       c.exit_code = 1;
@@ -172,7 +168,7 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
     std::vector<std::string> all = sets;
     for (size_t k = 0; k < axes.size(); ++k) all.push_back(axes[k].key + "=" + rows[i].values[k]);
     RunResult r;
-    rows[i].exit_code = RunOne(file, all, &r, &rows[i].message);
+    rows[i].exit_code = RunVariant(file, all, &r, &rows[i].message);
     rows[i].metrics = r.metrics;
   }, progress);
   return rows;

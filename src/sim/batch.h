@@ -18,6 +18,11 @@ struct CheckOutcome {
   std::vector<CheckResult> checks;
 };
 
+/// Loads, prepares and runs one scenario variant without writing outputs. Returns its exit code;
+/// bad input (2) and divergence (3) come with their message.
+int RunVariant(const std::string& file, const std::vector<std::string>& sets, RunResult* out,
+               std::string* message);
+
 /// Scenario files named by `paths` (files, or folders whose *.yaml are taken, sorted); empty =
 /// the folder `default_dir`.
 std::vector<std::string> CollectScenarios(const std::vector<std::string>& paths,

@@ -719,9 +719,12 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
           fl.load = FindPhaseLoad(loads, fl.t0, fl.t_end);
           const PhaseLoad& pl = fl.load;
           const double t_settle_end = std::isnan(pl.t_L) ? fl.t_end : pl.t_L;
-          // Torque recovery band: 2% of the load's torque, or of the torque setpoint if it has none.
+          // Recovery bands: 2% of the load's force (torque), or - for a load without one - of the
+          // setpoint (at least 1 N, 0.1 N*m), so both recoveries are defined for any load.
+          const double F_band_base = pl.F_L > 0 ? pl.F_L : std::max(fl.F1.norm(), 1.0);
           const double T_band_base = pl.T_L > 0 ? pl.T_L : std::max(fl.T1.norm(), 0.1);
-          fl.F = VectorStepAccumulator(F0, fl.F1, fl.t0, t_settle_end, fl.t_end, pl.t_L, pl.F_L, pl.t_L_end);
+          fl.F = VectorStepAccumulator(F0, fl.F1, fl.t0, t_settle_end, fl.t_end, pl.t_L, F_band_base,
+                                       pl.t_L_end);
           fl.T = VectorStepAccumulator(T0, fl.T1, fl.t0, t_settle_end, fl.t_end, pl.t_L, T_band_base,
                                        pl.t_L_end);
         }

@@ -12,6 +12,7 @@
 #include <regex>
 #include <nlohmann/json.hpp>
 
+#include "scenario/scenario.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -368,6 +369,57 @@ TEST(CliInterrupt, SigintAndSigtermLeaveNoOutputs) {
     for (const auto& e : std::filesystem::directory_iterator(out)) left.push_back(e.path().filename());
     EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
   }
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// ftlab tune from a detuned force loop: the gain it writes meets every bound the shipped
+// scenario is regression-checked against (an independent judge), the fragment applies through
+// --set-file, and the run with it reproduces the "after" numbers the tuner reported.
+TEST(CliTune, DetunedForceLoopIsTunedBackWithinTheShippedBounds) {
+  const std::string dir = test::TempDir("tune");
+  const std::string frag = dir + "/force_gains.yaml";
+  const auto t = test::RunFtlab("tune scenarios/fig4_force.yaml --loop force "
+                                "--set phases.0.gains.force.ki=100 --out " + frag);
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("gain "), std::string::npos);
+  const std::string text = test::ReadFile(frag);
+  EXPECT_NE(text.find("# before: gain 100,"), std::string::npos) << text;
+  EXPECT_NE(text.find("force_recovery_time_s"), std::string::npos);
+  const auto keys = ReadOverridesFile(frag);
+  ASSERT_EQ(keys.size(), 1u);
+  EXPECT_EQ(keys[0].rfind("phases.0.gains.force.ki=", 0), 0u) << keys[0];
+  const double ki = std::stod(keys[0].substr(keys[0].find('=') + 1));
+  EXPECT_GT(ki, 300.0);  // the detuned 100 fails the bounds (checked below), the tuned gain not
+  // The detuned start fails the shipped bounds; the tuned gain passes them all.
+  EXPECT_EQ(test::RunFtlab("run scenarios/fig4_force.yaml --out " + dir + "/detuned "
+                           "--set phases.0.gains.force.ki=100").exit_code, 1);
+  const auto r = test::RunFtlab("run scenarios/fig4_force.yaml --out " + dir + "/tuned --set-file " + frag);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The run reproduces the "after" metrics of the fragment's comments, digit for digit.
+  const auto metrics = nlohmann::json::parse(test::ReadFile(dir + "/tuned/metrics.json"))["metrics"];
+  const std::string after = text.substr(text.find("# after:"));
+  int compared = 0;
+  for (const char* m : {"force_settling_time_s", "force_recovery_time_s", "force_overshoot_pct",
+                        "force_steady_state_error_pct"}) {
+    const size_t at = after.find(std::string("#   ") + m + ": ");
+    ASSERT_NE(at, std::string::npos) << m;
+    const size_t v = at + 6 + std::string(m).size();
+    EXPECT_EQ(after.substr(v, after.find('\n', v) - v), metrics[m].dump()) << m;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+  // --set wins over --set-file.
+  EXPECT_EQ(test::RunFtlab("run scenarios/fig4_force.yaml --out " + dir + "/both --set-file " + frag +
+                           " --set phases.0.gains.force.ki=100").exit_code, 1);
+  // Nothing to tune: a clean error.
+  const auto none = test::RunFtlab("tune scenarios/hold.yaml --loop force --out " + dir + "/x.yaml");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("no force_torque phase to tune"), std::string::npos) << none.output;
 }
 
 }  // namespace

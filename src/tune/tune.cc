@@ -1,0 +1,329 @@
+#include "tune/tune.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "common/progress.h"
+#include "scenario/scenario.h"
+#include "sim/batch.h"
+#include "sim/interrupt.h"
+
+namespace ftlab {
+namespace {
+
+// The criteria, read from metrics.json names (shared/METRICS.md).
+constexpr double kMaxOvershootPct = 0.1;   // "no overshoot": within 0.1% of the step
+constexpr double kMaxSpreadPct = 5.0;      // identical dynamics across axes
+constexpr double kMaxSsePct = 0.1;
+constexpr double kRatioTolerance = 0.1;    // force/torque settling ratio within 1 +- 0.1
+constexpr double kFaultCost = 1e4;         // exit 3 (overload, overspeed, NaN) or bad input
+constexpr double kNeverSettlesCost = 100;
+
+struct Criteria {
+  std::vector<const char*> primary;     // summed (s): settling and recovery times
+  std::vector<const char*> overshoot;   // <= kMaxOvershootPct
+  std::vector<const char*> spread;      // <= kMaxSpreadPct
+  std::vector<const char*> sse;         // <= kMaxSsePct
+  bool ratio = false;                   // force_torque_settling_ratio near 1 when it applies
+};
+
+Criteria CriteriaFor(TuneLoop loop) {
+  switch (loop) {
+    case TuneLoop::kPosition:
+      return {{"settling_time_xyz_s"}, {"position_overshoot_pct", "joint_overshoot_pct"},
+              {"settling_spread_xyz_pct"}, {}, false};
+    case TuneLoop::kForce:
+      return {{"force_settling_time_s", "force_recovery_time_s"}, {"force_overshoot_pct"},
+              {"force_axis_settling_spread_pct"}, {"force_steady_state_error_pct"}, true};
+    case TuneLoop::kTorque:
+      return {{"torque_settling_time_s", "torque_recovery_time_s"}, {"torque_overshoot_pct"},
+              {"torque_axis_settling_spread_pct"}, {"torque_steady_state_error_pct"}, true};
+  }
+  return {};
+}
+
+std::vector<std::string> CriteriaMetrics(TuneLoop loop) {
+  const Criteria c = CriteriaFor(loop);
+  std::vector<std::string> out;
+  for (const auto* v : {&c.primary, &c.overshoot, &c.spread, &c.sse}) out.insert(out.end(), v->begin(), v->end());
+  if (c.ratio) out.push_back("force_torque_settling_ratio");
+  return out;
+}
+
+// The largest number a metric holds (arrays: their largest element); nullopt for null/missing.
+std::optional<double> Largest(const nlohmann::json& m, const char* name) {
+  const auto it = m.find(name);
+  if (it == m.end() || it->is_null()) return std::nullopt;
+  if (it->is_number()) return it->get<double>();
+  std::optional<double> out;
+  if (it->is_array()) {
+    for (const auto& x : *it) {
+      if (!x.is_number()) return std::nullopt;  // an axis that never settles
+      out = std::max(out.value_or(-INFINITY), x.get<double>());
+    }
+  }
+  return out;
+}
+
+void Score(TuneLoop loop, TuneEval* e) {
+  e->violations.clear();
+  if (e->exit_code >= 2) {
+    e->cost = kFaultCost;
+    e->violations.push_back(e->message.empty() ? "fault" : e->message);
+    return;
+  }
+  const Criteria c = CriteriaFor(loop);
+  double cost = 0;
+  for (const char* name : c.primary) {
+    const auto it = e->metrics.find(name);
+    if (it == e->metrics.end()) continue;
+    const auto v = Largest(e->metrics, name);
+    if (!v) {
+      // null: never settles / recovers - or, for a recovery time, there is no load to recover from
+      const std::string n = name;
+      const char* peak = n == "force_recovery_time_s"    ? "force_disturbance_peak_N"
+                         : n == "torque_recovery_time_s" ? "torque_disturbance_peak_Nm"
+                                                         : nullptr;
+      bool applies = peak && !e->metrics.value(peak, nlohmann::json()).is_null();
+      if (!peak) {  // a settling time is null when the signal never settles - or does not step
+        const char* list = n == "force_settling_time_s"    ? "force_phases"
+                           : n == "torque_settling_time_s" ? "force_phases"
+                                                           : "moves";
+        const char* flag = n == "force_settling_time_s"    ? "force_never_settles"
+                           : n == "torque_settling_time_s" ? "torque_never_settles"
+                                                           : "never_settles";
+        for (const auto& ph : e->metrics.value(list, nlohmann::json::array())) {
+          if (ph.value(flag, false)) applies = true;
+        }
+      }
+      if (applies) {
+        cost += kNeverSettlesCost;
+        e->violations.push_back(std::string(name) + " null (never settles)");
+      }
+      continue;
+    }
+    cost += *v;
+  }
+  auto limit = [&](const std::vector<const char*>& names, double max) {
+    for (const char* name : names) {
+      const auto v = Largest(e->metrics, name);
+      if (v && *v > max) {
+        cost += 1.0 + std::min(10.0, (*v - max) / max);
+        char buf[160];
+        std::snprintf(buf, sizeof(buf), "%s %.4g > %g", name, *v, max);
+        e->violations.push_back(buf);
+      }
+    }
+  };
+  limit(c.overshoot, kMaxOvershootPct);
+  limit(c.spread, kMaxSpreadPct);
+  limit(c.sse, kMaxSsePct);
+  if (c.ratio) {
+    const auto r = Largest(e->metrics, "force_torque_settling_ratio");
+    if (r && std::abs(*r - 1.0) > kRatioTolerance) {
+      cost += 1.0 + std::min(10.0, std::abs(*r - 1.0));
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "force_torque_settling_ratio %.4g outside 1 +- %g", *r, kRatioTolerance);
+      e->violations.push_back(buf);
+    }
+  }
+  e->cost = cost;
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+TuneLoop ParseTuneLoop(const std::string& s) {
+  if (s == "position") return TuneLoop::kPosition;
+  if (s == "force") return TuneLoop::kForce;
+  if (s == "torque") return TuneLoop::kTorque;
+  throw ScenarioError("--loop " + s + ": expected position, force or torque");
+}
+
+const char* TuneLoopName(TuneLoop loop) {
+  switch (loop) {
+    case TuneLoop::kPosition: return "position";
+    case TuneLoop::kForce: return "force";
+    case TuneLoop::kTorque: return "torque";
+  }
+  return "?";
+}
+
+std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std::string>& sets,
+                                  TuneLoop loop, double* initial_value) {
+  const Scenario s = LoadScenario(file, sets);
+  std::vector<std::string> keys;
+  std::optional<double> v0;
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    const Phase& ph = s.phases[k];
+    const std::string base = "phases." + std::to_string(k) + ".gains.";
+    if (loop == TuneLoop::kPosition) {
+      const PositionGains* g = nullptr;
+      if (const auto* mv = std::get_if<MovePhase>(&ph.spec)) g = &mv->gains;
+      if (const auto* h = std::get_if<HoldPhase>(&ph.spec)) g = &h->gains;
+      if (!g) continue;
+      keys.push_back(base + "bandwidth");
+      if (!v0) v0 = g->bandwidth;
+    } else if (const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec)) {
+      const PidGains& g = loop == TuneLoop::kForce ? ft->gains.force : ft->gains.torque;
+      keys.push_back(base + (loop == TuneLoop::kForce ? "force.ki" : "torque.ki"));
+      if (!v0) v0 = g.ki;
+    }
+  }
+  if (keys.empty()) {
+    throw ScenarioError(file + ": no " +
+                        std::string(loop == TuneLoop::kPosition ? "move or hold" : "force_torque") +
+                        " phase to tune for --loop " + TuneLoopName(loop));
+  }
+  if (!(*v0 > 0)) {
+    // ki = 0 (e.g. a point contact's torque): start the search from the force loop's scale.
+    v0 = loop == TuneLoop::kPosition ? 30.0 : 800.0;
+  }
+  *initial_value = *v0;
+  return keys;
+}
+
+TuneResult Tune(const std::string& file, const TuneOptions& o) {
+  TuneResult res;
+  double v0 = 0;
+  res.keys = TuneKeys(file, o.sets, o.loop, &v0);
+  res.criteria_metrics = CriteriaMetrics(o.loop);
+  const double x0 = std::log2(v0), half_span = std::log2(std::max(o.span, 1.0));
+  std::map<double, TuneEval> cache;  // by log2 value (exact grid points)
+  Progress progress(std::string("tune ") + TuneLoopName(o.loop),
+                    static_cast<long>(2 * half_span + 1 + 2 * o.refinements + 1), stderr,
+                    o.progress);
+  auto evaluate = [&](const std::vector<double>& xs) {
+    std::vector<double> todo;
+    for (double x : xs) {
+      if (x >= x0 - half_span - 1e-9 && x <= x0 + half_span + 1e-9 && !cache.count(x) &&
+          std::find(todo.begin(), todo.end(), x) == todo.end()) {
+        todo.push_back(x);
+      }
+    }
+    std::vector<TuneEval> out(todo.size());
+    ParallelFor(todo.size(), o.jobs, [&](size_t i) {
+      TuneEval& e = out[i];
+      e.value = std::exp2(todo[i]);
+      std::vector<std::string> sets = o.sets;
+      for (const auto& k : res.keys) sets.push_back(k + "=" + Num(e.value));
+      RunResult r;
+      e.exit_code = RunVariant(file, sets, &r, &e.message);
+      e.metrics = r.metrics;
+      Score(o.loop, &e);
+    }, &progress);
+    if (InterruptRequested()) throw Interrupted("tune interrupted");
+    for (size_t i = 0; i < todo.size(); ++i) {
+      cache[todo[i]] = out[i];
+      res.history.push_back(out[i]);
+    }
+  };
+  // The scenario's own value, as "before" (its exact value, not rounded to the grid).
+  {
+    TuneEval e;
+    e.value = v0;
+    RunResult r;
+    e.exit_code = RunVariant(file, o.sets, &r, &e.message);
+    if (e.exit_code == 2) throw ScenarioError(e.message);
+    e.metrics = r.metrics;
+    Score(o.loop, &e);
+    res.before = e;
+    progress.Tick();
+  }
+  // Stage 1: the grid of factors of 2 over the span.
+  std::vector<double> grid;
+  for (double k = -std::floor(half_span); k <= std::floor(half_span); ++k) grid.push_back(x0 + k);
+  evaluate(grid);
+  auto best_x = [&] {
+    double bx = x0;
+    double bc = INFINITY;
+    for (const auto& [x, e] : cache) {
+      // Lower cost wins; ties go to the value nearest the scenario's (the least change).
+      if (e.cost < bc - 1e-12 || (std::abs(e.cost - bc) <= 1e-12 && std::abs(x - x0) < std::abs(bx - x0))) {
+        bc = e.cost;
+        bx = x;
+      }
+    }
+    return bx;
+  };
+  // Stage 2: compass steps, halving.
+  double x = best_x();
+  for (int r = 1; r <= o.refinements; ++r) {
+    const double h = std::ldexp(1.0, -r);
+    evaluate({x - h, x + h});
+    x = best_x();
+  }
+  res.after = cache[x];
+  // Keep the scenario's value when no candidate beats it.
+  if (res.after.cost >= res.before.cost - 1e-12) res.after = res.before;
+  std::vector<const TuneEval*> sorted = {&res.before};
+  for (const auto& e : res.history) sorted.push_back(&e);
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->value < b->value; });
+  size_t at = 0;
+  while (at < sorted.size() && sorted[at]->value != res.after.value) ++at;
+  size_t lo = at, hi = at;
+  auto same = [&](size_t i) { return std::abs(sorted[i]->cost - res.after.cost) <= 1e-9; };
+  while (lo > 0 && same(lo - 1)) --lo;
+  while (hi + 1 < sorted.size() && same(hi + 1)) ++hi;
+  res.plateau_lo = sorted[lo]->value;
+  res.plateau_hi = sorted[hi]->value;
+  // Of equally good gains, the one nearest the plateau's middle (in log): the largest margin to
+  // the criteria's edges on both sides (e.g. a sensor overload above, slow recovery below).
+  if (res.after.cost < res.before.cost - 1e-12 || hi > lo) {
+    const double mid = 0.5 * (std::log2(res.plateau_lo) + std::log2(res.plateau_hi));
+    size_t pick = at;
+    for (size_t i = lo; i <= hi; ++i) {
+      if (std::abs(std::log2(sorted[i]->value) - mid) < std::abs(std::log2(sorted[pick]->value) - mid)) pick = i;
+    }
+    res.after = *sorted[pick];
+  }
+  progress.Done();
+  return res;
+}
+
+std::string TuneFragment(const std::string& file, const TuneOptions& o, const TuneResult& r) {
+  std::ostringstream out;
+  out << "# ftlab tune " << file << " --loop " << TuneLoopName(o.loop);
+  for (const auto& s : o.sets) out << " --set " << s;
+  out << "\n# Apply: ftlab run " << file << " --set-file THIS_FILE\n";
+  out << "# Criteria: overshoot <= " << kMaxOvershootPct << "%, axis spread <= " << kMaxSpreadPct
+      << "%, steady-state error <= " << kMaxSsePct << "%, force/torque settling ratio 1 +- "
+      << kRatioTolerance << ", no fault; objective: settling + recovery time (s).\n";
+  out << "# " << r.history.size() + 1 << " simulated runs.\n";
+  auto table = [&](const char* label, const TuneEval& e) {
+    out << "# " << label << ": gain " << Num(e.value) << ", cost " << Num(e.cost) << " s";
+    if (!e.violations.empty()) {
+      out << ", violates:";
+      for (const auto& v : e.violations) out << " [" << v << "]";
+    }
+    out << "\n";
+    for (const auto& m : r.criteria_metrics) {
+      const auto it = e.metrics.find(m);
+      out << "#   " << m << ": " << (it == e.metrics.end() ? "n/a" : it->dump()) << "\n";
+    }
+  };
+  table("before", r.before);
+  table("after", r.after);
+  out << "# Equally good (same cost): gains " << Num(r.plateau_lo) << " .. " << Num(r.plateau_hi) << "\n";
+  out << "# Search (gain: cost s):";
+  std::vector<const TuneEval*> sorted;
+  for (const auto& e : r.history) sorted.push_back(&e);
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->value < b->value; });
+  int col = 0;
+  for (const auto* e : sorted) {
+    out << (col++ % 4 == 0 ? "\n#  " : "  ") << Num(e->value) << ": " << Num(e->cost);
+  }
+  out << "\n";
+  for (const auto& k : r.keys) out << k << ": " << Num(r.after.value) << "\n";
+  return out.str();
+}
+
+}  // namespace ftlab

@@ -1,0 +1,61 @@
+// Automatic tuning of regulator gains against the seed's criteria, by simulation: no overshoot to
+// the setpoint, fastest settling (to the setpoint, and back after the load), identical dynamics
+// across axes and between force and torque, no fault. A bounded derivative-free compass search
+// over the gain's logarithm (coarse grid of factors of 2, then halving steps), every candidate a
+// full simulated run, candidates of one stage on parallel threads.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace ftlab {
+
+enum class TuneLoop { kPosition, kForce, kTorque };
+TuneLoop ParseTuneLoop(const std::string& s);  ///< position | force | torque; throws ScenarioError
+const char* TuneLoopName(TuneLoop loop);
+
+struct TuneOptions {
+  TuneLoop loop = TuneLoop::kForce;
+  std::vector<std::string> sets;  ///< --set overrides applied to every candidate
+  int jobs = 1;
+  double span = 16.0;             ///< search [v0 / span, v0 * span] around the scenario's value
+  int refinements = 4;            ///< halving steps after the grid (step 2^-refinements at the end)
+  bool progress = false;
+};
+
+struct TuneEval {
+  double value = 0.0;             ///< the gain
+  int exit_code = 0;
+  std::string message;
+  double cost = 0.0;              ///< the objective (s); +penalties for violated criteria
+  std::vector<std::string> violations;
+  nlohmann::json metrics;
+};
+
+struct TuneResult {
+  std::vector<std::string> keys;  ///< the scenario keys set to the gain (one per phase)
+  TuneEval before, after;
+  std::vector<TuneEval> history;  ///< every evaluation, in order
+  std::vector<std::string> criteria_metrics;  ///< the metrics the criteria read
+  /// The contiguous range of evaluated gains around the best that score the same (the criteria,
+  /// sampled at the controller period, cannot tell them apart); `after` is the one nearest its
+  /// middle (in log), for margin on both sides.
+  double plateau_lo = 0.0, plateau_hi = 0.0;
+};
+
+/// The gain keys the loop tunes in `file` (with `sets` applied): position -> every move/hold
+/// phase's gains.bandwidth; force / torque -> every force_torque phase's gains.force.ki /
+/// gains.torque.ki. Throws ScenarioError if the scenario has no such phase.
+std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std::string>& sets,
+                                  TuneLoop loop, double* initial_value);
+
+/// Runs the search. Deterministic: the same scenario gives the same gains.
+TuneResult Tune(const std::string& file, const TuneOptions& options);
+
+/// The tuned gains as a scenario fragment (YAML map of key paths; `--set-file` reads it), with the
+/// criteria's metrics before and after as comments.
+std::string TuneFragment(const std::string& file, const TuneOptions& options, const TuneResult& r);
+
+}  // namespace ftlab
