@@ -42,6 +42,7 @@ add_library(ftlab_math STATIC
   src/metrics/vector_step.cc
   src/metrics/streaming.cc
   src/common/progress.cc
+  src/common/allocator.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen Threads::Threads)

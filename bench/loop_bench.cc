@@ -13,10 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "common/allocator.h"
 #include "scenario/scenario.h"
 #include "sim/runner.h"
 
 int main(int argc, char** argv) {
+  ftlab::KeepLargeAllocationsInHeap();  // as the ftlab CLI does
   std::vector<std::string> files;
   std::vector<std::string> sets;
   int repeat = 3;

@@ -9,9 +9,11 @@
 #include <thread>
 #include <vector>
 
+#include "common/allocator.h"
 #include "sim/batch.h"
 
 int main(int argc, char** argv) {
+  ftlab::KeepLargeAllocationsInHeap();  // as the ftlab CLI does
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int repeat = 3;
   for (int i = 1; i + 1 < argc; i += 2) {

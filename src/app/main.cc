@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/allocator.h"
 #include "ik/ik_json.h"
 #include "ik/ik_solver.h"
 #include "io/atomic_file.h"
@@ -107,6 +108,7 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
 
 int main(int argc, char** argv) {
   ftlab::InstallInterruptHandlers();
+  ftlab::KeepLargeAllocationsInHeap();
   ftlab::InstallMujocoHandlers();
   CLI::App app{"ftlab: robot force-torque testbed on MuJoCo"};
   app.require_subcommand(1);

@@ -26,6 +26,10 @@ struct RenderSpec {
   bool overlays = true;           ///< force/torque arrows and HUD
   bool shadows = false;           ///< shadow maps (slow on software GL)
   bool reflections = false;       ///< floor reflections (slow on software GL)
+  /// Trilinear (mipmapped) texture filtering as MuJoCo sets it; false: nearest texels. The floor's
+  /// checker has texels far smaller than pixels, so it looks the same, and llvmpipe renders a
+  /// frame ~20% faster.
+  bool smooth_textures = false;
 };
 
 }  // namespace ftlab

@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <GL/gl.h>
 #include <GL/osmesa.h>
 
 #include <cmath>
@@ -10,7 +11,8 @@ namespace ftlab {
 struct OffscreenRenderer::Impl {
   MjModelPtr model;  // private copy: its offsamples setting is ours
   OSMesaContext ctx = nullptr;
-  std::vector<unsigned char> gl_buffer;  // OSMesa's window buffer (unused: we draw offscreen)
+  std::vector<unsigned char> gl_buffer;  // OSMesa's window buffer, RGBA rows bottom-up
+  bool window = false;                   // drawing into gl_buffer (no MSAA), not offscreen
   mjvScene scn;
   mjvCamera cam;
   mjvOption opt;
@@ -19,7 +21,7 @@ struct OffscreenRenderer::Impl {
 };
 
 OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height, bool multisample,
-                                     bool shadows, bool reflections)
+                                     bool shadows, bool reflections, bool smooth_textures)
     : impl_(std::make_unique<Impl>()), width_(width), height_(height), shadows_(shadows),
       reflections_(reflections) {
   if (width < 16 || height < 16 || width > m->vis.global.offwidth ||
@@ -45,14 +47,31 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height, bo
   mjr_defaultContext(&im.con);
   mjv_makeScene(im.model.get(), &im.scn, 2000);
   mjr_makeContext(im.model.get(), &im.con, mjFONTSCALE_100);
-  mjr_setBuffer(mjFB_OFFSCREEN, &im.con);
-  if (im.con.currentBuffer != mjFB_OFFSCREEN) throw RenderError("no offscreen buffer");
+  if (!smooth_textures) {
+    for (int i = 0; i < im.con.ntexture; ++i) {
+      if (im.con.textureType[i] != mjTEXTURE_2D) continue;
+      glBindTexture(GL_TEXTURE_2D, im.con.texture[i]);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+  // Without MSAA, OSMesa's own buffer (the "window") is the image: no framebuffer read-back.
+  im.window = !multisample && im.con.windowAvailable;
+  mjr_setBuffer(im.window ? mjFB_WINDOW : mjFB_OFFSCREEN, &im.con);
+  if (im.con.currentBuffer != (im.window ? mjFB_WINDOW : mjFB_OFFSCREEN)) {
+    throw RenderError("cannot select the OSMesa render buffer");
+  }
   im.rgb.resize(static_cast<size_t>(width) * height * 3);
   im.flipped.resize(im.rgb.size());
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
   Impl& im = *impl_;
+  // mjr_freeContext deletes GL objects of the current context: make it ours.
+  if (im.ctx && OSMesaGetCurrentContext() != im.ctx) {
+    OSMesaMakeCurrent(im.ctx, im.gl_buffer.data(), GL_UNSIGNED_BYTE, width_, height_);
+  }
   mjr_freeContext(&im.con);
   mjv_freeScene(&im.scn);
   if (im.ctx) OSMesaDestroyContext(im.ctx);
@@ -75,6 +94,12 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
                                                             const Overlay& ov, int tcp_site) {
   Impl& im = *impl_;
   const mjModel* m = im.model.get();
+  if (OSMesaGetCurrentContext() != im.ctx) {  // another renderer of this thread drew last
+    if (!OSMesaMakeCurrent(im.ctx, im.gl_buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+      throw RenderError("OSMesaMakeCurrent failed");
+    }
+    mjr_setBuffer(im.window ? mjFB_WINDOW : mjFB_OFFSCREEN, &im.con);
+  }
   if (!c.name.empty()) {
     const int id = mj_name2id(m, mjOBJ_CAMERA, c.name.c_str());
     if (id < 0) throw RenderError("camera '" + c.name + "' not found in the model");
@@ -110,9 +135,23 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
   if (!ov.hud_right.empty()) {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, ov.hud_right.c_str(), nullptr, &im.con);
   }
+  const size_t row = static_cast<size_t>(width_) * 3;
+  if (im.window) {
+    glFinish();  // llvmpipe's rasterizer threads are done with gl_buffer
+    // RGBA rows bottom-up -> RGB rows top-down, in one pass.
+    for (int y = 0; y < height_; ++y) {
+      const unsigned char* src = im.gl_buffer.data() + static_cast<size_t>(height_ - 1 - y) * width_ * 4;
+      unsigned char* dst = im.flipped.data() + y * row;
+      for (int x = 0; x < width_; ++x, src += 4, dst += 3) {
+        dst[0] = src[0];
+        dst[1] = src[1];
+        dst[2] = src[2];
+      }
+    }
+    return im.flipped;
+  }
   mjr_readPixels(im.rgb.data(), nullptr, viewport, &im.con);
   // mjr_readPixels rows are bottom-up.
-  const size_t row = static_cast<size_t>(width_) * 3;
   for (int y = 0; y < height_; ++y) {
     std::memcpy(im.flipped.data() + y * row, im.rgb.data() + (height_ - 1 - y) * row, row);
   }

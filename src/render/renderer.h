@@ -31,14 +31,17 @@ struct Overlay {
   std::string hud_left, hud_right;  ///< text, lines separated by '\n'
 };
 
-/// One OSMesa context + MuJoCo render context for a model, at a fixed size. Not thread-safe: one
-/// renderer per thread. The model's <visual><global offwidth offheight> bound the size.
+/// One OSMesa context + MuJoCo render context for a model, at a fixed size. Not thread-safe: use
+/// a renderer from one thread (several may share a thread: each makes its context current when it
+/// draws). The model's <visual><global offwidth offheight> bound the size.
 class OffscreenRenderer {
  public:
-  /// multisample: 4x MSAA (offsamples = 4) or none; shadows/reflections: MuJoCo's shadow maps
-  /// and floor reflections (5x slower together on llvmpipe). Throws RenderError.
+  /// multisample: 4x MSAA (offsamples = 4; MuJoCo's offscreen framebuffer, read back with
+  /// mjr_readPixels) or none (drawn straight into OSMesa's buffer in our memory: no read-back
+  /// copy); shadows/reflections: MuJoCo's shadow maps and floor reflections (5x slower together on
+  /// llvmpipe); smooth_textures: see RenderSpec. Throws RenderError.
   OffscreenRenderer(const mjModel* m, int width, int height, bool multisample,
-                    bool shadows = false, bool reflections = false);
+                    bool shadows = false, bool reflections = false, bool smooth_textures = true);
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;

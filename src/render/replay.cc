@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common/allocator.h"
 #include "common/progress.h"
 #include "io/atomic_file.h"
 #include "render/renderer.h"
@@ -28,7 +29,7 @@ class Replayer {
         series_(ReadRunSeries(run_dir + "/timeseries.csv")),
         data_(arm_.MakeData()),
         renderer_(arm_.model(), spec.width, spec.height, spec.multisample, spec.shadows,
-                  spec.reflections),
+                  spec.reflections, spec.smooth_textures),
         spec_(spec) {
     for (int i = 0; i < kArmDof; ++i) {
       q_[i] = series_.Col("q" + std::to_string(i + 1));
@@ -140,6 +141,7 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
                       const RenderOutputs& outputs) {
   if (!(spec.fps > 0) || !(spec.slow_motion > 0)) throw IoError("fps and slow motion must be > 0");
   const auto start = Clock::now();
+  KeepLargeAllocationsInHeap();  // llvmpipe's per-frame blocks: no page faults each frame
   Replayer rp(run_dir, spec);
   std::unique_ptr<FfmpegWriter> video, frames;
   if (!outputs.video_path.empty()) {

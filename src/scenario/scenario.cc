@@ -540,6 +540,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     rs.overlays = r.Bool("overlays", rs.overlays);
     rs.shadows = r.Bool("shadows", rs.shadows);
     rs.reflections = r.Bool("reflections", rs.reflections);
+    rs.smooth_textures = r.Bool("smooth_textures", rs.smooth_textures);
     r.Done();
   }
 

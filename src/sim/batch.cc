@@ -1,18 +1,17 @@
 #include "sim/batch.h"
-#include "sim/interrupt.h"
 
 #include <algorithm>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <atomic>
-#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
+#include <thread>
+
+#include "common/allocator.h"
+#include "sim/interrupt.h"
 
 namespace ftlab {
 
@@ -67,14 +66,7 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
     }
     return;
   }
-#ifdef __GLIBC__
-  // Every run allocates megabyte blocks (mjData, model copy, plans). glibc serves those with fresh
-  // mmap'd pages and returns them on free; the page faults of parallel runs then serialise on the
-  // process's memory-map lock (measured: 1.5-1.7x on 2 cores for short runs, 1.9x with this).
-  // Keeping them in the heap lets later runs reuse already-mapped pages.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+  KeepLargeAllocationsInHeap();  // page faults would serialise the runs (common/allocator.h)
   std::atomic<size_t> next{0};
   std::vector<std::thread> pool;
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(n)); ++j) {

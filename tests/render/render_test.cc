@@ -75,6 +75,44 @@ TEST(Renderer, ToolIsWhereTheCameraLooksAndImagesRepeat) {
   EXPECT_THROW(OffscreenRenderer(arm.model(), 5000, 100, false), RenderError);
 }
 
+// The direct path (no MSAA: OSMesa's buffer read in place, RGBA bottom-up converted by us) against
+// MuJoCo's own read-back (mjr_readPixels of the 4x MSAA offscreen buffer), and nearest against
+// trilinear textures: the same picture up to anti-aliased edges - channel order, row order and
+// framing included.
+TEST(Renderer, DirectBufferMatchesMujocosReadBack) {
+  const ArmModel arm = Arm();
+  MjDataPtr d = arm.MakeData();
+  const Vec6 q = (Vec6() << 0.3, -1.2, 1.5, -1.8, -1.57, 0).finished();
+  for (int i = 0; i < 6; ++i) d->qpos[arm.qpos_adr(i)] = q[i];
+  mj_forward(arm.model(), d.get());
+  CameraSpec cam;
+  cam.lookat = Vec3(0.3, 0.0, 0.3);
+  cam.distance = 1.5;
+  cam.azimuth = 120;
+  cam.elevation = -25;
+  const int w = 320, h = 240;
+  OffscreenRenderer direct(arm.model(), w, h, /*multisample=*/false, false, false, /*smooth=*/false);
+  OffscreenRenderer msaa(arm.model(), w, h, /*multisample=*/true, false, false, /*smooth=*/true);
+  OffscreenRenderer direct_smooth(arm.model(), w, h, false, false, false, true);
+  const auto a = direct.Render(d.get(), cam, Overlay{}, arm.tcp_site());
+  const auto b = msaa.Render(d.get(), cam, Overlay{}, arm.tcp_site());
+  const auto c = direct_smooth.Render(d.get(), cam, Overlay{}, arm.tcp_site());
+  EXPECT_LT(MeanAbsDiff(a, b), 3.0);
+  EXPECT_LT(MeanAbsDiff(a, c), 2.0);
+  // Rows top-down in both: the floor fills the bottom rows, the dark background the top ones.
+  auto row_mean = [&](const std::vector<unsigned char>& img, int y) {
+    double m = 0;
+    for (int x = 0; x < w * 3; ++x) m += img[y * w * 3 + x];
+    return m / (w * 3);
+  };
+  EXPECT_NEAR(row_mean(a, h - 2), row_mean(b, h - 2), 3.0);
+  EXPECT_NEAR(row_mean(a, 1), row_mean(b, 1), 3.0);
+  // A flipped or channel-swapped image would be far off.
+  std::vector<unsigned char> flipped(a.size());
+  for (int y = 0; y < h; ++y) std::copy_n(a.begin() + (h - 1 - y) * w * 3, w * 3, flipped.begin() + y * w * 3);
+  EXPECT_GT(MeanAbsDiff(flipped, b), 10.0);
+}
+
 class VideoTest : public ::testing::Test {
  protected:
   void SetUp() override {
