@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include <mujoco/mujoco.h>
+
 #include "common/allocator.h"
 #include "sim/batch.h"
 
@@ -54,6 +56,35 @@ int main(int argc, char** argv) {
     std::printf("%-34s %5zu %10.3f %10.3f %7.2fx %10s\n", c.file, runs, best[0], best[1],
                 best[0] / best[1], same ? "yes" : "NO");
   }
-  std::printf("jobs = %d\n", jobs);
+  // The machine's own ceiling right now: the same CPU-bound work (bare mj_step on the shipped arm)
+  // once on one thread, then on `jobs` threads at the same time, each with its own model and data.
+  {
+    char err[300] = "";
+    mjModel* m = mj_loadXML("mjcf/arm6.xml", nullptr, err, sizeof(err));
+    if (m) {
+      auto work = [&] {
+        mjModel* mm = mj_copyModel(nullptr, m);
+        mjData* d = mj_makeData(mm);
+        for (int k = 0; k < 20000; ++k) mj_step(mm, d);
+        mj_deleteData(d);
+        mj_deleteModel(mm);
+      };
+      double one = 1e300, many = 1e300;
+      for (int r = 0; r < repeat; ++r) {
+        auto t0 = Clock::now();
+        work();
+        one = std::min(one, std::chrono::duration<double>(Clock::now() - t0).count());
+        t0 = Clock::now();
+        std::vector<std::thread> pool;
+        for (int j = 0; j < jobs; ++j) pool.emplace_back(work);
+        for (auto& t : pool) t.join();
+        many = std::min(many, std::chrono::duration<double>(Clock::now() - t0).count());
+      }
+      std::printf("%-34s %5d %10.3f %10.3f %7.2fx %10s\n", "ceiling: independent mj_step loops",
+                  jobs, jobs * one, many, jobs * one / many, "-");
+      mj_deleteModel(m);
+    }
+  }
+  std::printf("jobs = %d (the ceiling row: %d loops one after another vs at the same time)\n", jobs, jobs);
   return all_same ? 0 : 1;
 }

@@ -67,17 +67,20 @@ double DistanceToPolyline(const std::vector<Vec3>& path, const Vec3& x, size_t l
   if (path.empty()) return 0.0;
   hi = std::min(hi, path.size() - 1);
   lo = std::min(lo, hi);
-  double best = (x - path[lo]).norm();
+  // Squared distances in the loop, one square root at the end (the run loop calls this every
+  // controller sample over a few hundred segments).
+  double best = (x - path[lo]).squaredNorm();
   size_t best_k = lo;
   for (size_t k = lo; k < hi; ++k) {
-    const Vec3 a = path[k], ab = path[k + 1] - a;
+    const Vec3& a = path[k];
+    const Vec3 ab = path[k + 1] - a, ax = x - a;
     const double len2 = ab.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    const double d = (a + u * ab - x).norm();
-    if (d < best) best = d, best_k = k;
+    const double u = len2 > 0 ? std::clamp(ax.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d2 = (u * ab - ax).squaredNorm();
+    if (d2 < best) best = d2, best_k = k;
   }
   if (nearest) *nearest = best_k;
-  return best;
+  return std::sqrt(best);
 }
 
 }  // namespace ftlab

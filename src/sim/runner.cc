@@ -778,10 +778,18 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         acc.Add(t, state.p_BT, state.q);
       }
       if (in_move) {
-        const size_t lo = st.contour_index > 50 ? st.contour_index - 50 : 0;
-        st.contour_max = std::max(st.contour_max, DistanceToPolyline(target.planned_path, state.p_BT,
-                                                                     lo, st.contour_index + 200,
-                                                                     &st.contour_index));
+        // Nearest segment near the last one; the window widens while the nearest point sits on its
+        // edge, so this is the path's local minimum around the tool, for a fraction of the cost of
+        // a wide fixed window.
+        const std::vector<Vec3>& path = target.planned_path;
+        size_t lo = st.contour_index > 8 ? st.contour_index - 8 : 0, hi = st.contour_index + 24;
+        double dist = DistanceToPolyline(path, state.p_BT, lo, hi, &st.contour_index);
+        while ((st.contour_index == lo && lo > 0) || (st.contour_index + 1 >= hi && hi + 1 < path.size())) {
+          lo = lo > 32 ? lo - 32 : 0;
+          hi += 32;
+          dist = DistanceToPolyline(path, state.p_BT, lo, hi, &st.contour_index);
+        }
+        st.contour_max = std::max(st.contour_max, dist);
       }
       Vec6 tau_ikine = Vec6::Constant(kNaN), tau_load = Vec6::Constant(kNaN);
       if (!loads.empty()) {

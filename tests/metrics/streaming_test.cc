@@ -142,3 +142,23 @@ TEST(Streaming, PositioningEqualsTheBatchAnalysis) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// Hand-derived distances to the polyline (0,0,0) -> (1,0,0) -> (1,1,0).
+TEST(Polyline, DistanceToSegmentsAndCorners) {
+  const std::vector<Vec3> path = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)};
+  size_t k = 99;
+  EXPECT_DOUBLE_EQ(DistanceToPolyline(path, Vec3(0.5, 0.3, 0.4), 0, 10, &k), 0.5);  // above segment 0
+  EXPECT_EQ(k, 0u);
+  EXPECT_DOUBLE_EQ(DistanceToPolyline(path, Vec3(1.2, 0.7, 0), 0, 10, &k), 0.2);  // beside segment 1
+  EXPECT_EQ(k, 1u);
+  EXPECT_DOUBLE_EQ(DistanceToPolyline(path, Vec3(-3, 4, 0), 0, 10), 5.0);  // beyond the start
+  EXPECT_DOUBLE_EQ(DistanceToPolyline(path, Vec3(1, 1, 2), 0, 10), 2.0);   // above the end
+  // The search window: only segment 1 -> the corner point (1,0,0) is nearest on it.
+  EXPECT_DOUBLE_EQ(DistanceToPolyline(path, Vec3(0.5, -0.5, 0), 1, 10), std::sqrt(0.5));
+}
+
+}  // namespace
+}  // namespace ftlab
