@@ -252,12 +252,19 @@ int main(int argc, char** argv) {
       std::printf("%-36s %16s %16s\n", "metric", "before", "after");
       auto cell = [](const nlohmann::json& m, const std::string& k) {
         const auto it = m.find(k);
-        return it == m.end() ? std::string("n/a") : it->dump();
+        if (it == m.end()) return std::string("n/a");
+        if (it->is_number()) return Num(it->get<double>());
+        if (it->is_array()) {
+          std::string out;
+          for (const auto& x : *it) out += (out.empty() ? "" : ",") + (x.is_number() ? Num(x.get<double>()) : x.dump());
+          return out;
+        }
+        return it->dump();
       };
       std::printf("%-36s %16s %16s\n", "gain", Num(r.before.value).c_str(), Num(r.after.value).c_str());
       for (const auto& k : r.criteria_metrics) {
-        std::printf("%-36s %16s %16s\n", k.c_str(), cell(r.before.metrics, k).substr(0, 16).c_str(),
-                    cell(r.after.metrics, k).substr(0, 16).c_str());
+        std::printf("%-36s %16s %16s\n", k.c_str(), cell(r.before.metrics, k).c_str(),
+                    cell(r.after.metrics, k).c_str());
       }
       std::printf("%-36s %16s %16s\n", "cost (s, + penalties)", Num(r.before.cost).c_str(),
                   Num(r.after.cost).c_str());
