@@ -135,19 +135,9 @@ void VectorStepAccumulator::Add(double t, const Vec3& y) {
 VectorStepMetrics VectorStepAccumulator::Result() const {
   VectorStepMetrics out;
   if (!any_settle_) return out;
-  std::vector<std::optional<double>> settling;
-  for (int c : stepping_) {
-    const StepMetrics m = comp_[c].Result();
-    if (m.overshoot_pct) out.overshoot_pct = std::max(out.overshoot_pct.value_or(0.0), *m.overshoot_pct);
-    settling.push_back(m.settling_time_s);
-    if (!m.settling_time_s) out.never_settles = true;
-  }
-  if (!settling.empty() && !out.never_settles) {
-    double worst = 0;
-    for (const auto& s : settling) worst = std::max(worst, *s);
-    out.settling_time_s = worst;
-    out.axis_spread_pct = SettlingSpreadPct(settling);
-  }
+  std::vector<StepMetrics> components;
+  for (int c : stepping_) components.push_back(comp_[c].Result());
+  CombineComponentSteps(components, &out);
   if (!out.never_settles) {
     const double settle_abs = t0_ + out.settling_time_s.value_or(0.0);
     out.steady_state_error_abs = err_tail_.Mean(settle_abs);

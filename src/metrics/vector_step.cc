@@ -7,6 +7,21 @@
 
 namespace ftlab {
 
+void CombineComponentSteps(const std::vector<StepMetrics>& components, VectorStepMetrics* out) {
+  std::vector<std::optional<double>> settling;
+  for (const StepMetrics& m : components) {
+    if (m.overshoot_pct) out->overshoot_pct = std::max(out->overshoot_pct.value_or(0.0), *m.overshoot_pct);
+    settling.push_back(m.settling_time_s);
+    if (!m.settling_time_s) out->never_settles = true;
+  }
+  if (!settling.empty() && !out->never_settles) {
+    double worst = 0;
+    for (const auto& s : settling) worst = std::max(worst, *s);
+    out->settling_time_s = worst;
+    out->axis_spread_pct = SettlingSpreadPct(settling);
+  }
+}
+
 VectorStepMetrics AnalyzeVectorStep(const std::vector<double>& t, const std::vector<Vec3>& y,
                                     const Vec3& y0, const Vec3& y1, double t0, double t_settle_end,
                                     double t_phase_end, double t_load, double load_modulus,
@@ -19,21 +34,13 @@ VectorStepMetrics AnalyzeVectorStep(const std::vector<double>& t, const std::vec
 
   // Per stepping component: overshoot and settling within the settle window.
   const double modulus = (y1 - y0).norm();
-  std::vector<std::optional<double>> settling;
+  std::vector<StepMetrics> components;
   for (int c = 0; c < 3 && modulus > 0; ++c) {
     if (std::abs(y1[c] - y0[c]) < 0.05 * modulus) continue;
     for (size_t k = 0; k < n; ++k) comp[k] = y[k][c];
-    const StepMetrics m = AnalyzeStep(t, comp, y0[c], y1[c], t0, t_settle_end);
-    if (m.overshoot_pct) out.overshoot_pct = std::max(out.overshoot_pct.value_or(0.0), *m.overshoot_pct);
-    settling.push_back(m.settling_time_s);
-    if (!m.settling_time_s) out.never_settles = true;
+    components.push_back(AnalyzeStep(t, comp, y0[c], y1[c], t0, t_settle_end));
   }
-  if (!settling.empty() && !out.never_settles) {
-    double worst = 0;
-    for (const auto& s : settling) worst = std::max(worst, *s);
-    out.settling_time_s = worst;
-    out.axis_spread_pct = SettlingSpreadPct(settling);
-  }
+  CombineComponentSteps(components, &out);
   // Steady state of the vector error over the last 10% of the settled window.
   if (!out.never_settles) {
     const double settle_abs = t0 + out.settling_time_s.value_or(0.0);

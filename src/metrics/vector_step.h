@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/types.h"
+#include "metrics/step_metrics.h"
 
 namespace ftlab {
 
@@ -19,6 +20,10 @@ struct VectorStepMetrics {
   std::optional<double> recovery_time_s;      ///< from t_load, band 2% of the load's modulus
   bool never_settles = false;                 ///< a stepping component left its band at the end
 };
+
+/// Folds the step metrics of the stepping components into `out`: the largest overshoot, the
+/// slowest settling and the axis spread, or never_settles if one component does not settle.
+void CombineComponentSteps(const std::vector<StepMetrics>& components, VectorStepMetrics* out);
 
 /// y(t) steps from y0 to y1 at t0 (components stepping >= 5% of |y1 - y0|). Settling and steady
 /// state are judged in [t0, t_settle_end] (up to the load); RMS over [t0, t_phase_end]; the load

@@ -16,6 +16,14 @@ namespace fs = std::filesystem;
 
 ArmModel Arm() { return ArmModel::Load(test::ShippedArm(false)); }
 
+// mjData of `arm` at joint positions q, after mj_forward.
+MjDataPtr Posed(const ArmModel& arm, const Vec6& q) {
+  MjDataPtr d = arm.MakeData();
+  for (int i = 0; i < 6; ++i) d->qpos[arm.qpos_adr(i)] = q[i];
+  mj_forward(arm.model(), d.get());
+  return d;
+}
+
 // Decodes frame `index` of a video to RGB with ffmpeg.
 std::vector<unsigned char> DecodeFrame(const std::string& video, int index, int w, int h) {
   const std::string raw = test::TempDir("decode") + "/f.rgb";
@@ -45,10 +53,7 @@ long FrameCount(const std::string& video) {
 
 TEST(Renderer, ToolIsWhereTheCameraLooksAndImagesRepeat) {
   const ArmModel arm = Arm();
-  MjDataPtr d = arm.MakeData();
-  const Vec6 q = (Vec6() << 0, -1.57, 1.57, -1.57, -1.57, 0).finished();
-  for (int i = 0; i < 6; ++i) d->qpos[arm.qpos_adr(i)] = q[i];
-  mj_forward(arm.model(), d.get());
+  MjDataPtr d = Posed(arm, (Vec6() << 0, -1.57, 1.57, -1.57, -1.57, 0).finished());
   OffscreenRenderer r(arm.model(), 160, 120, false);
   CameraSpec cam;
   cam.track_tool = true;  // look at the TCP: it projects to the image centre
@@ -81,10 +86,7 @@ TEST(Renderer, ToolIsWhereTheCameraLooksAndImagesRepeat) {
 // framing included.
 TEST(Renderer, DirectBufferMatchesMujocosReadBack) {
   const ArmModel arm = Arm();
-  MjDataPtr d = arm.MakeData();
-  const Vec6 q = (Vec6() << 0.3, -1.2, 1.5, -1.8, -1.57, 0).finished();
-  for (int i = 0; i < 6; ++i) d->qpos[arm.qpos_adr(i)] = q[i];
-  mj_forward(arm.model(), d.get());
+  MjDataPtr d = Posed(arm, (Vec6() << 0.3, -1.2, 1.5, -1.8, -1.57, 0).finished());
   CameraSpec cam;
   cam.lookat = Vec3(0.3, 0.0, 0.3);
   cam.distance = 1.5;
