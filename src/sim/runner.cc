@@ -619,6 +619,14 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
   for (int w = 0; w < mjNWARNING; ++w) warnings_before[w] = d->warning[w].number;
   long sample = 0;
 
+  // Ends the run early: a divergence or fault (the diagnostic names the quantity) or an interrupt.
+  auto stop = [&](RunResult::Status status, const std::string& what, double t_stop) {
+    char at[48];
+    std::snprintf(at, sizeof(at), " at t = %.6f s", t_stop);
+    result.status = status;
+    result.diagnostic = what + at;
+    result.sim_time_s = t_stop;  // (MuJoCo resets d->time on bad qacc)
+  };
   const auto loop_start = std::chrono::steady_clock::now();
   for (long step = 0; step < n_steps; ++step) {
     mj_step1(m, d);  // positions, velocities, inertia, bias forces at the current time
@@ -628,11 +636,7 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
       // --- Sense.
       SenseArm(arm, d, &state);
       if (!state.q.allFinite() || !state.qd.allFinite()) {
-        char buf[160];
-        std::snprintf(buf, sizeof(buf), "non-finite joint state at t = %.6f s", t);
-        result.status = RunResult::Status::kDiverged;
-        result.diagnostic = buf;
-        result.sim_time_s = t;
+        stop(RunResult::Status::kDiverged, "non-finite joint state", t);
         break;
       }
 
@@ -643,12 +647,9 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         if (qd_max > s.max_joint_speed) {
           char buf[200];
           std::snprintf(buf, sizeof(buf),
-                        "joint '%s' overspeed: |qd| = %.3g rad/s > physics.max_joint_speed %.3g at "
-                        "t = %.6f s (unstable gains?)",
-                        arm.joint_names()[j].c_str(), qd_max, s.max_joint_speed, t);
-          result.status = RunResult::Status::kDiverged;
-          result.diagnostic = buf;
-          result.sim_time_s = t;
+                        "joint '%s' overspeed: |qd| = %.3g rad/s > physics.max_joint_speed %.3g",
+                        arm.joint_names()[j].c_str(), qd_max, s.max_joint_speed);
+          stop(RunResult::Status::kDiverged, buf, t);
           break;
         }
       }
@@ -675,14 +676,11 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
         const bool over_t = s.sensor.torque_range > 0 && tq > s.sensor.torque_range;
         if (over_f || over_t) {
           char buf[200];
-          std::snprintf(buf, sizeof(buf),
-                        "FT sensor overload: |%s| = %.4g %s > sensor.%s %.4g at t = %.6f s",
+          std::snprintf(buf, sizeof(buf), "FT sensor overload: |%s| = %.4g %s > sensor.%s %.4g",
                         over_f ? "F" : "T", over_f ? f : tq, over_f ? "N" : "N*m",
                         over_f ? "force_range" : "torque_range",
-                        over_f ? s.sensor.force_range : s.sensor.torque_range, t);
-          result.status = RunResult::Status::kDiverged;
-          result.diagnostic = buf;
-          result.sim_time_s = t;
+                        over_f ? s.sensor.force_range : s.sensor.torque_range);
+          stop(RunResult::Status::kDiverged, buf, t);
           break;
         }
       }
@@ -868,20 +866,13 @@ RunResult RunScenario(const Scenario& s, const ArmModel& arm, const RunOptions& 
 
     const std::string warning = NewWarning(d, warnings_before);
     if (!warning.empty()) {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), " at t = %.6f s", t);
-      result.status = RunResult::Status::kDiverged;
-      result.diagnostic = warning + buf;
-      result.sim_time_s = t;  // MuJoCo has reset d->time on bad qacc
+      stop(RunResult::Status::kDiverged, warning, t);
       break;
     }
     result.steps = step + 1;
     if (InterruptRequested()) {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "interrupted (signal %d) at t = %.6f s", InterruptSignal(), d->time);
-      result.status = RunResult::Status::kInterrupted;
-      result.diagnostic = buf;
-      result.sim_time_s = d->time;
+      stop(RunResult::Status::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
+           d->time);
       break;
     }
   }
