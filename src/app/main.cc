@@ -249,28 +249,7 @@ int main(int argc, char** argv) {
       ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
       const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
       ftlab::WriteFileAtomic(out, fragment);
-      std::printf("%-36s %16s %16s\n", "metric", "before", "after");
-      auto cell = [](const nlohmann::json& m, const std::string& k) {
-        const auto it = m.find(k);
-        if (it == m.end()) return std::string("n/a");
-        if (it->is_number()) return Num(it->get<double>());
-        if (it->is_array()) {
-          std::string out;
-          for (const auto& x : *it) out += (out.empty() ? "" : ",") + (x.is_number() ? Num(x.get<double>()) : x.dump());
-          return out;
-        }
-        return it->dump();
-      };
-      std::printf("%-36s %16s %16s\n", "gain", Num(r.before.value).c_str(), Num(r.after.value).c_str());
-      for (const auto& k : r.criteria_metrics) {
-        std::printf("%-36s %16s %16s\n", k.c_str(), cell(r.before.metrics, k).c_str(),
-                    cell(r.after.metrics, k).c_str());
-      }
-      std::printf("%-36s %16s %16s\n", "cost (s, + penalties)", Num(r.before.cost).c_str(),
-                  Num(r.after.cost).c_str());
-      for (const auto& v : r.after.violations) std::printf("after still violates: %s\n", v.c_str());
-      std::printf("equally good (the criteria cannot tell them apart): %s .. %s\n",
-                  Num(r.plateau_lo).c_str(), Num(r.plateau_hi).c_str());
+      std::printf("%s", ftlab::TuneSummary(r).c_str());
       std::printf("%zu runs; keys: ", r.history.size() + 1);
       for (const auto& k : r.keys) std::printf("%s ", k.c_str());
       std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());

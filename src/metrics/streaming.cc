@@ -26,17 +26,22 @@ void TailMean::Add(double t, double v) {
   // Any later end T >= t has its window start at or after T - 0.1 (T - t0) >= t - 0.1 (t - t0);
   // the margin keeps rounding from ever dropping a sample the final window would count.
   const double drop_before = t - 0.1 * (t - t0_) - 1e-9 * (1.0 + std::abs(t));
-  while (!kept_.empty() && kept_.front().first < drop_before) kept_.pop_front();
+  while (head_ < kept_.size() && kept_[head_].first < drop_before) ++head_;
+  if (head_ > 64 && 2 * head_ > kept_.size()) {
+    kept_.erase(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(head_));
+    head_ = 0;
+  }
 }
 
 std::optional<double> TailMean::Mean(double start) const {
-  if (kept_.empty()) return std::nullopt;
+  if (head_ >= kept_.size()) return std::nullopt;
   const double t_last = kept_.back().first;
   if (t_last < start) return std::nullopt;
   const double lo = t_last - 0.1 * (t_last - start);
   double sum = 0.0;
   long n = 0;
-  for (const auto& [t, v] : kept_) {
+  for (size_t i = head_; i < kept_.size(); ++i) {
+    const auto& [t, v] = kept_[i];
     if (t < lo) continue;
     sum += v;
     ++n;

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <array>
-#include <deque>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -41,11 +40,14 @@ class TailMean {
   explicit TailMean(double t0 = 0) : t0_(t0) {}
   void Add(double t, double v);
   std::optional<double> Mean(double start) const;
-  size_t kept() const { return kept_.size(); }
+  size_t kept() const { return kept_.size() - head_; }
 
  private:
   double t0_;
-  std::deque<std::pair<double, double>> kept_;
+  // kept_[head_..] are live; the dropped front is compacted away once it is half the vector, so
+  // the step loop allocates only while the window grows (amortised O(1), no per-block allocation).
+  std::vector<std::pair<double, double>> kept_;
+  size_t head_ = 0;
 };
 
 /// Streaming AnalyzeStep(t, y, y0, y1, t0, t_end).

@@ -321,18 +321,34 @@ double LoadEvent::Shape(double t) const {
   return std::clamp(std::min(up, down), 0.0, 1.0);
 }
 
-std::vector<std::string> ReadOverridesFile(const std::string& path) {
+namespace {
+
+// Reads and parses a YAML file (`what` names it in errors: "scenario", "overrides"): text only,
+// within the size/nesting guard, syntax errors as file:line:col.
+YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open overrides file");
+  if (!in) throw ScenarioError(path + ": cannot open " + what + " file");
   std::stringstream text;
   text << in.rdbuf();
-  CheckYamlShape(path, text.str());
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  const std::string s = text.str();
+  if (s.find('\0') != std::string::npos) {
+    throw ScenarioError(path + ": not a text file (contains NUL bytes)");
   }
+  CheckYamlShape(path, s);
+  try {
+    return YAML::Load(s);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ": cannot parse YAML: " + e.msg);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> ReadOverridesFile(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path, "overrides");
   std::vector<std::string> out;
   if (root.IsNull()) return out;
   if (!root.IsMap()) throw ScenarioError(path + ": expected a map of key.path: value overrides");
@@ -349,26 +365,7 @@ std::vector<std::string> ReadOverridesFile(const std::string& path) {
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;
-  YAML::Node root;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ScenarioError(path + ": cannot open scenario file");
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string s = text.str();
-    if (s.find('\0') != std::string::npos) {
-      throw ScenarioError(path + ": not a text file (contains NUL bytes)");
-    }
-    CheckYamlShape(path, s);
-    try {
-      root = YAML::Load(s);
-    } catch (const YAML::ParserException& e) {
-      throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                          std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-    } catch (const YAML::Exception& e) {
-      throw ScenarioError(path + ": cannot parse YAML: " + e.msg);
-    }
-  }
+  YAML::Node root = LoadYamlFile(path, "scenario");
   if (!root.IsMap()) throw ScenarioError(path + ": expected a YAML map of scenario keys");
   for (const auto& o : overrides) {
     std::string key;

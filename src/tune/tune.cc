@@ -22,8 +22,19 @@ constexpr double kRatioTolerance = 0.1;    // force/torque settling ratio within
 constexpr double kFaultCost = 1e4;         // exit 3 (overload, overspeed, NaN) or bad input
 constexpr double kNeverSettlesCost = 100;
 
+// A time in the objective, and how to tell "null" apart: a settling time is null when the signal
+// never settles (a failure, flagged per phase in `list`.`never_flag`) or does not step (no cost);
+// a recovery time is null when it never recovers (a failure: `load_peak` is set) or there is no
+// load (no cost).
+struct TimedMetric {
+  const char* name;
+  const char* load_peak;   // recovery times: the load's disturbance peak metric
+  const char* list;        // settling times: the per-phase list ...
+  const char* never_flag;  // ... and its never-settles flag
+};
+
 struct Criteria {
-  std::vector<const char*> primary;     // summed (s): settling and recovery times
+  std::vector<TimedMetric> primary;     // summed (s): settling and recovery times
   std::vector<const char*> overshoot;   // <= kMaxOvershootPct
   std::vector<const char*> spread;      // <= kMaxSpreadPct
   std::vector<const char*> sse;         // <= kMaxSsePct
@@ -33,13 +44,18 @@ struct Criteria {
 Criteria CriteriaFor(TuneLoop loop) {
   switch (loop) {
     case TuneLoop::kPosition:
-      return {{"settling_time_xyz_s"}, {"position_overshoot_pct", "joint_overshoot_pct"},
+      return {{{"settling_time_xyz_s", nullptr, "moves", "never_settles"}},
+              {"position_overshoot_pct", "joint_overshoot_pct"},
               {"settling_spread_xyz_pct"}, {}, false};
     case TuneLoop::kForce:
-      return {{"force_settling_time_s", "force_recovery_time_s"}, {"force_overshoot_pct"},
+      return {{{"force_settling_time_s", nullptr, "force_phases", "force_never_settles"},
+               {"force_recovery_time_s", "force_disturbance_peak_N", nullptr, nullptr}},
+              {"force_overshoot_pct"},
               {"force_axis_settling_spread_pct"}, {"force_steady_state_error_pct"}, true};
     case TuneLoop::kTorque:
-      return {{"torque_settling_time_s", "torque_recovery_time_s"}, {"torque_overshoot_pct"},
+      return {{{"torque_settling_time_s", nullptr, "force_phases", "torque_never_settles"},
+               {"torque_recovery_time_s", "torque_disturbance_peak_Nm", nullptr, nullptr}},
+              {"torque_overshoot_pct"},
               {"torque_axis_settling_spread_pct"}, {"torque_steady_state_error_pct"}, true};
   }
   return {};
@@ -48,7 +64,8 @@ Criteria CriteriaFor(TuneLoop loop) {
 std::vector<std::string> CriteriaMetrics(TuneLoop loop) {
   const Criteria c = CriteriaFor(loop);
   std::vector<std::string> out;
-  for (const auto* v : {&c.primary, &c.overshoot, &c.spread, &c.sse}) out.insert(out.end(), v->begin(), v->end());
+  for (const auto& p : c.primary) out.push_back(p.name);
+  for (const auto* v : {&c.overshoot, &c.spread, &c.sse}) out.insert(out.end(), v->begin(), v->end());
   if (c.ratio) out.push_back("force_torque_settling_ratio");
   return out;
 }
@@ -77,35 +94,22 @@ void Score(TuneLoop loop, TuneEval* e) {
   }
   const Criteria c = CriteriaFor(loop);
   double cost = 0;
-  for (const char* name : c.primary) {
-    const auto it = e->metrics.find(name);
-    if (it == e->metrics.end()) continue;
-    const auto v = Largest(e->metrics, name);
-    if (!v) {
-      // null: never settles / recovers - or, for a recovery time, there is no load to recover from
-      const std::string n = name;
-      const char* peak = n == "force_recovery_time_s"    ? "force_disturbance_peak_N"
-                         : n == "torque_recovery_time_s" ? "torque_disturbance_peak_Nm"
-                                                         : nullptr;
-      bool applies = peak && !e->metrics.value(peak, nlohmann::json()).is_null();
-      if (!peak) {  // a settling time is null when the signal never settles - or does not step
-        const char* list = n == "force_settling_time_s"    ? "force_phases"
-                           : n == "torque_settling_time_s" ? "force_phases"
-                                                           : "moves";
-        const char* flag = n == "force_settling_time_s"    ? "force_never_settles"
-                           : n == "torque_settling_time_s" ? "torque_never_settles"
-                                                           : "never_settles";
-        for (const auto& ph : e->metrics.value(list, nlohmann::json::array())) {
-          if (ph.value(flag, false)) applies = true;
-        }
-      }
-      if (applies) {
-        cost += kNeverSettlesCost;
-        e->violations.push_back(std::string(name) + " null (never settles)");
-      }
+  for (const TimedMetric& p : c.primary) {
+    if (e->metrics.find(p.name) == e->metrics.end()) continue;
+    if (const auto v = Largest(e->metrics, p.name)) {
+      cost += *v;
       continue;
     }
-    cost += *v;
+    bool fails = p.load_peak && !e->metrics.value(p.load_peak, nlohmann::json()).is_null();
+    if (p.list) {
+      for (const auto& ph : e->metrics.value(p.list, nlohmann::json::array())) {
+        if (ph.value(p.never_flag, false)) fails = true;
+      }
+    }
+    if (fails) {
+      cost += kNeverSettlesCost;
+      e->violations.push_back(std::string(p.name) + " null (never settles)");
+    }
   }
   auto limit = [&](const std::vector<const char*>& names, double max) {
     for (const char* name : names) {
@@ -287,6 +291,36 @@ TuneResult Tune(const std::string& file, const TuneOptions& o) {
   }
   progress.Done();
   return res;
+}
+
+std::string TuneSummary(const TuneResult& r) {
+  auto cell = [](const nlohmann::json& m, const std::string& k) {
+    const auto it = m.find(k);
+    if (it == m.end()) return std::string("n/a");
+    if (it->is_number()) return Num(it->get<double>());
+    if (it->is_array()) {
+      std::string out;
+      for (const auto& x : *it) {
+        out += (out.empty() ? "" : ",") + (x.is_number() ? Num(x.get<double>()) : x.dump());
+      }
+      return out;
+    }
+    return it->dump();
+  };
+  std::string out;
+  char line[256];
+  auto row = [&](const std::string& name, const std::string& before, const std::string& after) {
+    std::snprintf(line, sizeof(line), "%-36s %16s %16s\n", name.c_str(), before.c_str(), after.c_str());
+    out += line;
+  };
+  row("metric", "before", "after");
+  row("gain", Num(r.before.value), Num(r.after.value));
+  for (const auto& k : r.criteria_metrics) row(k, cell(r.before.metrics, k), cell(r.after.metrics, k));
+  row("cost (s, + penalties)", Num(r.before.cost), Num(r.after.cost));
+  for (const auto& v : r.after.violations) out += "after still violates: " + v + "\n";
+  out += "equally good (the criteria cannot tell them apart): " + Num(r.plateau_lo) + " .. " +
+         Num(r.plateau_hi) + "\n";
+  return out;
 }
 
 std::string TuneFragment(const std::string& file, const TuneOptions& o, const TuneResult& r) {

@@ -54,6 +54,10 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
 /// Runs the search. Deterministic: the same scenario gives the same gains.
 TuneResult Tune(const std::string& file, const TuneOptions& options);
 
+/// The before/after table of the gain, the criteria's metrics and the cost, the violations left,
+/// and the equally-good range (what `ftlab tune` prints).
+std::string TuneSummary(const TuneResult& r);
+
 /// The tuned gains as a scenario fragment (YAML map of key paths; `--set-file` reads it), with the
 /// criteria's metrics before and after as comments.
 std::string TuneFragment(const std::string& file, const TuneOptions& options, const TuneResult& r);
