@@ -34,6 +34,7 @@ add_library(ftlab_math STATIC
   src/control/pid.cc
   src/control/position_regulator.cc
   src/control/ft_feedback.cc
+  src/control/laws.cc
   src/drives/dc_motor.cc
   src/plan/profile.cc
   src/metrics/step_metrics.cc
@@ -41,11 +42,12 @@ add_library(ftlab_math STATIC
   src/metrics/positioning.cc
   src/metrics/vector_step.cc
   src/metrics/streaming.cc
+  src/metrics/run_metrics.cc
   src/common/progress.cc
   src/common/allocator.cc
 )
 target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 
 # Everything that touches MuJoCo, files or scenarios.
@@ -55,12 +57,20 @@ add_library(ftlab_lib STATIC
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc
   src/scenario/scenario.cc
-  src/sim/mujoco_errors.cc
-  src/sim/arm_model.cc
-  src/sim/arm_state.cc
+  src/scenario/run_plan.cc
+  src/model/mujoco_errors.cc
+  src/model/arm_model.cc
+  src/model/arm_state.cc
+  src/sim/session.cc
+  src/sim/feedback.cc
+  src/sim/loads.cc
+  src/sim/drive_stage.cc
+  src/sim/faults.cc
+  src/sim/tasks.cc
+  src/sim/timeseries_log.cc
   src/sim/runner.cc
   src/sim/batch.cc
-  src/sim/interrupt.cc
+  src/common/interrupt.cc
   src/tune/tune.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc

@@ -19,7 +19,7 @@
 
 #include "ik/ik_solver.h"
 #include "orientation/rotation.h"
-#include "sim/arm_state.h"
+#include "model/arm_state.h"
 
 namespace {
 

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   bool all_same = true;
   for (const std::string& f : files) {
     ftlab::Scenario s = ftlab::LoadScenario(f, sets);
-    const ftlab::ArmModel arm = ftlab::PrepareScenario(&s);
+    const ftlab::RunPlan plan = ftlab::PlanScenario(s);
     double run_best = 1e300, bare_best = 1e300, loop_best = 1e300;
     long steps = 0;
     double sim_time = 0;
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       o.out_dir = out.string();
       o.record = &rec;
       o.write_outputs = outputs;
-      const ftlab::RunResult res = ftlab::RunScenario(s, arm, o);  // with all outputs on disk
+      const ftlab::RunResult res = ftlab::RunScenario(s, plan, o);  // with all outputs on disk
       run_best = std::min(run_best, res.wall_time_s);
       loop_best = std::min(loop_best, res.loop_time_s);
       steps = res.steps;

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 namespace ftlab::test {
 

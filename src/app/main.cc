@@ -19,13 +19,13 @@
 #include "orientation/orientation_json.h"
 #include "orientation/rotation.h"
 #include "scenario/scenario.h"
-#include "sim/arm_model.h"
-#include "sim/mujoco_errors.h"
+#include "model/arm_model.h"
+#include "model/mujoco_errors.h"
 #include "render/replay.h"
 #include "render/renderer.h"
 #include "render/video.h"
 #include "sim/batch.h"
-#include "sim/interrupt.h"
+#include "common/interrupt.h"
 #include "tune/tune.h"
 #include "sim/runner.h"
 
@@ -60,7 +60,7 @@ double ParseNumber(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size()) throw std::invalid_argument("'" + text + "' is not a number");
+  if (used != text.size()) throw ftlab::InputError("'" + text + "' is not a number");
   return x;
 }
 
@@ -102,6 +102,7 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
     std::printf("  expect %-32s %-14s %-24s %s\n", c.bound.metric.c_str(), value.c_str(),
                 BoundText(c.bound).c_str(), c.pass ? "pass" : "FAIL");
   }
+  for (const auto& f : r.failures) std::printf("FAILED: %s\n", f.c_str());
 }
 
 }  // namespace
@@ -257,10 +258,10 @@ int main(int argc, char** argv) {
     }
     if (*run) {
       ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
-      const ftlab::ArmModel arm = ftlab::PrepareScenario(&s);
+      const ftlab::RunPlan plan = ftlab::PlanScenario(s);
       ftlab::RunOptions options;
       options.out_dir = out_dir;
-      const ftlab::RunResult r = ftlab::RunScenario(s, arm, options);
+      const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
       PrintSummary(s, r);
       if (r.status == ftlab::RunResult::Status::kInterrupted) {
         std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
@@ -424,7 +425,7 @@ int main(int argc, char** argv) {
     if (*validate) {
       for (const auto& p : validate_paths) {
         ftlab::Scenario s = ftlab::LoadScenario(p, sets);
-        ftlab::PrepareScenario(&s);
+        ftlab::PlanScenario(s);
         std::printf("%s: ok (%s, %zu phases, %zu loads, %zu expect bounds)\n", p.c_str(),
                     s.name.c_str(), s.phases.size(), s.loads.size(), s.expect.size());
       }
@@ -433,14 +434,12 @@ int main(int argc, char** argv) {
   } catch (const ftlab::Interrupted& e) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return 128 + ftlab::InterruptSignal();
-  } catch (const std::exception& e) {
+  } catch (const ftlab::InputError& e) {
     // Bad input (files, scenarios, models, orientations, outputs) is one clear line and exit 2.
-    const bool input = dynamic_cast<const ftlab::ScenarioError*>(&e) ||
-                       dynamic_cast<const ftlab::ModelError*>(&e) ||
-                       dynamic_cast<const ftlab::IoError*>(&e) ||
-                       dynamic_cast<const ftlab::RenderError*>(&e) ||
-                       dynamic_cast<const std::invalid_argument*>(&e);
-    std::fprintf(stderr, "ftlab: %s%s\n", input ? "" : "internal error: ", e.what());
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
     return kExitBadInput;
   }
   return 0;

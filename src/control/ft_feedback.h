@@ -11,12 +11,6 @@
 
 namespace ftlab {
 
-/// A force (N) and a torque (N*m) about a stated point, in a stated frame.
-struct Wrench {
-  Vec3 f = Vec3::Zero();
-  Vec3 t = Vec3::Zero();
-};
-
 /// The wrench the tool exerts on the environment, about the TCP, in the frame of the inputs (W),
 /// from a raw FT reading (what the flange exerts on the sensor's tool side, in S, torque about
 /// the site), quasi-statically: the tool-side mass m (COM c_W) is subtracted with gravity g_W.
@@ -92,21 +86,30 @@ class FtSensorModel {
   double next_sample_ = 0.0;
 };
 
+/// Integral-only PID gains (ki in 1/s).
+inline PidGains IntegralGains(double ki) {
+  PidGains g;
+  g.ki = ki;
+  return g;
+}
+
 /// Gains of the 3-D force and torque regulators (the same PID on each axis: identical dynamics
 /// along X, Y, Z). Output U = ff * setpoint + PID(setpoint - feedback).
 struct FtRegulatorGains {
-  PidGains force;              ///< on the force error (N -> N)
-  PidGains torque;             ///< on the torque error (N*m -> N*m)
+  /// ki = 800 1/s on force and torque (README: chosen by the solref sweep); kp = kd = 0.
+  PidGains force = IntegralGains(800.0);   ///< on the force error (N -> N)
+  PidGains torque = IntegralGains(800.0);  ///< on the torque error (N*m -> N*m)
   bool feedforward = true;     ///< add the setpoint itself (J^T F_p alone settles in the contact)
   /// s: time constant tau_c of the environment's response to a commanded wrench, modelled as
   /// 1/(tau_c s + 1)^2 (MuJoCo's critically damped soft constraint, solref = (tau_c, 1)).
-  /// 0: no model (plain eq. 13: PID on F_p - F_r, feed-forward F_p).
-  double reference_time_constant = 0.0;
+  /// 0: no model (plain eq. 13: PID on F_p - F_r, feed-forward F_p). Default: identified on
+  /// arm6 (README: a J^T force step's response ~ 1/(tau s + 1)^2, tau ~ 3 ms for solref 2..20 ms).
+  double reference_time_constant = 0.003;
   /// s: desired response tau_d. The setpoint goes through 1/(tau_d s + 1)^2 giving F_d, and the
   /// feed-forward inverts the environment: u = F_d + 2 tau_c dF_d + tau_c^2 ddF_d, so the wrench
   /// follows F_d whatever the environment's stiffness; the PIDs act on F_d - F_r (0 nominally:
   /// no wind-up on steps; loads and model errors are integrated away). 0 = tau_c (u = F_d).
-  double response_time_constant = 0.0;
+  double response_time_constant = 0.004;
 };
 
 /// Eqs. 13-14: dF = F_p - F_r, dT = T_p - T_r (reported), U_F = [F_p] + PID_F(F_m - F_r),

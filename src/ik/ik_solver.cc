@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "orientation/rotation.h"
-#include "sim/arm_state.h"
+#include "model/arm_state.h"
 
 namespace ftlab {
 namespace {
@@ -50,7 +50,7 @@ IkResidualForm ParseIkResidualForm(const std::string& name) {
   if (name == "axis-angle") return IkResidualForm::kAxisAngle;
   if (name == "rpy") return IkResidualForm::kRpy;
   if (name == "rotvec") return IkResidualForm::kRotationVector;
-  throw std::invalid_argument("unknown IK residual form '" + name +
+  throw InputError("unknown IK residual form '" + name +
                               "'; expected oa, axis-angle, rpy or rotvec");
 }
 
@@ -67,7 +67,7 @@ std::string IkResidualFormName(IkResidualForm form) {
 IkDerivatives ParseIkDerivatives(const std::string& name) {
   if (name == "jacobian-free") return IkDerivatives::kJacobianFree;
   if (name == "analytic") return IkDerivatives::kAnalytic;
-  throw std::invalid_argument("unknown IK mode '" + name + "'; expected jacobian-free or analytic");
+  throw InputError("unknown IK mode '" + name + "'; expected jacobian-free or analytic");
 }
 
 std::string IkDerivativesName(IkDerivatives mode) {
@@ -356,7 +356,7 @@ Vec6 IkSolver::NominalPose() const {
 
 IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("IkOptions: " + why);
+  if (!options.IsValid(&why)) throw InputError("IkOptions: " + why);
   const auto start = Clock::now();
   Impl& im = *impl_;
   const PreparedTarget t(target);

@@ -9,9 +9,10 @@
 #include <memory>
 #include <string>
 
+#include "common/errors.h"
 #include "common/types.h"
 #include "orientation/rotation.h"
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 namespace ftlab {
 
@@ -32,10 +33,10 @@ enum class IkResidualForm { kOa, kAxisAngle, kRpy, kRotationVector };
 /// Analytic: mj_jacSite with the chain rule of the residual form.
 enum class IkDerivatives { kJacobianFree, kAnalytic };
 
-/// Parses "oa", "axis-angle", "rpy", "rotvec"; throws std::invalid_argument.
+/// Parses "oa", "axis-angle", "rpy", "rotvec"; throws InputError.
 IkResidualForm ParseIkResidualForm(const std::string& name);
 std::string IkResidualFormName(IkResidualForm form);
-/// Parses "jacobian-free", "analytic"; throws std::invalid_argument.
+/// Parses "jacobian-free", "analytic"; throws InputError.
 IkDerivatives ParseIkDerivatives(const std::string& name);
 std::string IkDerivativesName(IkDerivatives mode);
 /// The residual the seed pairs with an orientation form: oa -> kOa, axis-angle -> kAxisAngle,
@@ -91,7 +92,7 @@ class IkSolver {
   ~IkSolver();
 
   /// Solves from `seed` (or, if null, the nominal mid-range pose), then random restarts within
-  /// the limits until converged, out of budget or out of restarts. Throws std::invalid_argument
+  /// the limits until converged, out of budget or out of restarts. Throws InputError
   /// for invalid options; non-convergence is a status (IkResult::converged = false).
   IkResult Solve(const IkTarget& target, const Vec6* seed, const IkOptions& options);
 

@@ -1,6 +1,7 @@
 // Files that appear under their final name only when complete (temporary name, then rename).
 #pragma once
 
+#include "common/errors.h"
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -8,9 +9,9 @@
 namespace ftlab {
 
 /// I/O failure (cannot create, write or rename an output). Maps to exit code 2.
-class IoError : public std::runtime_error {
+class IoError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// Writes to "<path>.partial"; Commit() flushes, fsyncs and renames it to `path`. If the object is

@@ -48,7 +48,8 @@ StepMetrics AnalyzeStep(const std::vector<double>& t, const std::vector<double>&
     settle_abs = t0 + *out.settling_time_s;
   }
   const double t_last = t[e - 1];
-  const auto [sb, se] = Window(t, t_last - 0.1 * (t_last - settle_abs), t_last);
+  auto [sb, se] = Window(t, t_last - 0.1 * (t_last - settle_abs), t_last);
+  sb = std::min(sb, e >= b + kSteadyStateMinSamples ? e - kSteadyStateMinSamples : b);
   double sum_abs = 0.0;
   for (size_t i = sb; i < se; ++i) sum_abs += std::abs(y[i] - y1);
   out.steady_state_error_abs = sum_abs / static_cast<double>(se - sb);

@@ -2,10 +2,15 @@
 // (pure math; recomputable from timeseries.csv).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
 namespace ftlab {
+
+/// The steady-state error is the mean over the last 10% of the settled window, and over at least
+/// this many samples at the end of the window (shared/METRICS.md).
+constexpr size_t kSteadyStateMinSamples = 3;
 
 /// Metrics of one regulated signal y(t) whose setpoint steps from y0 to y1 at t0.
 struct StepMetrics {

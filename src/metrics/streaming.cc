@@ -26,7 +26,7 @@ void TailMean::Add(double t, double v) {
   // Any later end T >= t has its window start at or after T - 0.1 (T - t0) >= t - 0.1 (t - t0);
   // the margin keeps rounding from ever dropping a sample the final window would count.
   const double drop_before = t - 0.1 * (t - t0_) - 1e-9 * (1.0 + std::abs(t));
-  while (head_ < kept_.size() && kept_[head_].first < drop_before) ++head_;
+  while (kept_.size() - head_ > kSteadyStateMinSamples && kept_[head_].first < drop_before) ++head_;
   if (head_ > 64 && 2 * head_ > kept_.size()) {
     kept_.erase(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(head_));
     head_ = 0;
@@ -42,7 +42,7 @@ std::optional<double> TailMean::Mean(double start) const {
   long n = 0;
   for (size_t i = head_; i < kept_.size(); ++i) {
     const auto& [t, v] = kept_[i];
-    if (t < lo) continue;
+    if (t < lo && i + kSteadyStateMinSamples < kept_.size()) continue;
     sum += v;
     ++n;
   }
@@ -125,12 +125,13 @@ VectorStepAccumulator::VectorStepAccumulator(const Vec3& y0, const Vec3& y1, dou
   }
 }
 
-void VectorStepAccumulator::Add(double t, const Vec3& y) {
+void VectorStepAccumulator::Add(double t, const Vec3& y, const Vec3& y_p) {
   const double err = (y - y1_).norm();
   for (int c : stepping_) comp_[c].Add(t, y[c]);
   if (t >= t0_ && t <= t_settle_end_) err_tail_.Add(t, err);
   if (t >= t0_ && t <= t_phase_end_) {
-    sum_sq_ += err * err;
+    const double e = (y - y_p).norm();
+    sum_sq_ += e * e;
     ++n_rms_;
   }
   if (std::isfinite(t_load_)) dist_.Add(t, err);

@@ -33,8 +33,9 @@ class StayWithin {
   double t_back_in_ = 0;  // time of the first sample after the last one outside
 };
 
-/// Mean of v over the last 10% of [start, t_last], start >= t0 chosen at the end (Window
-/// semantics of AnalyzeStep: t_last - 0.1 (t_last - start) <= t <= t_last).
+/// Mean of v over the last 10% of [start, t_last], start >= t0 chosen at the end, and over at
+/// least the last kSteadyStateMinSamples samples (Window semantics of AnalyzeStep:
+/// t_last - 0.1 (t_last - start) <= t <= t_last).
 class TailMean {
  public:
   explicit TailMean(double t0 = 0) : t0_(t0) {}
@@ -89,7 +90,10 @@ class VectorStepAccumulator {
   VectorStepAccumulator() = default;
   VectorStepAccumulator(const Vec3& y0, const Vec3& y1, double t0, double t_settle_end,
                         double t_phase_end, double t_load, double load_modulus, double t_load_end);
-  void Add(double t, const Vec3& y);
+  /// The RMS error is taken against y1.
+  void Add(double t, const Vec3& y) { Add(t, y, y1_); }
+  /// The RMS error is taken against the program y_p (the setpoint as logged this sample).
+  void Add(double t, const Vec3& y, const Vec3& y_p);
   VectorStepMetrics Result() const;
   size_t kept() const { return err_tail_.kept(); }
 

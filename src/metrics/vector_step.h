@@ -15,7 +15,7 @@ struct VectorStepMetrics {
   std::optional<double> axis_spread_pct;      ///< (max-min)/max of those settling times
   std::optional<double> steady_state_error_pct;  ///< 100 mean|y - y1| (last 10% settled) / |y1|
   std::optional<double> steady_state_error_abs;  ///< same, in units of y
-  std::optional<double> error_rms;            ///< RMS of |y - y1| over [t0, t_phase_end]
+  std::optional<double> error_rms;            ///< RMS of |y - y_p| over [t0, t_phase_end] (y_p: the program)
   std::optional<double> disturbance_peak;     ///< max |y - y1| in [t_load, t_load_end)
   std::optional<double> recovery_time_s;      ///< from t_load, band 2% of the load's modulus
   bool never_settles = false;                 ///< a stepping component left its band at the end

@@ -7,6 +7,7 @@
 // R = Rz(yaw) * Ry(pitch) * Rx(roll). Angles are in radians unless a function says otherwise.
 #pragma once
 
+#include "common/errors.h"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,9 +18,9 @@ namespace ftlab {
 
 /// Invalid rotation input (non-unit axis or quaternion, non-orthogonal o/a or matrix, bad
 /// sequence or form name). The message says what was expected and the offending value.
-class OrientationError : public std::invalid_argument {
+class OrientationError : public InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InputError::InputError;
 };
 
 /// An Euler/Cardan axis sequence such as "zyz" or "xyz".

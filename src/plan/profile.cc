@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace ftlab {
 namespace {
 constexpr double kQuinticPeakV = 1.875;
@@ -18,7 +20,7 @@ Profile Profile::Quintic(double duration) {
 }
 
 Profile Profile::Trapezoidal(double duration, double r) {
-  if (!(r > 0 && r <= 0.5)) throw std::invalid_argument("accel_fraction must be in (0, 0.5]");
+  if (!(r > 0 && r <= 0.5)) throw InputError("accel_fraction must be in (0, 0.5]");
   Profile p;
   p.kind_ = Kind::kTrapezoidal;
   p.T_ = std::max(0.0, duration);
@@ -29,17 +31,17 @@ Profile Profile::Trapezoidal(double duration, double r) {
 Profile::Kind Profile::ParseKind(const std::string& name) {
   if (name == "quintic") return Kind::kQuintic;
   if (name == "trapezoidal") return Kind::kTrapezoidal;
-  throw std::invalid_argument("unknown profile '" + name + "'; expected quintic or trapezoidal");
+  throw InputError("unknown profile '" + name + "'; expected quintic or trapezoidal");
 }
 
 Profile Profile::ForLimits(Kind kind, const std::vector<double>& D, const std::vector<double>& v,
                            const std::vector<double>& a) {
   if (D.size() != v.size() || D.size() != a.size()) {
-    throw std::invalid_argument("profile limits: sizes differ");
+    throw InputError("profile limits: sizes differ");
   }
   for (size_t i = 0; i < D.size(); ++i) {
     if (!(v[i] > 0) || !(a[i] > 0) || !(D[i] >= 0) || !std::isfinite(D[i])) {
-      throw std::invalid_argument("profile limits must be > 0 and distances finite and >= 0");
+      throw InputError("profile limits must be > 0 and distances finite and >= 0");
     }
   }
   if (kind == Kind::kQuintic) {

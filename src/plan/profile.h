@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace ftlab {
 
 /// s, ds/dt, d2s/dt2 at one time.
@@ -26,7 +28,7 @@ class Profile {
 
   /// The shortest profile of `kind` that moves every distance[i] (>= 0, any unit) within
   /// max_velocity[i] and max_acceleration[i] (> 0), all dimensions synchronised on one s(t).
-  /// Zero distances give a zero-length profile. Throws std::invalid_argument for bad limits.
+  /// Zero distances give a zero-length profile. Throws InputError for bad limits.
   static Profile ForLimits(Kind kind, const std::vector<double>& distance,
                            const std::vector<double>& max_velocity,
                            const std::vector<double>& max_acceleration);

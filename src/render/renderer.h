@@ -2,6 +2,7 @@
 // arrows and a text HUD.
 #pragma once
 
+#include "common/errors.h"
 #include <mujoco/mujoco.h>
 
 #include <memory>
@@ -10,15 +11,15 @@
 #include <vector>
 
 #include "common/types.h"
-#include "render/render_spec.h"
-#include "sim/arm_model.h"
+#include "scenario/render_spec.h"
+#include "model/arm_model.h"
 
 namespace ftlab {
 
 /// Rendering failure (no GL context, size beyond the offscreen buffer). Maps to exit code 2.
-class RenderError : public std::runtime_error {
+class RenderError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// Arrows at the TCP (base frame quantities, drawn in the world) and HUD lines.

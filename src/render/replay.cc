@@ -10,10 +10,10 @@
 #include "common/progress.h"
 #include "io/atomic_file.h"
 #include "render/renderer.h"
-#include "sim/interrupt.h"
+#include "common/interrupt.h"
 #include "render/video.h"
 #include "scenario/scenario.h"
-#include "sim/arm_state.h"
+#include "model/arm_state.h"
 
 namespace ftlab {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "render/render_spec.h"
+#include "scenario/render_spec.h"
 
 namespace ftlab {
 

@@ -177,15 +177,14 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
   {
     MapReader g = r.Map("gains", true);
-    PidGains def;
-    def.ki = 800.0;  // 1/s (README: chosen by the solref sweep)
-    p.gains.force = ReadPid(g, "force", def, ts);
-    p.gains.torque = ReadPid(g, "torque", def, ts);
-    p.gains.feedforward = g.Bool("feedforward", true);
-    // Identified on arm6 (README: a J^T force step's response ~ 1/(tau s + 1)^2, tau ~ 3 ms for
-    // contact solref 2..20 ms) and the desired response.
-    p.gains.reference_time_constant = g.Number("reference_time_constant", 0.003, Range::NonNegative());
-    p.gains.response_time_constant = g.Number("response_time_constant", 0.004, Range::NonNegative());
+    const FtRegulatorGains def;
+    p.gains.force = ReadPid(g, "force", def.force, ts);
+    p.gains.torque = ReadPid(g, "torque", def.torque, ts);
+    p.gains.feedforward = g.Bool("feedforward", def.feedforward);
+    p.gains.reference_time_constant =
+        g.Number("reference_time_constant", def.reference_time_constant, Range::NonNegative());
+    p.gains.response_time_constant =
+        g.Number("response_time_constant", def.response_time_constant, Range::NonNegative());
     p.translational_damping = g.Number("translational_damping", p.translational_damping, Range::NonNegative());
     p.rotational_damping = g.Number("rotational_damping", p.rotational_damping, Range::NonNegative());
     p.orientation_stiffness = g.Number("orientation_stiffness", p.orientation_stiffness, Range::NonNegative());
@@ -445,6 +444,11 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     ph.name = r.String("name", "phase" + std::to_string(k));
     ph.controller =
         r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
+    // The control law of the task (control/laws.h): one built-in law per task kind today.
+    const std::string law = ph.controller == "joint_pd"       ? "joint_pd"
+                            : ph.controller == "force_torque" ? "ft_pid"
+                                                              : "joint_pid";
+    ph.law = r.String("law", law, {law});
     ph.start = t_phase;
     const bool last = k + 1 == phases.size();
     if (r.Has("duration") || !last) {
@@ -458,7 +462,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     }
     if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
     if (ph.controller == "move") ph.spec = ReadMove(r);
-    if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r), Vec6::Zero()};
+    if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
     if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
     r.Done({"target_q", "target_q_deg", "target_pose"});
     s.phases.push_back(std::move(ph));
@@ -568,148 +572,6 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   top.Done();
   s.resolved = resolved;
   return s;
-}
-
-namespace {
-
-// Plans a move phase: target (solved by IK from the previous target), optional approach pose,
-// and the sampled program at the controller period. Failures are bad input naming the key.
-void PlanMove(const Scenario& s, const ArmModel& arm, IkSolver& solver, const std::string& key,
-              const Vec6& q_start, MovePhase* mv) {
-  (void)arm;
-  auto program = std::make_shared<JointProgram>();
-  auto plan_to = [&](const Vec6& q0, const Vec3& p, const Mat3& R, const std::string& what) {
-    JointProgram seg;
-    std::string error;
-    if (mv->path == MovePhase::Path::kCartesian) {
-      if (!PlanCartesianMove(solver, q0, p, R, mv->profile, mv->limits, s.controller_period, &seg,
-                             &error)) {
-        throw ScenarioError(mv->target_pose ? mv->target_pose->where + ": " + key + ": " + what +
-                                                  ": " + error
-                                            : s.file + ": " + key + ": " + error);
-      }
-    } else {
-      IkOptions o = mv->target_pose ? mv->target_pose->ik : IkOptions();
-      IkResult r = solver.Solve({p, R}, &q0, o);
-      if (!r.converged) {
-        throw ScenarioError(s.file + ": " + key + ": " + what + ": unreachable: " + r.message);
-      }
-      seg = PlanJointMove(solver, q0, r.q, mv->profile, mv->limits, s.controller_period);
-    }
-    program->Append(seg);
-  };
-  if (mv->target_pose) {
-    const PoseSpec& pose = *mv->target_pose;
-    // With an approach distance the move stops at the pre-contact approach pose, backed off
-    // along the pose's approach axis a; a following move to the same pose goes straight in.
-    const Vec3 goal = pose.position - mv->approach_distance * pose.R.col(2);
-    plan_to(q_start, goal, pose.R, mv->approach_distance > 0 ? "approach pose" : "target pose");
-  } else {
-    Vec3 p;
-    Mat3 R;
-    solver.Fk(*mv->target_q, &p, &R);
-    if (mv->path == MovePhase::Path::kJoint) {
-      program->Append(PlanJointMove(solver, q_start, *mv->target_q, mv->profile, mv->limits,
-                                    s.controller_period));
-    } else {
-      plan_to(q_start, p, R, "target");
-    }
-  }
-  mv->program = program;
-}
-
-// The drive's reflected rotor inertia is the MJCF armature; they must agree.
-void CheckDrivesAgainstModel(const Scenario& s, const ArmModel& arm) {
-  for (int i = 0; i < kArmDof; ++i) {
-    const double armature = arm.model()->dof_armature[arm.dof_adr(i)];
-    const double reflected = s.drives.motors[i].ReflectedInertia();
-    if (std::abs(reflected - armature) > 0.05 * std::max(armature, reflected)) {
-      std::ostringstream msg;
-      msg << s.file << ": drives.rotor_inertia." << i << ": J_m N^2 = " << reflected
-          << " kg*m^2 but the MJCF armature of joint '" << arm.joint_names()[i] << "' is "
-          << armature << " (they describe the same rotor; expected within 5%)";
-      throw ScenarioError(msg.str());
-    }
-    std::string why;
-    if (!s.drives.motors[i].IsValid(&why)) throw ScenarioError(s.file + ": drives: " + why);
-  }
-}
-
-}  // namespace
-
-ArmModel PrepareScenario(Scenario* sp) {
-  Scenario& s = *sp;
-  ArmModel arm = ArmModel::Load(s.model);
-  s.ik_reports.clear();
-  IkSolver solver(arm);
-  // Each pose is solved from its own seed, else from the previous joint target (continuity).
-  auto solve = [&](const PoseSpec& pose, const std::string& key, const Vec6* previous) {
-    IkTarget target{pose.position, pose.R};
-    const Vec6* seed = pose.seed ? &*pose.seed : previous;
-    const IkResult r = solver.Solve(target, seed, pose.ik);
-    if (!r.converged) {
-      throw ScenarioError(pose.where + ": " + key + ": unreachable pose (" + pose.form +
-                          " target): " + r.message);
-    }
-    s.ik_reports.push_back({key, r, pose.ik});
-    return r.q;
-  };
-  if (s.initial_pose) s.q0 = solve(*s.initial_pose, "initial.pose", nullptr);
-  const Vec6* previous = &s.q0;
-  for (size_t k = 0; k < s.phases.size(); ++k) {
-    const std::string key = "phases." + std::to_string(k);
-    if (auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec)) {
-      if (pd->target_pose) pd->target_q = solve(*pd->target_pose, key + ".target_pose", previous);
-      if (pd->target_q) previous = &*pd->target_q;
-    } else if (auto* hold = std::get_if<HoldPhase>(&s.phases[k].spec)) {
-      hold->q_hold = *previous;
-    } else if (auto* mv = std::get_if<MovePhase>(&s.phases[k].spec)) {
-      PlanMove(s, arm, solver, key, *previous, mv);
-      previous = &mv->program->q.back();
-      if (s.phases[k].duration && mv->program->duration() > *s.phases[k].duration + 1e-9) {
-        throw ScenarioError(s.file + ": " + key + ".duration: the planned move takes " +
-                            std::to_string(mv->program->duration()) +
-                            " s within its limits; expected a phase at least that long");
-      }
-    }
-  }
-  if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);
-  for (Phase& ph : s.phases) {
-    if (auto* ft = std::get_if<ForceTorquePhase>(&ph.spec); ft && ft->regulate_after_touch < 0) {
-      ft->regulate_after_touch = ft->force.ramp_time + 4 * ft->gains.response_time_constant;
-    }
-  }
-  if (!s.fixture.empty()) {
-    const int eq = mj_name2id(arm.model(), mjOBJ_EQUALITY, s.fixture.c_str());
-    if (eq < 0 || arm.model()->eq_type[eq] != mjEQ_WELD) {
-      throw ScenarioError(s.file + ": fixture: '" + s.fixture + "' is not a weld equality of " +
-                          s.model.mjcf);
-    }
-  }
-  auto check_limits = [&](const Vec6& q, const std::string& where) {
-    for (int i = 0; i < kArmDof; ++i) {
-      if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {
-        std::ostringstream msg;
-        msg << s.file << ": " << where << "." << i << ": " << q[i] << " rad is outside joint '"
-            << arm.joint_names()[i] << "' range [" << arm.q_min()[i] << ", " << arm.q_max()[i]
-            << "] of " << s.model.mjcf;
-        throw ScenarioError(msg.str());
-      }
-    }
-  };
-  check_limits(s.q0, "initial.q");
-  for (size_t k = 0; k < s.phases.size(); ++k) {
-    if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec); pd && pd->target_q) {
-      check_limits(*pd->target_q, "phases." + std::to_string(k) + ".target_q");
-    }
-  }
-  for (size_t k = 0; k < s.loads.size(); ++k) {
-    if (mj_name2id(arm.model(), mjOBJ_SITE, s.loads[k].site.c_str()) < 0) {
-      throw ScenarioError(s.file + ": loads." + std::to_string(k) + ".site: site '" +
-                          s.loads[k].site + "' not found in " + s.model.mjcf);
-    }
-  }
-  return arm;
 }
 
 std::string ResolvedYaml(const Scenario& s) {

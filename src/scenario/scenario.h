@@ -15,9 +15,9 @@
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
 #include "plan/program.h"
-#include "render/render_spec.h"
+#include "scenario/render_spec.h"
 #include "scenario/yaml_reader.h"
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 namespace ftlab {
 
@@ -31,17 +31,10 @@ struct PoseSpec {
   std::string where;             ///< file:line:col of the pose, for messages
 };
 
-/// IK outcome of one pose target (written to metrics.json under "ik").
-struct IkReport {
-  std::string key;  ///< e.g. "initial.pose", "phases.0.target_pose"
-  IkResult result;
-  IkOptions options;
-};
-
 /// Joint-space PD hold/track of a fixed target (phase controller "joint_pd").
 struct JointPdPhase {
   std::optional<Vec6> target_q;      ///< rad; nullopt = the joint positions at the phase start
-  std::optional<PoseSpec> target_pose;  ///< solved into target_q by PrepareScenario
+  std::optional<PoseSpec> target_pose;  ///< solved into PhasePlan::target_q by PlanScenario
   JointPdGains gains;
 };
 
@@ -56,7 +49,6 @@ struct MovePhase {
   double approach_distance = 0.0;       ///< m: first to the pose backed off along -a, then in
   MoveLimits limits;
   PositionGains gains;
-  std::shared_ptr<const JointProgram> program;  ///< planned by PrepareScenario
 };
 
 /// A force or torque setpoint (eq. 11): magnitude along a unit direction, stepped or ramped
@@ -88,14 +80,14 @@ struct ForceTorquePhase {
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
 struct HoldPhase {
-  PositionGains gains;
-  Vec6 q_hold = Vec6::Zero();  ///< set by PrepareScenario: the previous phase's final target
+  PositionGains gains;  ///< held at the previous phase's final target (PhasePlan::q_hold)
 };
 
 /// One entry of `phases:`; phases run in order.
 struct Phase {
   std::string name;
-  std::string controller;           ///< "joint_pd", "move", "hold"
+  std::string controller;           ///< the task: "joint_pd", "move", "hold", "force_torque"
+  std::string law;                  ///< the control law (`law:`; default by task, see laws.h)
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
   std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller
   double start = 0.0;               ///< s, from the phase durations
@@ -142,7 +134,7 @@ struct Scenario {
   int substeps = 2;             ///< controller_period / timestep
   double max_joint_speed = 2 * M_PI;  ///< rad/s; faster is a fault (exit 3; 0 = no check)
   Vec6 q0 = Vec6::Zero();       ///< rad
-  std::optional<PoseSpec> initial_pose;  ///< solved into q0 by PrepareScenario
+  std::optional<PoseSpec> initial_pose;  ///< solved into RunPlan::q0 by PlanScenario
   Vec6 qd0 = Vec6::Zero();      ///< rad/s
   double duration = 1.0;        ///< s
   std::vector<Phase> phases;
@@ -158,7 +150,6 @@ struct Scenario {
   std::vector<Bound> expect;
   RenderSpec render;            ///< `render:` (used by --video, --frames and ftlab render)
   YAML::Node resolved;          ///< every value explicit, after --set overrides
-  std::vector<IkReport> ik_reports;  ///< filled by PrepareScenario
 };
 
 /// Reads and validates a scenario file, applying `overrides` ("key.path=value") first.
@@ -169,11 +160,6 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 /// A scenario fragment: a YAML map of dotted key paths to values (as `ftlab tune` writes), read
 /// as --set overrides "key=value" in file order. Throws ScenarioError naming the file.
 std::vector<std::string> ReadOverridesFile(const std::string& path);
-
-/// Loads the scenario's model, solves its pose targets with the IK (into q0 / target_q, reports in
-/// s->ik_reports) and checks what depends on the model (joint limits, load sites). Throws
-/// ModelError / ScenarioError (an unreachable pose names its key and the best pose's errors).
-ArmModel PrepareScenario(Scenario* s);
 
 /// The resolved scenario as YAML text.
 std::string ResolvedYaml(const Scenario& s);

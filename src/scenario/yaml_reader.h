@@ -2,6 +2,7 @@
 // out-of-range values are errors naming file:line:column, the key path and what was expected.
 #pragma once
 
+#include "common/errors.h"
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -16,9 +17,9 @@
 namespace ftlab {
 
 /// Bad scenario input. what() = "LOCATION: KEY.PATH: message". Maps to exit code 2.
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// Closed or open numeric interval with a description for messages.

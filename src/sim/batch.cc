@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "common/allocator.h"
-#include "sim/interrupt.h"
+#include "common/interrupt.h"
 
 namespace ftlab {
 
@@ -21,18 +21,16 @@ int RunVariant(const std::string& file, const std::vector<std::string>& sets, Ru
                std::string* message) {
   try {
     Scenario s = LoadScenario(file, sets);
-    const ArmModel arm = PrepareScenario(&s);
+    const RunPlan plan = PlanScenario(s);
     RunOptions o;
     o.write_outputs = false;
-    *out = RunScenario(s, arm, o);
+    *out = RunScenario(s, plan, o);
     if (out->status == RunResult::Status::kDiverged ||
         out->status == RunResult::Status::kInterrupted) {
       *message = out->diagnostic;
     }
     return out->ExitCode();
-  } catch (const ScenarioError& e) {
-    *message = e.what();
-  } catch (const ModelError& e) {
+  } catch (const InputError& e) {
     *message = e.what();
   }
   return 2;

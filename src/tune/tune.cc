@@ -9,7 +9,7 @@
 #include "common/progress.h"
 #include "scenario/scenario.h"
 #include "sim/batch.h"
-#include "sim/interrupt.h"
+#include "common/interrupt.h"
 
 namespace ftlab {
 namespace {

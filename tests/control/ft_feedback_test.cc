@@ -122,6 +122,7 @@ TEST(FtFeedback, SensorModelBiasFilterAndHold) {
 TEST(FtRegulator, FeedforwardInvertsTheModelAndSettlesToTheSetpoint) {
   FtRegulatorGains g;
   g.force.ts = g.torque.ts = 1e-3;
+  g.force.ki = g.torque.ki = 0.0;  // the feed-forward alone
   g.reference_time_constant = 0.01;
   g.response_time_constant = 0.005;
   ForceTorqueRegulator reg(g);
@@ -150,6 +151,7 @@ TEST(FtRegulator, FeedforwardInvertsTheModelAndSettlesToTheSetpoint) {
   // Without the model, the command is the setpoint plus the PID (here: feed-forward only).
   FtRegulatorGains plain;
   plain.force.ts = plain.torque.ts = 1e-3;
+  plain.reference_time_constant = plain.response_time_constant = 0.0;
   ForceTorqueRegulator reg3(plain);
   reg3.Update(Vec3(1, 2, 3), Vec3(4, 5, 6), Vec3::Zero(), Vec3::Zero(), &U_F, &U_T, false);
   EXPECT_EQ(U_F, Vec3(1, 2, 3));

@@ -226,8 +226,8 @@ TEST(Ik, InvalidOptionsThrow) {
   IkSolver ik(arm);
   IkOptions o;
   o.position_tolerance_m = 0;
-  EXPECT_THROW(ik.Solve(IkTarget{}, nullptr, o), std::invalid_argument);
-  EXPECT_THROW(ParseIkResidualForm("euler"), std::invalid_argument);
+  EXPECT_THROW(ik.Solve(IkTarget{}, nullptr, o), InputError);
+  EXPECT_THROW(ParseIkResidualForm("euler"), InputError);
 }
 
 }  // namespace

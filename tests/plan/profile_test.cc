@@ -59,7 +59,7 @@ TEST(Profile, TrapezoidalByHand) {
   const Profile t = Profile::ForLimits(Profile::Kind::kTrapezoidal, {0.1}, {1.0}, {2.0});
   EXPECT_NEAR(t.duration(), 2 * std::sqrt(0.05), 1e-12);
   EXPECT_THROW(Profile::ForLimits(Profile::Kind::kQuintic, {1.0}, {0.0}, {1.0}),
-               std::invalid_argument);
+               InputError);
 }
 
 }  // namespace

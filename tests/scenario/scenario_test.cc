@@ -1,3 +1,4 @@
+#include "scenario/run_plan.h"
 #include "scenario/scenario.h"
 
 #include <gtest/gtest.h>
@@ -51,7 +52,7 @@ std::string Write(const std::string& text) {
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
     Scenario s = LoadScenario(Write(text), sets);
-    PrepareScenario(&s);
+    PlanScenario(s);
   } catch (const ScenarioError& e) {
     return e.what();
   } catch (const ModelError& e) {
@@ -82,7 +83,7 @@ TEST(Scenario, EveryShippedScenarioValidates) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
     Scenario s = LoadScenario(e.path().string());
-    EXPECT_NO_THROW(PrepareScenario(&s));
+    EXPECT_NO_THROW(PlanScenario(s));
   }
 }
 
@@ -191,12 +192,13 @@ TEST(ScenarioPose, InitialPoseInRpyIsSolvedByIk) {
       Write(PoseScenario("{form: rpy, degrees: true, values: [45, 45, 45]}", "[0.35, 0.25, 0.55]")));
   ASSERT_TRUE(s.initial_pose.has_value());
   EXPECT_EQ(s.initial_pose->ik.form, IkResidualForm::kRpy);  // follows the form
-  const ArmModel arm = PrepareScenario(&s);
-  ASSERT_EQ(s.ik_reports.size(), 1u);
-  EXPECT_TRUE(s.ik_reports[0].result.converged);
+  const RunPlan plan = PlanScenario(s);
+  const ArmModel& arm = plan.arm;
+  ASSERT_EQ(plan.ik_reports.size(), 1u);
+  EXPECT_TRUE(plan.ik_reports[0].result.converged);
   // Independent check with MuJoCo: the TCP at q0 is at the requested pose.
   MjDataPtr d = arm.MakeData();
-  for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = s.q0[i];
+  for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = plan.q0[i];
   mj_kinematics(arm.model(), d.get());
   EXPECT_LT((Vec3(d->site_xpos + 3 * arm.tcp_site()) - Vec3(0.35, 0.25, 0.55)).norm(), 1e-6);
   const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
@@ -242,12 +244,12 @@ namespace {
 TEST(ScenarioDrives, ShippedFig3DrivesMatchTheModelArmature) {
   Scenario s = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"));
   EXPECT_TRUE(s.drives.dc_motor);
-  EXPECT_NO_THROW(PrepareScenario(&s));
+  EXPECT_NO_THROW(PlanScenario(s));
   // A gear ratio that contradicts the MJCF armature (J_m N^2) is refused, naming the joint.
   Scenario bad = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"),
                               {"drives.gear_ratio=[101, 101, 50, 101, 101, 101]"});
   try {
-    PrepareScenario(&bad);
+    PlanScenario(bad);
     FAIL() << "expected a ScenarioError";
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("drives.rotor_inertia.2: J_m N^2 = 0.025"),
@@ -261,7 +263,7 @@ TEST(ScenarioMove, TooShortPhaseAndMissingTargetAreErrors) {
   Scenario s = LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml"),
                             {"phases.1.duration=0.2"});
   try {
-    PrepareScenario(&s);
+    PlanScenario(s);
     FAIL();
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("phases.1.duration: the planned move takes"),

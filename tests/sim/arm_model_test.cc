@@ -1,11 +1,11 @@
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <regex>
 
-#include "sim/arm_state.h"
+#include "model/arm_state.h"
 #include "test_util.h"
 
 namespace ftlab {

@@ -8,8 +8,8 @@
 #include "control/ft_feedback.h"
 #include "ik/ik_solver.h"
 #include "orientation/rotation.h"
-#include "sim/arm_model.h"
-#include "sim/arm_state.h"
+#include "model/arm_model.h"
+#include "model/arm_state.h"
 #include "test_util.h"
 
 namespace ftlab {

@@ -16,10 +16,10 @@ namespace fs = std::filesystem;
 
 RunResult RunHold(const std::vector<std::string>& sets, const std::string& out) {
   Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"), sets);
-  const ArmModel arm = PrepareScenario(&s);
+  const RunPlan plan = PlanScenario(s);
   RunOptions o;
   o.out_dir = out;
-  return RunScenario(s, arm, o);
+  return RunScenario(s, plan, o);
 }
 
 TEST(Runner, HoldProducesAllOutputsAndMeetsItsBounds) {
@@ -97,10 +97,10 @@ TEST(Regression, EveryShippedScenarioMeetsItsBounds) {
     SCOPED_TRACE(e.path().string());
     Scenario s = LoadScenario(e.path().string());
     EXPECT_FALSE(s.expect.empty());
-    const ArmModel arm = PrepareScenario(&s);
+    const RunPlan plan = PlanScenario(s);
     RunOptions o;
     o.write_outputs = false;
-    const RunResult r = RunScenario(s, arm, o);
+    const RunResult r = RunScenario(s, plan, o);
     EXPECT_EQ(r.ExitCode(), 0) << r.diagnostic;
     for (const auto& c : r.checks) {
       EXPECT_TRUE(c.pass) << c.bound.metric << " = " << (c.value ? *c.value : NAN);
@@ -118,11 +118,11 @@ namespace {
 
 RunResult RunFile(const std::string& rel, const std::vector<std::string>& sets, const std::string& out) {
   Scenario s = LoadScenario(test::SourcePath(rel), sets);
-  const ArmModel arm = PrepareScenario(&s);
+  const RunPlan plan = PlanScenario(s);
   RunOptions o;
   o.out_dir = out;
   o.write_outputs = !out.empty();
-  return RunScenario(s, arm, o);
+  return RunScenario(s, plan, o);
 }
 
 TEST(ForceControl, DetunedVariantsFailTheirBounds) {

@@ -1,6 +1,7 @@
 // A 6R arm in a MuJoCo model, found by name: joints, motors, TCP site and the 6-axis FT sensor.
 #pragma once
 
+#include "common/errors.h"
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
@@ -16,9 +17,9 @@ namespace ftlab {
 
 /// Bad model input (missing file, compile error, missing or misplaced site/sensor/joint).
 /// The message names the MJCF file and what was expected. Maps to exit code 2.
-class ModelError : public std::runtime_error {
+class ModelError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct MjModelDeleter {

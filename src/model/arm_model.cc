@@ -1,4 +1,4 @@
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "sim/mujoco_errors.h"
+#include "model/mujoco_errors.h"
 
 namespace ftlab {
 namespace {

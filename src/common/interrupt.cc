@@ -1,4 +1,4 @@
-#include "sim/interrupt.h"
+#include "common/interrupt.h"
 
 #include <atomic>
 #include <csignal>

@@ -1,4 +1,4 @@
-#include "sim/arm_state.h"
+#include "model/arm_state.h"
 
 namespace ftlab {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/types.h"
-#include "sim/arm_model.h"
+#include "model/arm_model.h"
 
 namespace ftlab {
 

@@ -1,0 +1,54 @@
+#include "control/laws.h"
+
+#include "orientation/rotation.h"
+
+namespace ftlab {
+namespace {
+
+const std::string kJointPd = "joint_pd", kJointPid = "joint_pid", kFtPid = "ft_pid";
+
+// Rotation vector taking R to R_ref (rad, in B).
+Vec3 RotationError(const Mat3& R_ref, const Mat3& R) {
+  return MatrixToRotationVector(R_ref * R.transpose());
+}
+
+}  // namespace
+
+const std::string& JointPdLaw::name() const { return kJointPd; }
+const std::string& JointPidLaw::name() const { return kJointPid; }
+const std::string& ForceTorquePidLaw::name() const { return kFtPid; }
+
+LawOutput JointPdLaw::Update(const LawInput& in) {
+  return {LawOutput::Kind::kJointTorque,
+          JointPdTorque(gains_, in.q_p, in.q, in.qd, in.bias, in.torque_limit)};
+}
+
+LawOutput JointPidLaw::Update(const LawInput& in) {
+  return {LawOutput::Kind::kJointTorque,
+          regulator_.Update(in.q_p, in.qd_p, in.qdd_p, in.q, in.M, in.bias, in.torque_limit)};
+}
+
+LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
+  const Vec3 v = in.twist.head<3>(), omega = in.twist.tail<3>();
+  Vec3 U_F, U_T;
+  if (!in.in_contact) {
+    U_F = p_.translational_damping * (in.v_p - v);
+    U_T = -p_.rotational_damping * omega +
+          p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
+  } else {
+    regulator_.Update(in.F_p, in.T_p, in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate);
+    U_F -= p_.translational_damping * v;
+    U_T += -p_.rotational_damping * omega +
+           p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
+  }
+  LawOutput out{LawOutput::Kind::kTcpWrench, Vec6::Zero()};
+  out.value << U_F, U_T;
+  return out;
+}
+
+const std::vector<std::string>& BuiltInLawNames() {
+  static const std::vector<std::string> kNames = {kJointPd, kJointPid, kFtPid};
+  return kNames;
+}
+
+}  // namespace ftlab

@@ -1,0 +1,70 @@
+// ftlab's built-in control laws: joint PD, the digital PID joint regulators (TDigital PID-RP)
+// and the 3-D force/torque PID regulators through J^T (Digital PID-F, PID-T). Pure math.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/control_law.h"
+#include "control/ft_feedback.h"
+#include "control/joint_pd.h"
+#include "control/position_regulator.h"
+
+namespace ftlab {
+
+/// "joint_pd": tau = JointPdTorque(gains, q_p, q, qd, bias) (see joint_pd.h). Joint torques.
+class JointPdLaw : public ControlLaw {
+ public:
+  explicit JointPdLaw(const JointPdGains& gains) : gains_(gains) {}
+  const std::string& name() const override;
+  void Reset(const LawInput&) override {}
+  LawOutput Update(const LawInput& in) override;
+
+ private:
+  JointPdGains gains_;
+};
+
+/// "joint_pid": digital PID joint regulators with inverse-dynamics feed-forward following the
+/// joint program (q_p, qd_p, qdd_p) (see position_regulator.h). Joint torques.
+class JointPidLaw : public ControlLaw {
+ public:
+  JointPidLaw(const PositionGains& gains, double ts) : gains_(gains), regulator_(gains, ts) {}
+  const std::string& name() const override;
+  void Reset(const LawInput&) override { regulator_.Reset(); }
+  LawOutput Update(const LawInput& in) override;
+  const PositionGains& gains() const { return gains_; }
+
+ private:
+  PositionGains gains_;
+  JointPositionRegulator regulator_;
+};
+
+/// Parameters of ForceTorquePidLaw.
+struct FtLawParams {
+  FtRegulatorGains gains;               ///< the 3-D PIDs and reference model (eqs. 13-14)
+  double translational_damping = 200.0;  ///< N*s/m, D_t: Cartesian damping (0 at rest)
+  double rotational_damping = 5.0;       ///< N*m*s/rad, D_r
+  double orientation_stiffness = 0.0;    ///< N*m/rad, K_o: holds R_hold where the contact is free
+};
+
+/// "ft_pid": the seed's force-torque control (eqs. 11-15). TCP wrench, with e_R = log(R_hold R^T):
+///   before the touch:  U_F = D_t (v_p - v),              U_T = -D_r w + K_o e_R
+///   in contact:        (U_F, U_T) = ForceTorqueRegulator(F_p, T_p, F_r, T_r) + (-D_t v, -D_r w + K_o e_R)
+/// The run adds Q_p = J^T (U_F; U_T) + bias.
+class ForceTorquePidLaw : public ControlLaw {
+ public:
+  explicit ForceTorquePidLaw(const FtLawParams& p) : p_(p), regulator_(p.gains) {}
+  const std::string& name() const override;
+  void Reset(const LawInput& in) override { regulator_.Reset(in.F_p, in.T_p); }
+  LawOutput Update(const LawInput& in) override;
+
+ private:
+  FtLawParams p_;
+  ForceTorqueRegulator regulator_;
+};
+
+/// The names of the built-in laws, for messages ("joint_pd", "joint_pid", "ft_pid").
+const std::vector<std::string>& BuiltInLawNames();
+
+}  // namespace ftlab

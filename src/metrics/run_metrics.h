@@ -1,0 +1,121 @@
+// The metric observer of a run: it reads each sample's record (common/sample.h) and assembles
+// metrics.json's "metrics" per shared/METRICS.md. Pure math: windows are ranges of controller
+// sample indices (an event at time t is snapped once to k = round(t / Ts)); every accumulator is
+// fed the sample index as its time, and durations are converted to seconds (samples * Ts) at the
+// end, so no window depends on accumulated floating-point time.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/sample.h"
+#include "metrics/streaming.h"
+
+namespace ftlab {
+
+/// What the metrics need to know of the run before it starts.
+struct RunMetricsSetup {
+  double ts = 1e-3;       ///< s, controller period
+  long n_samples = 0;     ///< scheduled number of controller samples
+  double duration = 0.0;  ///< s
+  struct PhaseInfo {
+    std::string name;
+    TaskKind kind = TaskKind::kHold;
+    long k_start = 0;      ///< first sample
+    bool moves = false;    ///< a commanded motion (move, joint target, approach)
+    // Force-torque phases.
+    bool from_free_space = false;  ///< approach: y0 = 0 at first touch
+    double F_initial = 0, F_magnitude = 0, T_initial = 0, T_magnitude = 0;  ///< N, N*m
+    double touch_threshold = 0;    ///< N
+    // Move phases: the planned program (owned by the run plan).
+    const std::vector<Vec6>* q_program = nullptr;
+    const std::vector<Vec3>* p_program = nullptr;
+    double program_duration = 0;   ///< s
+  };
+  std::vector<PhaseInfo> phases;
+  struct LoadInfo {
+    double start = 0, duration = 0;  ///< s (start from first touch if after_touch)
+    bool after_touch = false;
+    double F_mod = 0, T_mod = 0;     ///< N, N*m
+  };
+  std::vector<LoadInfo> loads;
+  bool synthesised_sensor = false;  ///< the sensor path is made from the ground truth (weld)
+};
+
+/// A sample's ground-truth contact: |F_true| at or above this (N).
+constexpr double kContactForceThreshold = 0.1;
+
+class RunMetrics : public SampleObserver {
+ public:
+  explicit RunMetrics(RunMetricsSetup setup);
+  void OnSample(const Sample& s) override;
+  /// The metrics object of metrics.json; drive peaks come from every physics step (or null).
+  nlohmann::json Result(const std::optional<Vec6>& current_peak,
+                        const std::optional<Vec6>& voltage_peak) const;
+  /// Reasons the run failed that are no bound (a force phase that never touched), one line each.
+  std::vector<std::string> Failures() const;
+
+ private:
+  // One move phase's positioning window [k0, k_end).
+  struct MoveLog {
+    int phase = -1;
+    long k0 = 0, k_end = 0;
+    PositioningAccumulator acc;
+  };
+  // One force-torque phase from its first touched sample k0 (per METRICS.md).
+  struct ForceLog {
+    int phase = -1;
+    long k0 = -1, k_end = 0;  // first touched sample; the phase's end (exclusive)
+    Vec3 F1 = Vec3::Zero(), T1 = Vec3::Zero();
+    long k_L = -1, k_L_end = 0;  // the load judged (-1: none) and its window's end (exclusive)
+    VectorStepAccumulator F, T;
+    DisturbanceAccumulator contact_F, contact_T;
+    long samples = 0;
+    double sensor_err_f = 0, sensor_err_t = 0, computed_err_f = 0, computed_err_t = 0;
+    long k_reach_F = -1, k_reach_T = -1;  // first sample the program is at its final value
+    double approach_peak_f = 0, approach_peak_t = 0;  // closest approach: max |F_r| and when
+  };
+  long Snap(double t) const;
+  void ResolveLoadWindow();
+  long PhaseEnd(int phase) const;
+  void StartForceLog(const Sample& s);
+  void AddMove(const Sample& s);
+  void AddForce(const Sample& s);
+
+  RunMetricsSetup setup_;
+  std::vector<long> load_start_;  ///< per load: first sample (LONG_MAX until resolved)
+  long touch_k_ = -1;
+  // Run-level accumulators.
+  long joint_samples_ = 0;
+  double joint_err_max_ = 0;
+  Vec6 joint_err_sq_ = Vec6::Zero();
+  std::optional<double> joint_err_final_;
+  bool have_p0_ = false;
+  Vec3 p0_ = Vec3::Zero();
+  double drift_max_ = 0, drift_final_ = 0;
+  double torque_max_ = 0;
+  long k_load_ = std::numeric_limits<long>::max(), k_next_ = std::numeric_limits<long>::max();
+  bool have_p_load_ = false;
+  Vec3 p_load_ = Vec3::Zero();
+  double disturbance_peak_ = 0;
+  long k_tail_ = 0, tail_samples_ = 0;
+  bool tail_contact_ = false;
+  double sensor_force_sum_ = 0, weight_err_sum_ = 0;
+  Vec6 ikine_err_sq_ = Vec6::Zero();
+  long ikine_samples_ = 0;
+  Sample last_;
+  bool any_sample_ = false;
+  // Moves.
+  std::vector<MoveLog> moves_;
+  std::vector<Vec3> planned_path_;
+  double contour_max_ = 0;
+  size_t contour_index_ = 0;
+  // Force phases.
+  std::vector<ForceLog> force_;
+};
+
+}  // namespace ftlab

@@ -1,0 +1,152 @@
+#include "scenario/run_plan.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace ftlab {
+namespace {
+
+// Plans a move phase: target (solved by IK from the previous target), optional approach pose,
+// and the sampled program at the controller period. Failures are bad input naming the key.
+std::shared_ptr<const JointProgram> PlanMove(const Scenario& s, IkSolver& solver,
+                                             const std::string& key, const Vec6& q_start,
+                                             const MovePhase* mv) {
+  auto program = std::make_shared<JointProgram>();
+  auto plan_to = [&](const Vec6& q0, const Vec3& p, const Mat3& R, const std::string& what) {
+    JointProgram seg;
+    std::string error;
+    if (mv->path == MovePhase::Path::kCartesian) {
+      if (!PlanCartesianMove(solver, q0, p, R, mv->profile, mv->limits, s.controller_period, &seg,
+                             &error)) {
+        throw ScenarioError(mv->target_pose ? mv->target_pose->where + ": " + key + ": " + what +
+                                                  ": " + error
+                                            : s.file + ": " + key + ": " + error);
+      }
+    } else {
+      IkOptions o = mv->target_pose ? mv->target_pose->ik : IkOptions();
+      IkResult r = solver.Solve({p, R}, &q0, o);
+      if (!r.converged) {
+        throw ScenarioError(s.file + ": " + key + ": " + what + ": unreachable: " + r.message);
+      }
+      seg = PlanJointMove(solver, q0, r.q, mv->profile, mv->limits, s.controller_period);
+    }
+    program->Append(seg);
+  };
+  if (mv->target_pose) {
+    const PoseSpec& pose = *mv->target_pose;
+    // With an approach distance the move stops at the pre-contact approach pose, backed off
+    // along the pose's approach axis a; a following move to the same pose goes straight in.
+    const Vec3 goal = pose.position - mv->approach_distance * pose.R.col(2);
+    plan_to(q_start, goal, pose.R, mv->approach_distance > 0 ? "approach pose" : "target pose");
+  } else {
+    Vec3 p;
+    Mat3 R;
+    solver.Fk(*mv->target_q, &p, &R);
+    if (mv->path == MovePhase::Path::kJoint) {
+      program->Append(PlanJointMove(solver, q_start, *mv->target_q, mv->profile, mv->limits,
+                                    s.controller_period));
+    } else {
+      plan_to(q_start, p, R, "target");
+    }
+  }
+  return program;
+}
+
+// The drive's reflected rotor inertia is the MJCF armature; they must agree.
+void CheckDrivesAgainstModel(const Scenario& s, const ArmModel& arm) {
+  for (int i = 0; i < kArmDof; ++i) {
+    const double armature = arm.model()->dof_armature[arm.dof_adr(i)];
+    const double reflected = s.drives.motors[i].ReflectedInertia();
+    if (std::abs(reflected - armature) > 0.05 * std::max(armature, reflected)) {
+      std::ostringstream msg;
+      msg << s.file << ": drives.rotor_inertia." << i << ": J_m N^2 = " << reflected
+          << " kg*m^2 but the MJCF armature of joint '" << arm.joint_names()[i] << "' is "
+          << armature << " (they describe the same rotor; expected within 5%)";
+      throw ScenarioError(msg.str());
+    }
+    std::string why;
+    if (!s.drives.motors[i].IsValid(&why)) throw ScenarioError(s.file + ": drives: " + why);
+  }
+}
+
+}  // namespace
+
+RunPlan PlanScenario(const Scenario& s) {
+  RunPlan plan(ArmModel::Load(s.model));
+  const ArmModel& arm = plan.arm;
+  IkSolver solver(arm);
+  // Each pose is solved from its own seed, else from the previous joint target (continuity).
+  auto solve = [&](const PoseSpec& pose, const std::string& key, const Vec6* previous) {
+    IkTarget target{pose.position, pose.R};
+    const Vec6* seed = pose.seed ? &*pose.seed : previous;
+    const IkResult r = solver.Solve(target, seed, pose.ik);
+    if (!r.converged) {
+      throw ScenarioError(pose.where + ": " + key + ": unreachable pose (" + pose.form +
+                          " target): " + r.message);
+    }
+    plan.ik_reports.push_back({key, r, pose.ik});
+    return r.q;
+  };
+  plan.q0 = s.initial_pose ? solve(*s.initial_pose, "initial.pose", nullptr) : s.q0;
+  plan.phases.resize(s.phases.size());
+  const Vec6* previous = &plan.q0;
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    const std::string key = "phases." + std::to_string(k);
+    PhasePlan& pp = plan.phases[k];
+    if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec)) {
+      pp.target_q = pd->target_pose ? solve(*pd->target_pose, key + ".target_pose", previous)
+                                    : pd->target_q;
+      if (pp.target_q) previous = &*pp.target_q;
+    } else if (std::holds_alternative<HoldPhase>(s.phases[k].spec)) {
+      pp.q_hold = *previous;
+    } else if (const auto* mv = std::get_if<MovePhase>(&s.phases[k].spec)) {
+      pp.program = PlanMove(s, solver, key, *previous, mv);
+      previous = &pp.program->q.back();
+      if (s.phases[k].duration && pp.program->duration() > *s.phases[k].duration + 1e-9) {
+        throw ScenarioError(s.file + ": " + key + ".duration: the planned move takes " +
+                            std::to_string(pp.program->duration()) +
+                            " s within its limits; expected a phase at least that long");
+      }
+    } else if (const auto* ft = std::get_if<ForceTorquePhase>(&s.phases[k].spec)) {
+      pp.regulate_after_touch = ft->regulate_after_touch >= 0
+                                    ? ft->regulate_after_touch
+                                    : ft->force.ramp_time + 4 * ft->gains.response_time_constant;
+    }
+  }
+  if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);
+  if (!s.fixture.empty()) {
+    const int eq = mj_name2id(arm.model(), mjOBJ_EQUALITY, s.fixture.c_str());
+    if (eq < 0 || arm.model()->eq_type[eq] != mjEQ_WELD) {
+      throw ScenarioError(s.file + ": fixture: '" + s.fixture + "' is not a weld equality of " +
+                          s.model.mjcf);
+    }
+  }
+  auto check_limits = [&](const Vec6& q, const std::string& where) {
+    for (int i = 0; i < kArmDof; ++i) {
+      if (q[i] < arm.q_min()[i] || q[i] > arm.q_max()[i]) {
+        std::ostringstream msg;
+        msg << s.file << ": " << where << "." << i << ": " << q[i] << " rad is outside joint '"
+            << arm.joint_names()[i] << "' range [" << arm.q_min()[i] << ", " << arm.q_max()[i]
+            << "] of " << s.model.mjcf;
+        throw ScenarioError(msg.str());
+      }
+    }
+  };
+  check_limits(plan.q0, "initial.q");
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    if (plan.phases[k].target_q) {
+      check_limits(*plan.phases[k].target_q, "phases." + std::to_string(k) + ".target_q");
+    }
+  }
+  for (size_t k = 0; k < s.loads.size(); ++k) {
+    if (mj_name2id(arm.model(), mjOBJ_SITE, s.loads[k].site.c_str()) < 0) {
+      throw ScenarioError(s.file + ": loads." + std::to_string(k) + ".site: site '" +
+                          s.loads[k].site + "' not found in " + s.model.mjcf);
+    }
+  }
+  return plan;
+}
+
+}  // namespace ftlab

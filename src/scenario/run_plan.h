@@ -1,0 +1,48 @@
+// Preparing a run: the scenario (a spec, never changed) plus its model gives a run plan: the
+// loaded arm, the solved initial pose, each phase's solved targets and planned programs, and the
+// IK reports.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ik/ik_solver.h"
+#include "model/arm_model.h"
+#include "plan/program.h"
+#include "scenario/scenario.h"
+
+namespace ftlab {
+
+/// IK outcome of one pose target (written to metrics.json under "ik").
+struct IkReport {
+  std::string key;  ///< e.g. "initial.pose", "phases.0.target_pose"
+  IkResult result;
+  IkOptions options;
+};
+
+/// What preparation resolved for one phase (only the fields of the phase's task are set).
+struct PhasePlan {
+  std::optional<Vec6> target_q;                 ///< joint_pd: rad (nullopt: hold the start q)
+  std::shared_ptr<const JointProgram> program;  ///< move: the planned program
+  Vec6 q_hold = Vec6::Zero();                   ///< hold: the previous phase's final target
+  double regulate_after_touch = 0.0;            ///< force_torque: s, resolved default
+};
+
+/// A scenario made runnable on its model.
+struct RunPlan {
+  explicit RunPlan(ArmModel a) : arm(std::move(a)) {}
+  ArmModel arm;
+  Vec6 q0 = Vec6::Zero();         ///< rad, initial joints (initial.q or the solved initial.pose)
+  std::vector<PhasePlan> phases;  ///< one per scenario phase
+  std::vector<IkReport> ik_reports;
+};
+
+/// Loads the scenario's model, solves its pose targets with the IK, plans its moves and checks
+/// what depends on the model (joint limits, load sites, drives, fixture). Throws ModelError /
+/// ScenarioError (an unreachable pose names its key and the best pose's errors).
+RunPlan PlanScenario(const Scenario& s);
+
+}  // namespace ftlab

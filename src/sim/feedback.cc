@@ -1,0 +1,56 @@
+#include "sim/feedback.h"
+
+namespace ftlab {
+
+FeedbackStage::FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bool weld_fixture)
+    : arm_(arm), weld_fixture_(weld_fixture), sensor_model_(sensor) {}
+
+void FeedbackStage::Compute(const mjModel* m, mjData* d, const ArmState& state,
+                            const Vec6& tau_act, double t, double dt, FtFeedback* fb) {
+  const Mat3 R_WB = BodyRotation(d, arm_.base_body());
+  scratch_.resize(7 * static_cast<size_t>(m->nv));
+  mjtNum* jp = scratch_.data();
+  mjtNum* jr = jp + 3 * m->nv;
+  mjtNum* Mqacc = jr + 3 * m->nv;
+  mj_jacSite(m, d, jp, jr, arm_.tcp_site());
+  for (int i = 0; i < kArmDof; ++i) {
+    const int c = arm_.dof_adr(i);
+    fb->J.block<3, 1>(0, i) = R_WB.transpose() * Vec3(jp[c], jp[m->nv + c], jp[2 * m->nv + c]);
+    fb->J.block<3, 1>(3, i) = R_WB.transpose() * Vec3(jr[c], jr[m->nv + c], jr[2 * m->nv + c]);
+  }
+  fb->twist = fb->J * state.qd;
+  const Mat3 R_WS = SiteRotation(d, arm_.ft_site());
+  const Vec3 p_WS(d->site_xpos + 3 * arm_.ft_site()), p_WT(d->site_xpos + 3 * arm_.tcp_site());
+  const Vec3 c_W(d->subtree_com + 3 * arm_.ft_body()), g_W(m->opt.gravity);
+  const double mass = arm_.tool_mass();
+  // Ground truth from the equations of motion: the generalized constraint force that produced
+  // the last step's acceleration, M qacc - qfrc_smooth (contacts, fixture), is J^T W_env; the
+  // tool's wrench on the environment is -J^-T of it. (d->qfrc_constraint and the site sensors are
+  // inconsistent with qacc when a weld closes the loop: MuJoCo issue #2533.)
+  mj_mulM(m, d, Mqacc, d->qacc);
+  Vec6 Q_c;
+  for (int i = 0; i < kArmDof; ++i) {
+    Q_c[i] = -(Mqacc[arm_.dof_adr(i)] - d->qfrc_smooth[arm_.dof_adr(i)]);
+  }
+  const WrenchMap eq12(fb->J);
+  fb->truth = eq12.Exact(Q_c);
+  // Sensor path: MuJoCo's site sensors, or with a weld fixture the reading the physics implies.
+  Wrench raw{state.f_S, state.tau_S};
+  if (weld_fixture_) {
+    const Wrench truth_W{R_WB * fb->truth.f, R_WB * fb->truth.t};
+    SensorFromToolWrench(truth_W, R_WS, p_WS, p_WT, c_W, mass, g_W, &raw.f, &raw.t);
+  }
+  fb->raw = raw;
+  const Wrench meas = sensor_model_.Measure(raw, t, dt);
+  const Wrench sensor_W = ToolWrenchFromSensor(meas.f, meas.t, R_WS, p_WS, p_WT, c_W, mass, g_W);
+  fb->sensor = {R_WB.transpose() * sensor_W.f, R_WB.transpose() * sensor_W.t};
+  // Computed path (eq. 12): the joint torques the drives deliver, less the model's gravity and
+  // Coriolis torques and plus its passive (damping) torques, balance J^T W.
+  Vec6 Q_r;
+  for (int i = 0; i < kArmDof; ++i) {
+    Q_r[i] = tau_act[i] + d->qfrc_passive[arm_.dof_adr(i)] - state.bias[i];
+  }
+  fb->computed = eq12.Damped(Q_r);
+}
+
+}  // namespace ftlab

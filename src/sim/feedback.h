@@ -1,0 +1,47 @@
+// The Force-Torque Sensor block of the seed's Fig. 2: each controller sample, the three feedback
+// paths of the tool's wrench on the environment, in B about the TCP: the FT sensor (through its
+// realism model), eq. 12 (J^T)^-1 Q_r from the joint torques, and the physics' ground truth.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <vector>
+
+#include "common/types.h"
+#include "control/ft_feedback.h"
+#include "model/arm_model.h"
+#include "model/arm_state.h"
+
+namespace ftlab {
+
+/// One sample's feedback paths.
+struct FtFeedback {
+  Mat6 J = Mat6::Zero();      ///< TCP Jacobian in B, rows (linear; angular)
+  Vec6 twist = Vec6::Zero();  ///< TCP (v; w) in B
+  Wrench sensor;              ///< sensor path: raw reading -> realism model -> tool wrench
+  Wrench computed;            ///< eq. 12: damped (J^T)^-1 (tau_act + passive - bias)
+  Wrench truth;               ///< -(J^T)^-1 (M qacc - qfrc_smooth): the constraint wrench
+  Wrench raw;                 ///< the sensor's raw reading in S, before its realism model
+};
+
+/// Computes the feedback paths from `d` (positions current, qacc of the last step) for the
+/// drive torques `tau_act` (N*m) delivered over the last step.
+class FeedbackStage {
+ public:
+  /// `weld_fixture`: the sensor reading is synthesised from the ground truth (MuJoCo's site
+  /// sensors disagree with qacc when a weld closes the loop: MuJoCo issue #2533).
+  FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bool weld_fixture);
+  /// Fills `fb` at controller time t (s); dt is the controller period (s) for the sensor's
+  /// filter. No allocation after the first call.
+  void Compute(const mjModel* m, mjData* d, const ArmState& state, const Vec6& tau_act, double t,
+               double dt, FtFeedback* fb);
+  bool synthesised_sensor() const { return weld_fixture_; }
+
+ private:
+  const ArmModel& arm_;
+  bool weld_fixture_;
+  FtSensorModel sensor_model_;
+  std::vector<mjtNum> scratch_;
+};
+
+}  // namespace ftlab

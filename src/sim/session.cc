@@ -1,0 +1,330 @@
+#include "sim/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/interrupt.h"
+#include "model/mujoco_errors.h"
+
+namespace ftlab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The run's final commanded TCP pose: the last move's end or the last joint_pd pose target.
+void FinalGoal(const Scenario& s, const RunPlan& plan, Sample* out) {
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    if (std::holds_alternative<MovePhase>(s.phases[k].spec)) {
+      out->has_goal = true;
+      out->p_goal = plan.phases[k].program->p_BT.back();
+      out->R_goal = plan.phases[k].program->R_end;
+    } else if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec); pd && pd->target_pose) {
+      out->has_goal = true;
+      out->p_goal = pd->target_pose->position;
+      out->R_goal = pd->target_pose->R;
+    }
+  }
+}
+
+}  // namespace
+
+MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) {
+  MjModelPtr model(mj_copyModel(nullptr, arm.model()));
+  model->opt.timestep = s.timestep;
+  if (s.contact_time_constant) {
+    for (int g = 0; g < model->ngeom; ++g) model->geom_solref[2 * g] = *s.contact_time_constant;
+    for (int e = 0; e < model->neq; ++e) model->eq_solref[2 * e] = *s.contact_time_constant;
+  }
+  if (!s.fixture.empty()) {
+    // Engage the fixture at the initial pose: the weld's relpose is body2's pose in body1 now.
+    MjDataPtr d(mj_makeData(model.get()));
+    for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = q0[i];
+    mj_kinematics(model.get(), d.get());
+    const int eq = mj_name2id(model.get(), mjOBJ_EQUALITY, s.fixture.c_str());
+    const int b1 = model->eq_obj1id[eq], b2 = model->eq_obj2id[eq];
+    mjtNum dp[3], q1_inv[4];
+    mju_sub3(dp, d->xpos + 3 * b2, d->xpos + 3 * b1);
+    mju_rotVecMatT(model->eq_data + mjNEQDATA * eq + 3, dp, d->xmat + 9 * b1);
+    mju_negQuat(q1_inv, d->xquat + 4 * b1);
+    mju_mulQuat(model->eq_data + mjNEQDATA * eq + 6, q1_inv, d->xquat + 4 * b2);
+    model->eq_active[eq] = 1;
+  }
+  return model;
+}
+
+RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
+  RunMetricsSetup m;
+  m.ts = s.controller_period;
+  m.duration = s.duration;
+  m.n_samples = (std::lround(s.duration / s.timestep) + s.substeps - 1) / s.substeps;
+  m.synthesised_sensor = !s.fixture.empty();
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    const Phase& ph = s.phases[k];
+    RunMetricsSetup::PhaseInfo p;
+    p.name = ph.name;
+    p.k_start = std::lround(ph.start / s.controller_period);
+    if (const auto* pd = std::get_if<JointPdPhase>(&ph.spec)) {
+      p.kind = TaskKind::kJointPd;
+      p.moves = pd->target_q || pd->target_pose;
+    } else if (std::holds_alternative<MovePhase>(ph.spec)) {
+      p.kind = TaskKind::kMove;
+      p.moves = true;
+      p.q_program = &plan.phases[k].program->q;
+      p.p_program = &plan.phases[k].program->p_BT;
+      p.program_duration = plan.phases[k].program->duration();
+    } else if (std::holds_alternative<HoldPhase>(ph.spec)) {
+      p.kind = TaskKind::kHold;
+    } else {
+      const auto& ft = std::get<ForceTorquePhase>(ph.spec);
+      p.kind = TaskKind::kForceTorque;
+      p.moves = ft.approach;
+      p.from_free_space = ft.approach;
+      p.F_initial = ft.force.initial;
+      p.F_magnitude = ft.force.magnitude;
+      p.T_initial = ft.torque.initial;
+      p.T_magnitude = ft.torque.magnitude;
+      p.touch_threshold = ft.touch_threshold;
+    }
+    m.phases.push_back(p);
+  }
+  for (const LoadEvent& l : s.loads) {
+    m.loads.push_back({l.start, l.duration, l.after_touch, l.force.norm(), l.torque.norm()});
+  }
+  return m;
+}
+
+RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* record)
+    : s_(s),
+      plan_(plan),
+      arm_(plan.arm),
+      model_(MakeRunModel(s, plan.arm, plan.q0)),
+      data_(mj_makeData(model_.get())),
+      m_(model_.get()),
+      d_(data_.get()),
+      record_(record),
+      drives_(s.drives, plan.arm),
+      loads_(s.loads, plan.arm, model_.get(), s.timestep, &d_->time),
+      feedback_(plan.arm, s.sensor, !s.fixture.empty()),
+      metrics_(MakeMetricsSetup(s, plan)) {
+  InstallMujocoHandlers();
+  AddObserver(&metrics_);
+  for (const Phase& ph : s.phases) {
+    phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
+  }
+  FinalGoal(s, plan, &sample_);
+  // Initial state: the robot holds its pose when the run starts (motors deliver the gravity
+  // torques).
+  mj_resetData(m_, d_);
+  for (int i = 0; i < kArmDof; ++i) {
+    d_->qpos[arm_.qpos_adr(i)] = plan.q0[i];
+    d_->qvel[arm_.dof_adr(i)] = s.qd0[i];
+  }
+  std::string error = GuardedMjCall(mj_forward, m_, d_);
+  Vec6 bias;
+  for (int i = 0; i < kArmDof; ++i) bias[i] = d_->qfrc_bias[arm_.dof_adr(i)];
+  drives_.Preset(bias, d_);
+  tau_cmd_ = drives_.torque();
+  if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
+  if (!error.empty()) {
+    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, 0.0);
+    return;
+  }
+  if (record_) {
+    record_->model.reset(mj_copyModel(nullptr, m_));
+    record_->initial.reset(mj_makeData(m_));
+    mj_copyData(record_->initial.get(), m_, d_);
+  }
+  n_steps_ = std::lround(s.duration / s.timestep);
+  n_inputs_ = static_cast<size_t>(m_->nu + 6 * m_->nbody);
+  if (record_) record_->inputs.assign(n_inputs_ * static_cast<size_t>(n_steps_), 0.0);
+  faults_ = std::make_unique<FaultMonitor>(s, arm_, d_);
+  in_.dt = s.controller_period;
+  in_.torque_limit = arm_.torque_limit();
+}
+
+void RunSession::Stop(RunStatus status, const std::string& what, double t) {
+  char at[48];
+  std::snprintf(at, sizeof(at), " at t = %.6f s", t);
+  status_ = status;
+  diagnostic_ = what + at;
+  sim_time_ = t;  // (MuJoCo resets d->time on bad qacc)
+}
+
+bool RunSession::Step() {
+  if (status_ != RunStatus::kRunning) return false;
+  if (step_ >= n_steps_) {
+    status_ = RunStatus::kDone;
+    sim_time_ = d_->time;
+    if (record_) {
+      record_->final_qpos.assign(d_->qpos, d_->qpos + m_->nq);
+      record_->final_qvel.assign(d_->qvel, d_->qvel + m_->nv);
+    }
+    return false;
+  }
+  // Physics, first half: positions, velocities, inertia and bias forces at the current time.
+  std::string error = GuardedMjCall(mj_step1, m_, d_);
+  if (!error.empty()) {
+    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, d_->time);
+    return false;
+  }
+  if (step_ % s_.substeps == 0 && !ControllerSample()) return false;
+
+  // Torque Drives between the regulator and the motors; external loads on the tool.
+  drives_.Step(tau_cmd_, d_, s_.timestep);
+  loads_.Apply(m_, d_, step_, &load_f_, &load_t_);
+  if (record_) {
+    mjtNum* in = record_->inputs.data() + n_inputs_ * static_cast<size_t>(step_);
+    mju_copy(in, d_->ctrl, m_->nu);
+    mju_copy(in + m_->nu, d_->xfrc_applied, 6 * m_->nbody);
+  }
+  // Physics, second half: accelerations (contacts, constraints) and integration.
+  const double t = d_->time;
+  error = GuardedMjCall(mj_step2, m_, d_);
+  if (!error.empty()) {
+    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, t);
+    return false;
+  }
+  const std::string warning = faults_->CheckWarnings(d_);
+  if (!warning.empty()) {
+    Stop(RunStatus::kDiverged, warning, t);
+    return false;
+  }
+  steps_ = ++step_;
+  if (InterruptRequested()) {
+    Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
+         d_->time);
+    return false;
+  }
+  return true;
+}
+
+bool RunSession::ControllerSample() {
+  const double t = d_->time;
+  in_.k = k_;
+  in_.t = t;
+  // Sense.
+  SenseArm(arm_, d_, &state_);
+  std::string fault = faults_->CheckState(state_);
+  if (!fault.empty()) {
+    Stop(RunStatus::kDiverged, fault, t);
+    return false;
+  }
+  // A phase starts from where the arm is.
+  while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
+    StartPhase(phase_ + 1);
+  }
+  // Force-Torque Sensor: the feedback paths.
+  feedback_.Compute(m_, d_, state_, drives_.torque(), t, s_.controller_period, &fb_);
+  fault = faults_->CheckSensor(fb_.raw);
+  if (!fault.empty()) {
+    Stop(RunStatus::kDiverged, fault, t);
+    return false;
+  }
+  Regulate();
+  Observe(t);
+  ++k_;
+  return true;
+}
+
+void RunSession::StartPhase(int k) {
+  const Phase* prev = phase_ >= 0 ? &s_.phases[phase_] : nullptr;
+  const bool after_force = prev && std::holds_alternative<ForceTorquePhase>(prev->spec);
+  phase_ = k;
+  const Phase& ph = s_.phases[k];
+  task_ = MakeTask(s_, plan_, k, after_force);
+  in_.q = state_.q;
+  in_.R_BT = state_.R_BT;
+  task_->Start(state_, &in_);
+  if (!(prev && law_ && KeepsLaw(*prev, ph))) {
+    law_ = MakeLaw(ph, s_.controller_period);
+    law_->Reset(in_);
+  }
+}
+
+void RunSession::Regulate() {
+  const auto* ft = std::get_if<ForceTorquePhase>(&s_.phases[phase_].spec);
+  in_.q = state_.q;
+  in_.qd = state_.qd;
+  in_.M = state_.M;
+  in_.bias = state_.bias;
+  in_.p_BT = state_.p_BT;
+  in_.R_BT = state_.R_BT;
+  in_.J = fb_.J;
+  in_.twist = fb_.twist;
+  in_.feedback = ft && ft->computed_feedback ? fb_.computed : fb_.sensor;
+  // Program: the task's setpoints.
+  task_->Program(state_, &in_, &task_status_);
+  if (task_status_.touched_now) {
+    loads_.Touch(step_);
+    LawInput restart = in_;
+    restart.F_p = task_status_.reset.f;
+    restart.T_p = task_status_.reset.t;
+    law_->Reset(restart);
+  }
+  // Regulator, then (15) Q_p = J^T (U_F; U_T) plus gravity/Coriolis compensation.
+  const LawOutput out = law_->Update(in_);
+  if (out.kind == LawOutput::Kind::kJointTorque) {
+    tau_cmd_ = out.value;
+  } else {
+    const Vec6 tau = fb_.J.transpose() * out.value + state_.bias;
+    tau_cmd_ = tau.cwiseMax(-arm_.torque_limit()).cwiseMin(arm_.torque_limit());
+  }
+}
+
+void RunSession::Observe(double t) {
+  Sample& x = sample_;
+  x.k = k_;
+  x.t = t;
+  x.phase = phase_;
+  x.kind = task_->kind();
+  x.q = state_.q;
+  x.qd = state_.qd;
+  x.p_BT = state_.p_BT;
+  x.R_BT = state_.R_BT;
+  x.f_S = state_.f_S;
+  x.f_B = state_.f_B;
+  x.tau_B = state_.tau_B;
+  const Vec3 g_W(m_->opt.gravity);
+  const Vec3 weight_W = -arm_.tool_mass() * g_W;
+  x.weight_S = SiteRotation(d_, arm_.ft_site()).transpose() * weight_W;
+  x.weight_B = BodyRotation(d_, arm_.base_body()).transpose() * weight_W;
+  const TaskStatus& ts = task_status_;
+  if (ts.joint_reference) {
+    x.q_ref = in_.q_p;
+    x.q_err = in_.q_p - state_.q;
+  } else {
+    x.q_ref.setConstant(kNaN);
+    x.q_err.setConstant(kNaN);
+  }
+  x.p_ref = ts.p_ref;
+  x.F_p = in_.F_p;
+  x.T_p = in_.T_p;
+  x.dir_F = ts.dir_F;
+  x.dir_T = ts.dir_T;
+  x.touched = ts.force && in_.in_contact;
+  x.touched_now = ts.force && ts.touched_now;
+  x.feedback = in_.feedback;
+  x.sensor = fb_.sensor;
+  x.computed = fb_.computed;
+  x.truth = fb_.truth;
+  x.tau_cmd = tau_cmd_;
+  x.tau_act = drives_.torque();
+  x.current = drives_.current();
+  x.voltage = drives_.voltage();
+  x.load_f_W = load_f_;
+  x.load_t_W = load_t_;
+  if (!loads_.empty()) {
+    x.tau_ikine = loads_.JointTorques(m_, d_, step_);
+    x.tau_load = state_.bias - drives_.torque();  // static estimate: qacc ~ 0 while held
+    x.loads_settled = loads_.Settled(step_);
+  } else {
+    x.tau_ikine.setConstant(kNaN);
+    x.tau_load.setConstant(kNaN);
+    x.loads_settled = false;
+  }
+  for (SampleObserver* o : observers_) o->OnSample(x);
+}
+
+}  // namespace ftlab

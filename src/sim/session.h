@@ -1,0 +1,114 @@
+// A run session: the closed loop of one run as the seed's block diagram (Figs. 1-2). It owns the
+// run's private model copy and mjData, the stages and the observers; each physics step runs
+//   [controller sample: Sense -> Program (task) -> Force-Torque Sensor -> Regulator (law)
+//    -> J^T -> observers]  -> Torque Drives -> Loads -> Physics,
+// with the regulator's command held between samples.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/sample.h"
+#include "control/control_law.h"
+#include "metrics/run_metrics.h"
+#include "model/arm_model.h"
+#include "model/arm_state.h"
+#include "scenario/run_plan.h"
+#include "scenario/scenario.h"
+#include "sim/drive_stage.h"
+#include "sim/faults.h"
+#include "sim/feedback.h"
+#include "sim/loads.h"
+#include "sim/tasks.h"
+
+namespace ftlab {
+
+/// What the physics saw during a run, for replaying it with bare mj_step (the loop benchmark):
+/// the run's private model (timestep, contact stiffness, engaged fixture), the state after the
+/// initial mj_forward, and per physics step the inputs (ctrl, then xfrc_applied).
+struct PhysicsRecord {
+  MjModelPtr model;
+  MjDataPtr initial;
+  std::vector<mjtNum> inputs;  ///< (nu + 6 nbody) per step
+  std::vector<mjtNum> final_qpos, final_qvel;
+};
+
+/// How a session ended.
+enum class RunStatus { kRunning, kDone, kDiverged, kInterrupted };
+
+/// The run's private model: the shared one with the scenario's timestep, contact stiffness and
+/// engaged fixture (the fixture's weld pose is taken at the initial joints q0).
+MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0);
+
+/// The run's metric set-up from the spec and the plan (windows as sample indices).
+RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan);
+
+class RunSession {
+ public:
+  /// Builds the model copy and data, puts the arm in its initial state (the motors deliver the
+  /// gravity torques). `record` (may be null) receives the physics inputs (benchmarks).
+  RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* record = nullptr);
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  /// Adds an observer of every controller sample (not owned; must outlive the session).
+  void AddObserver(SampleObserver* o) { observers_.push_back(o); }
+  /// One physics step (and a controller sample when one is due). False once the run has ended:
+  /// its scheduled steps are done, or it stopped (status()).
+  bool Step();
+
+  RunStatus status() const { return status_; }
+  const std::string& diagnostic() const { return diagnostic_; }  ///< why it stopped
+  long steps() const { return steps_; }                          ///< physics steps taken
+  double sim_time() const { return sim_time_; }                  ///< s
+  const RunMetrics& metrics() const { return metrics_; }
+  const DriveStage& drives() const { return drives_; }
+  const mjData* data() const { return data_.get(); }
+  const Sample& last_sample() const { return sample_; }
+
+ private:
+  bool ControllerSample();  // false: stopped
+  void StartPhase(int k);
+  void Regulate();
+  void Observe(double t);
+  void Stop(RunStatus status, const std::string& what, double t);
+
+  const Scenario& s_;
+  const RunPlan& plan_;
+  const ArmModel& arm_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  const mjModel* m_;
+  mjData* d_;
+  PhysicsRecord* record_;
+  // Stages.
+  DriveStage drives_;
+  LoadStage loads_;
+  FeedbackStage feedback_;
+  std::unique_ptr<FaultMonitor> faults_;
+  std::unique_ptr<Task> task_;
+  std::unique_ptr<ControlLaw> law_;
+  // Observers.
+  RunMetrics metrics_;
+  std::vector<SampleObserver*> observers_;
+  // Loop state.
+  std::vector<long> phase_start_k_;
+  int phase_ = -1;
+  long step_ = 0, n_steps_ = 0, steps_ = 0, k_ = 0;
+  size_t n_inputs_ = 0;
+  RunStatus status_ = RunStatus::kRunning;
+  std::string diagnostic_;
+  double sim_time_ = 0.0;
+  ArmState state_;
+  FtFeedback fb_;
+  LawInput in_;
+  TaskStatus task_status_;
+  Vec6 tau_cmd_ = Vec6::Zero();
+  Vec3 load_f_ = Vec3::Zero(), load_t_ = Vec3::Zero();
+  Sample sample_;
+};
+
+}  // namespace ftlab

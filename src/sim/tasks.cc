@@ -1,0 +1,215 @@
+#include "sim/tasks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "control/laws.h"
+
+namespace ftlab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void SetJointReference(const Vec6& q_p, LawInput* in) {
+  in->q_p = q_p;
+  in->qd_p.setZero();
+  in->qdd_p.setZero();
+}
+
+// joint_pd: a fixed joint target (or the joints at the phase start).
+class JointTargetTask : public Task {
+ public:
+  explicit JointTargetTask(const std::optional<Vec6>& target) : target_(target) {}
+  TaskKind kind() const override { return TaskKind::kJointPd; }
+  void Start(const ArmState& state, LawInput* in) override {
+    q_ref_ = target_.value_or(state.q);
+    SetJointReference(q_ref_, in);
+  }
+  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
+    SetJointReference(q_ref_, in);
+    st->joint_reference = true;
+    st->p_ref.setConstant(kNaN);
+  }
+
+ private:
+  std::optional<Vec6> target_;
+  Vec6 q_ref_ = Vec6::Zero();
+};
+
+// move: the planned program q_p(t), dq_p, ddq_p from the phase start (the seed's M mode).
+class MoveTask : public Task {
+ public:
+  explicit MoveTask(std::shared_ptr<const JointProgram> program) : program_(std::move(program)) {}
+  TaskKind kind() const override { return TaskKind::kMove; }
+  void Start(const ArmState&, LawInput* in) override {
+    t_start_ = in->t;
+    SetJointReference(program_->q.front(), in);
+  }
+  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
+    const size_t k = program_->Index(in->t - t_start_);
+    in->q_p = program_->q[k];
+    in->qd_p = program_->qd[k];
+    in->qdd_p = program_->qdd[k];
+    st->joint_reference = true;
+    st->p_ref = program_->p_BT[k];
+  }
+
+ private:
+  std::shared_ptr<const JointProgram> program_;
+  double t_start_ = 0;
+};
+
+// hold: the previous target still while loads act (the seed's C mode), or - after a force
+// phase - where the contact left the arm.
+class HoldTask : public Task {
+ public:
+  HoldTask(const Vec6& q_hold, bool after_force) : q_hold_(q_hold), after_force_(after_force) {}
+  TaskKind kind() const override { return TaskKind::kHold; }
+  void Start(const ArmState& state, LawInput* in) override {
+    if (after_force_) q_hold_ = state.q;
+    SetJointReference(q_hold_, in);
+  }
+  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
+    SetJointReference(q_hold_, in);
+    st->joint_reference = true;
+    st->p_ref.setConstant(kNaN);
+  }
+
+ private:
+  Vec6 q_hold_;
+  bool after_force_;
+};
+
+// force_torque: F_p, T_p along their directions (eq. 11), stepped or ramped from the initial
+// values (in contact) or from the measured force at first touch (approach from free space).
+class ForceTorqueTask : public Task {
+ public:
+  ForceTorqueTask(const ForceTorquePhase& spec, double regulate_after_touch, double dt)
+      : spec_(spec), regulate_after_(regulate_after_touch) {(void)dt;}
+  TaskKind kind() const override { return TaskKind::kForceTorque; }
+
+  void Start(const ArmState& state, LawInput* in) override {
+    dir_F_ = SetpointDirection(spec_.force, state.R_BT);
+    dir_T_ = SetpointDirection(spec_.torque, state.R_BT);
+    R_hold_ = state.R_BT;
+    touched_ = !spec_.approach;
+    first_sample_ = true;
+    t_contact_ = in->t;
+    F0_ = spec_.force.initial;
+    in->F_p = spec_.force.initial * dir_F_;
+    in->T_p = spec_.torque.initial * dir_T_;
+  }
+
+  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
+    st->force = true;
+    st->joint_reference = false;
+    st->p_ref.setConstant(kNaN);
+    st->dir_F = dir_F_;
+    st->dir_T = dir_T_;
+    st->touched_now = false;
+    const Wrench& W_r = in->feedback;
+    // Touch detection: contact once |F_r| reaches the threshold; the force setpoint then ramps
+    // from the measured force, so the transient cannot overshoot.
+    if (!touched_ && W_r.f.norm() >= spec_.touch_threshold) {
+      touched_ = true;
+      t_contact_ = in->t;
+      F0_ = std::max(0.0, W_r.f.dot(dir_F_));
+      st->touched_now = true;
+    } else if (first_sample_ && touched_) {
+      st->touched_now = true;  // starts in contact: the first sample is the first touch
+    }
+    first_sample_ = false;
+    in->in_contact = touched_;
+    in->R_hold = R_hold_;
+    if (!touched_) {
+      in->F_p.setZero();
+      in->T_p.setZero();
+      in->v_p = spec_.approach_speed * dir_F_;
+      in->regulate = false;
+      return;
+    }
+    if (st->touched_now) {  // the law restarts from the measured force
+      st->reset.f = F0_ * dir_F_;
+      st->reset.t = spec_.torque.initial * dir_T_;
+    }
+    in->v_p.setZero();
+    auto ramp = [&](double m0, double m1, double T) {
+      const double t = in->t;
+      if (T <= 0 || t - t_contact_ >= T) return m1;
+      const double u = std::max(0.0, (t - t_contact_) / T);
+      return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
+    };
+    in->F_p = ramp(F0_, spec_.force.magnitude, spec_.force.ramp_time) * dir_F_;
+    in->T_p = ramp(spec_.torque.initial, spec_.torque.magnitude, spec_.torque.ramp_time) * dir_T_;
+    in->regulate = !spec_.approach || in->t - t_contact_ >= regulate_after_ - 1e-12;
+  }
+
+ private:
+  const ForceTorquePhase& spec_;
+  double regulate_after_;
+  Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX();
+  Mat3 R_hold_ = Mat3::Identity();
+  bool touched_ = false, first_sample_ = true;
+  double t_contact_ = 0;
+  double F0_ = 0.0;
+};
+
+}  // namespace
+
+Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT) {
+  return sp.tool_frame ? Vec3(R_BT * sp.direction) : sp.direction;
+}
+
+double QuinticRamp(double m0, double m1, long n, long N) {
+  if (N <= 0 || n >= N) return m1;
+  const double u = std::max(0.0, static_cast<double>(n) / static_cast<double>(N));
+  return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
+}
+
+std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force) {
+  const Phase& ph = s.phases[k];
+  const PhasePlan& pp = plan.phases[k];
+  if (std::holds_alternative<JointPdPhase>(ph.spec)) {
+    return std::make_unique<JointTargetTask>(pp.target_q);
+  }
+  if (std::holds_alternative<MovePhase>(ph.spec)) return std::make_unique<MoveTask>(pp.program);
+  if (std::holds_alternative<HoldPhase>(ph.spec)) {
+    return std::make_unique<HoldTask>(pp.q_hold, after_force);
+  }
+  return std::make_unique<ForceTorqueTask>(std::get<ForceTorquePhase>(ph.spec),
+                                           pp.regulate_after_touch, s.controller_period);
+}
+
+std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period) {
+  if (const auto* pd = std::get_if<JointPdPhase>(&phase.spec)) {
+    return std::make_unique<JointPdLaw>(pd->gains);
+  }
+  if (const auto* mv = std::get_if<MovePhase>(&phase.spec)) {
+    return std::make_unique<JointPidLaw>(mv->gains, controller_period);
+  }
+  if (const auto* hold = std::get_if<HoldPhase>(&phase.spec)) {
+    return std::make_unique<JointPidLaw>(hold->gains, controller_period);
+  }
+  const auto& ft = std::get<ForceTorquePhase>(phase.spec);
+  FtLawParams p;
+  p.gains = ft.gains;
+  p.translational_damping = ft.translational_damping;
+  p.rotational_damping = ft.rotational_damping;
+  p.orientation_stiffness = ft.orientation_stiffness;
+  return std::make_unique<ForceTorquePidLaw>(p);
+}
+
+bool KeepsLaw(const Phase& prev, const Phase& next) {
+  auto gains = [](const Phase& ph) -> const PositionGains* {
+    if (const auto* mv = std::get_if<MovePhase>(&ph.spec)) return &mv->gains;
+    if (const auto* h = std::get_if<HoldPhase>(&ph.spec)) return &h->gains;
+    return nullptr;
+  };
+  const PositionGains *a = gains(prev), *b = gains(next);
+  return a && b && prev.law == next.law && a->bandwidth == b->bandwidth &&
+         a->derivative_filter == b->derivative_filter &&
+         a->inertia_compensation == b->inertia_compensation;
+}
+
+}  // namespace ftlab
