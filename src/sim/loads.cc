@@ -16,8 +16,8 @@ long Steps(double t, double dt) { return std::isfinite(t) ? std::lround(t / dt) 
 }  // namespace
 
 LoadStage::LoadStage(const std::vector<LoadEvent>& loads, const ArmModel& arm, const mjModel* m,
-                     double dt, const double* time)
-    : loads_(loads), arm_(arm), dt_(dt), time_(time) {
+                     double dt)
+    : loads_(loads), arm_(arm), dt_(dt) {
   for (const LoadEvent& l : loads_) {
     const int site = mj_name2id(m, mjOBJ_SITE, l.site.c_str());
     site_.push_back(site);
@@ -31,16 +31,12 @@ LoadStage::LoadStage(const std::vector<LoadEvent>& loads, const ArmModel& arm, c
 void LoadStage::Touch(long n) {
   if (touched_) return;
   touched_ = true;
-  (void)n;
   for (size_t k = 0; k < loads_.size(); ++k) {
-    if (loads_[k].after_touch) loads_[k].start = *time_ + loads_[k].start;
+    if (loads_[k].after_touch) start_[k] = n + Steps(loads_[k].start, dt_);
   }
 }
 
 double LoadStage::Shape(size_t k, long n) const {
-  (void)n;
-  if (loads_[k].after_touch && !touched_) return 0.0;
-  return loads_[k].Shape(*time_);
   const long since = n - start_[k];
   if (start_[k] == kNever || since < 0 || since >= length_[k]) return 0.0;
   const double rise = loads_[k].rise_time;
@@ -98,14 +94,6 @@ Vec6 LoadStage::JointTorques(const mjModel* m, const mjData* d, long n) {
 }
 
 bool LoadStage::Settled(long n) const {
-  (void)n;
-  const double t = *time_;
-  for (size_t k = 0; k < loads_.size(); ++k) {
-    const LoadEvent& l = loads_[k];
-    if (l.after_touch && !touched_) continue;
-    if (t >= l.start + 0.1 && t < l.start + l.duration && l.Shape(t) == 1.0) return true;
-  }
-  return false;
   const long settle = Steps(0.1, dt_);
   for (size_t k = 0; k < loads_.size(); ++k) {
     if (start_[k] != kNever && n - start_[k] >= settle && Shape(k, n) == 1.0) return true;

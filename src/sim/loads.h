@@ -18,8 +18,7 @@ class LoadStage {
  public:
   /// Resolves each load's site in `m` (checked by PlanScenario); dt is the physics step (s).
   /// Loads that start relative to the first touch wait until Touch() is called.
-  LoadStage(const std::vector<LoadEvent>& loads, const ArmModel& arm, const mjModel* m, double dt,
-            const double* time);
+  LoadStage(const std::vector<LoadEvent>& loads, const ArmModel& arm, const mjModel* m, double dt);
 
   /// The first touch of a force phase at physics step n: touch-relative loads start from it.
   void Touch(long n);
@@ -42,7 +41,6 @@ class LoadStage {
   std::vector<int> site_, body_;
   const ArmModel& arm_;
   double dt_;
-  const double* time_;
   std::vector<mjtNum> jac_;
   bool touched_ = false;
 };

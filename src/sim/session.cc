@@ -105,7 +105,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* re
       d_(data_.get()),
       record_(record),
       drives_(s.drives, plan.arm),
-      loads_(s.loads, plan.arm, model_.get(), s.timestep, &d_->time),
+      loads_(s.loads, plan.arm, model_.get(), s.timestep),
       feedback_(plan.arm, s.sensor, !s.fixture.empty()),
       metrics_(MakeMetricsSetup(s, plan)) {
   InstallMujocoHandlers();
@@ -201,7 +201,8 @@ bool RunSession::Step() {
 }
 
 bool RunSession::ControllerSample() {
-  const double t = d_->time;
+  // The controller's clock counts samples: t = k Ts exactly (MuJoCo's d->time accumulates).
+  const double t = k_ * s_.controller_period;
   in_.k = k_;
   in_.t = t;
   // Sense.

@@ -43,11 +43,11 @@ class MoveTask : public Task {
   explicit MoveTask(std::shared_ptr<const JointProgram> program) : program_(std::move(program)) {}
   TaskKind kind() const override { return TaskKind::kMove; }
   void Start(const ArmState&, LawInput* in) override {
-    t_start_ = in->t;
+    k_start_ = in->k;
     SetJointReference(program_->q.front(), in);
   }
   void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
-    const size_t k = program_->Index(in->t - t_start_);
+    const size_t k = program_->Index((in->k - k_start_) * in->dt);
     in->q_p = program_->q[k];
     in->qd_p = program_->qd[k];
     in->qdd_p = program_->qdd[k];
@@ -57,7 +57,7 @@ class MoveTask : public Task {
 
  private:
   std::shared_ptr<const JointProgram> program_;
-  double t_start_ = 0;
+  long k_start_ = 0;
 };
 
 // hold: the previous target still while loads act (the seed's C mode), or - after a force
@@ -86,7 +86,7 @@ class HoldTask : public Task {
 class ForceTorqueTask : public Task {
  public:
   ForceTorqueTask(const ForceTorquePhase& spec, double regulate_after_touch, double dt)
-      : spec_(spec), regulate_after_(regulate_after_touch) {(void)dt;}
+      : spec_(spec), regulate_after_samples_(std::lround(regulate_after_touch / dt)) {}
   TaskKind kind() const override { return TaskKind::kForceTorque; }
 
   void Start(const ArmState& state, LawInput* in) override {
@@ -95,7 +95,7 @@ class ForceTorqueTask : public Task {
     R_hold_ = state.R_BT;
     touched_ = !spec_.approach;
     first_sample_ = true;
-    t_contact_ = in->t;
+    k_contact_ = in->k;
     F0_ = spec_.force.initial;
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
@@ -113,7 +113,7 @@ class ForceTorqueTask : public Task {
     // from the measured force, so the transient cannot overshoot.
     if (!touched_ && W_r.f.norm() >= spec_.touch_threshold) {
       touched_ = true;
-      t_contact_ = in->t;
+      k_contact_ = in->k;
       F0_ = std::max(0.0, W_r.f.dot(dir_F_));
       st->touched_now = true;
     } else if (first_sample_ && touched_) {
@@ -134,24 +134,22 @@ class ForceTorqueTask : public Task {
       st->reset.t = spec_.torque.initial * dir_T_;
     }
     in->v_p.setZero();
-    auto ramp = [&](double m0, double m1, double T) {
-      const double t = in->t;
-      if (T <= 0 || t - t_contact_ >= T) return m1;
-      const double u = std::max(0.0, (t - t_contact_) / T);
-      return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
-    };
-    in->F_p = ramp(F0_, spec_.force.magnitude, spec_.force.ramp_time) * dir_F_;
-    in->T_p = ramp(spec_.torque.initial, spec_.torque.magnitude, spec_.torque.ramp_time) * dir_T_;
-    in->regulate = !spec_.approach || in->t - t_contact_ >= regulate_after_ - 1e-12;
+    const long n = in->k - k_contact_;  // samples since the touch
+    in->F_p = QuinticRamp(F0_, spec_.force.magnitude, n, std::lround(spec_.force.ramp_time / in->dt)) *
+              dir_F_;
+    in->T_p = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n,
+                          std::lround(spec_.torque.ramp_time / in->dt)) *
+              dir_T_;
+    in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
   }
 
  private:
   const ForceTorquePhase& spec_;
-  double regulate_after_;
+  long regulate_after_samples_;  // PIDs start this many samples after the touch
   Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX();
   Mat3 R_hold_ = Mat3::Identity();
   bool touched_ = false, first_sample_ = true;
-  double t_contact_ = 0;
+  long k_contact_ = 0;
   double F0_ = 0.0;
 };
 
