@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev        # tests, benchmarks
   liborocos-kdl-dev                                 # IK benchmark reference (KDL NR_JL)
   ffmpeg python3 python3-matplotlib python3-numpy   # video, plots
+  python3-yaml                                      # tests: metrics recomputed from the CSV
 )
 
 missing=()

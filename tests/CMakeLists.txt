@@ -47,3 +47,13 @@ add_test(NAME ftlab_check COMMAND ftlab check WORKING_DIRECTORY ${PROJECT_SOURCE
 
 ftlab_add_test(render_tests render/render_test.cc LIBS ftlab_render)
 add_dependencies(render_tests ftlab)
+
+# Every scalar metric of the shipped scenarios recomputed from timeseries.csv and scenario.yaml by
+# code that shares nothing with src/metrics (Debian's python3 with numpy and yaml).
+find_program(FTLAB_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME metrics_recomputed_from_timeseries
+         COMMAND ${FTLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/recompute/recompute_metrics.py
+                 --ftlab $<TARGET_FILE:ftlab> scenarios/fig3_positioning.yaml
+                 scenarios/fig4_force.yaml scenarios/fig5_torque.yaml scenarios/hold.yaml
+                 scenarios/pose_targets.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

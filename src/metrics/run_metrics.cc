@@ -239,8 +239,17 @@ std::vector<std::string> RunMetrics::Failures() const {
 
 nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
                                   const std::optional<Vec6>& voltage_peak) const {
-  const double ts = setup_.ts;
   nlohmann::json mt;
+  PutRunLevel(current_peak, voltage_peak, &mt);
+  PutMoves(&mt);
+  PutForcePhases(&mt);
+  return mt;
+}
+
+// Joint tracking, drift, loads, the static sensor check, the final pose, drives, ikine-FT.
+void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
+                             const std::optional<Vec6>& voltage_peak, nlohmann::json* out) const {
+  nlohmann::json& mt = *out;
   auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
   using M = MetricId;
   const bool joints = joint_samples_ > 0;
@@ -262,6 +271,22 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
   set(M::kPositionErrorFinalM, OrNull((last_.p_BT - last_.p_goal).norm(), last_.has_goal));
   set(M::kOrientationErrorFinalRad,
       OrNull(RotationDistance(last_.R_BT, last_.R_goal), last_.has_goal));
+  auto vec = [](const std::optional<Vec6>& v) {
+    return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
+             : nlohmann::json(nullptr);
+  };
+  mt["motor_current_peak_A"] = vec(current_peak);
+  mt["motor_voltage_peak_V"] = vec(voltage_peak);
+  set(M::kIkineFtErrorNm,
+      OrNull((ikine_err_sq_ / std::max<long>(ikine_samples_, 1)).cwiseSqrt().maxCoeff(),
+             ikine_samples_ > 0));
+}
+
+void RunMetrics::PutMoves(nlohmann::json* out) const {
+  nlohmann::json& mt = *out;
+  const double ts = setup_.ts;
+  auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
+  using M = MetricId;
   // Positioning (the seed's Fig. 3), per move; top-level values are the worst over moves.
   nlohmann::json moves = nlohmann::json::array();
   Worst overshoot, spread, joint_overshoot;
@@ -295,16 +320,13 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
   set(M::kJointOvershootPct, OrNull(joint_overshoot.v));
   set(M::kContourErrorMaxM, OrNull(contour_max_, has_moves));
   mt["moves"] = moves;
-  auto vec = [](const std::optional<Vec6>& v) {
-    return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
-             : nlohmann::json(nullptr);
-  };
-  mt["motor_current_peak_A"] = vec(current_peak);
-  mt["motor_voltage_peak_V"] = vec(voltage_peak);
-  set(M::kIkineFtErrorNm,
-      OrNull((ikine_err_sq_ / std::max<long>(ikine_samples_, 1)).cwiseSqrt().maxCoeff(),
-             ikine_samples_ > 0));
+}
 
+void RunMetrics::PutForcePhases(nlohmann::json* out) const {
+  nlohmann::json& mt = *out;
+  const double ts = setup_.ts;
+  auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
+  using M = MetricId;
   // Force-torque phases (the seed's Figs. 4-6); top-level values are the worst over phases.
   nlohmann::json ft_phases = nlohmann::json::array();
   Worst f_os, f_sse, f_sse_abs, f_settle, f_after, f_rms, f_peak, f_rec, f_spread, t_os, t_sse,
@@ -385,7 +407,6 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
   };
   for (const auto& [id, w] : worst) set(id, OrNull(w->v));
   mt["force_phases"] = ft_phases;
-  return mt;
 }
 
 }  // namespace ftlab

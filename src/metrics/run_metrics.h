@@ -85,6 +85,10 @@ class RunMetrics : public SampleObserver {
   void StartForceLog(const Sample& s);
   void AddMove(const Sample& s);
   void AddForce(const Sample& s);
+  void PutRunLevel(const std::optional<Vec6>& current_peak, const std::optional<Vec6>& voltage_peak,
+                   nlohmann::json* out) const;
+  void PutMoves(nlohmann::json* out) const;
+  void PutForcePhases(nlohmann::json* out) const;
 
   RunMetricsSetup setup_;
   std::vector<long> load_start_;  ///< per load: first sample (LONG_MAX until resolved)

@@ -1,0 +1,418 @@
+#!/usr/bin/env python3
+"""Recomputes every scalar metric of a run from its timeseries.csv and resolved scenario.yaml,
+with code that shares nothing with ftlab's src/metrics: the definitions are those of
+shared/METRICS.md and README's metric tables, written again here in numpy.
+
+  recompute_metrics.py RUN_DIR...           compare with RUN_DIR/metrics.json; exit 1 on a mismatch
+  recompute_metrics.py --ftlab BIN SCENARIO...   run each scenario into a temporary folder first
+
+A metric is equal when both are null, or both are numbers within 1e-9 relative (+ a small
+absolute floor for values that are rounding noise around zero). Drive peaks (motor_*_peak_*)
+are taken over every physics step by definition and cannot come from a controller-rate log;
+they are the only metrics not recomputed.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import yaml
+
+NEVER = 1 << 62
+CONTACT_N = 0.1  # ground-truth contact: |F_true| >= 0.1 N
+
+
+def load(run_dir):
+    with open(os.path.join(run_dir, "timeseries.csv")) as f:
+        header = f.readline().strip().split(",")
+    names = [h.split("[")[0] for h in header]
+    data = np.loadtxt(os.path.join(run_dir, "timeseries.csv"), delimiter=",", skiprows=1, ndmin=2)
+    cols = {n: data[:, i] for i, n in enumerate(names)}
+    with open(os.path.join(run_dir, "scenario.yaml")) as f:
+        scen = yaml.safe_load(f)
+    with open(os.path.join(run_dir, "metrics.json")) as f:
+        metrics = json.load(f)["metrics"]
+    return cols, scen, metrics
+
+
+def vec(cols, base, axes="xyz"):
+    return np.stack([cols[base + a] for a in axes], axis=1)
+
+
+def joints(cols, base):
+    return np.stack([cols[base + str(i)] for i in range(1, 7)], axis=1)
+
+
+def rpy_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    return rz @ ry @ rx
+
+
+def rotation_angle(a, b):
+    r = a @ b.T
+    v = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return math.atan2(np.linalg.norm(v), np.trace(r) - 1.0)
+
+
+def stays_within(err, band):
+    """Samples from the window's start after which err <= band to the end; None if the last is out."""
+    out = np.nonzero(err > band)[0]
+    if len(err) == 0 or (len(out) and out[-1] == len(err) - 1):
+        return None
+    return 0 if len(out) == 0 else int(out[-1]) + 1
+
+
+def spread_pct(times):
+    if not times or any(t is None for t in times):
+        return None
+    hi, lo = max(times), min(times)
+    return None if hi <= 0 else 100.0 * (hi - lo) / hi
+
+
+def worst(values):
+    vals = [v for v in values if v is not None]
+    return max(vals) if vals else None
+
+
+class Run:
+    def __init__(self, cols, scen):
+        self.c, self.s = cols, scen
+        self.ts = scen["physics"]["controller_period"]
+        self.k = np.rint(cols["t"] / self.ts).astype(np.int64)
+        self.n = int(math.ceil(round(scen["duration"] / scen["physics"]["timestep"]) /
+                               round(self.ts / scen["physics"]["timestep"])))
+        self.phase = cols["phase"].astype(int)
+        self.phases = scen["phases"]
+        # Phase starts from the durations (k = round(t / Ts)).
+        t, self.k_start = 0.0, []
+        for ph in self.phases:
+            self.k_start.append(round(t / self.ts))
+            t += ph.get("duration") or 0.0
+        touched = np.nonzero(cols["in_contact"] > 0.5)[0]
+        self.k_touch = int(self.k[touched[0]]) if len(touched) else None
+        self.loads = []
+        for l in scen.get("loads") or []:
+            start = round(l["start"] / self.ts)
+            if l.get("relative_to") == "touch":
+                start = NEVER if self.k_touch is None else self.k_touch + start
+            dur = l.get("duration")
+            length = NEVER if dur is None or dur == float("inf") or dur > 1e300 else round(dur / self.ts)
+            self.loads.append({"k": start, "len": length, "F": np.linalg.norm(l.get("force", [0, 0, 0])),
+                               "T": np.linalg.norm(l.get("torque", [0, 0, 0]))})
+
+    def rows(self, lo, hi):
+        """Row mask for samples lo <= k < hi."""
+        return (self.k >= lo) & (self.k < hi)
+
+    def phase_end(self, p):
+        return self.k_start[p + 1] if p + 1 < len(self.phases) else self.n
+
+
+def run_level(r, out):
+    c = r.c
+    q_err = joints(c, "q_err")
+    have = ~np.isnan(q_err).any(axis=1)
+    out["joint_error_max_rad"] = float(np.abs(q_err[have]).max()) if have.any() else None
+    out["joint_error_rms_rad"] = (float(np.sqrt((q_err[have] ** 2).mean(axis=0)).max())
+                                  if have.any() else None)
+    out["joint_error_final_rad"] = float(np.abs(q_err[-1]).max()) if have[-1] else None
+    p = vec(c, "tcp_", "xyz")
+    moves = any(ph["controller"] == "move" or
+                (ph["controller"] == "joint_pd" and ("target_q" in ph or "target_pose" in ph)) or
+                (ph["controller"] == "force_torque" and "approach" in ph) for ph in r.phases)
+    drift = np.linalg.norm(p - p[0], axis=1)
+    out["tcp_drift_max_m"] = None if moves else float(drift.max())
+    out["tcp_drift_final_m"] = None if moves else float(drift[-1])
+    k_load = min([l["k"] for l in r.loads], default=NEVER)
+    out["tcp_disturbance_peak_m"] = None
+    if k_load != NEVER:
+        k_next = min([ks for ks in r.k_start if ks > k_load] + [l["k"] for l in r.loads if l["k"] > k_load],
+                     default=NEVER)
+        w = np.nonzero(r.rows(k_load, k_next))[0]
+        if len(w):
+            out["tcp_disturbance_peak_m"] = float(np.linalg.norm(p[w] - p[w[0]], axis=1).max())
+    out["joint_torque_max_Nm"] = float(np.abs(joints(c, "tau")).max())
+    tail = r.k >= round(0.9 * r.s["duration"] / r.ts)
+    f_b, w_b, f_true = vec(c, "F_B"), vec(c, "W_tool_B"), vec(c, "F_true")
+    out["sensor_force_final_N"] = float(np.linalg.norm(f_b[tail], axis=1).mean()) if tail.any() else None
+    contact = np.linalg.norm(f_true[tail], axis=1) >= CONTACT_N
+    out["tool_weight_error_N"] = (float(np.linalg.norm(f_b[tail] - w_b[tail], axis=1).mean())
+                                  if tail.any() and not contact.any() else None)
+    goal = np.array([c["goal_x"][-1], c["goal_y"][-1], c["goal_z"][-1]])
+    if np.isnan(goal).any():
+        out["position_error_final_m"] = out["orientation_error_final_rad"] = None
+    else:
+        out["position_error_final_m"] = float(np.linalg.norm(p[-1] - goal))
+        out["orientation_error_final_rad"] = rotation_angle(
+            rpy_matrix(c["tcp_roll"][-1], c["tcp_pitch"][-1], c["tcp_yaw"][-1]),
+            rpy_matrix(c["goal_roll"][-1], c["goal_pitch"][-1], c["goal_yaw"][-1]))
+    settled = (c["loads_settled"] > 0.5) & (np.linalg.norm(vec(c, "F_true"), axis=1) < CONTACT_N)
+    d = joints(c, "tau_ikine")[settled] - joints(c, "tau_load")[settled]
+    out["ikine_ft_error_Nm"] = float(np.sqrt((d ** 2).mean(axis=0)).max()) if settled.any() else None
+
+
+def polyline_distance(path, x):
+    a, b = path[:-1], path[1:]
+    ab = b - a
+    L2 = (ab ** 2).sum(axis=1)
+    u = np.where(L2 > 0, ((x - a) * ab).sum(axis=1) / np.where(L2 > 0, L2, 1), 0.0).clip(0, 1)
+    if len(path) == 1:
+        return float(np.linalg.norm(x - path[0]))
+    return float(np.linalg.norm(a + u[:, None] * ab - x, axis=1).min())
+
+
+def positioning(r, out):
+    c = r.c
+    p, p_ref = vec(c, "tcp_", "xyz"), vec(c, "tcp_ref_", "xyz")
+    q, q_ref = joints(c, "q"), joints(c, "q_ref")
+    move_ids = [i for i, ph in enumerate(r.phases) if ph["controller"] == "move"]
+    windows, path = [], []
+    for n, i in enumerate(move_ids):
+        k_end = r.n
+        if n + 1 < len(move_ids):
+            k_end = r.k_start[move_ids[n + 1]]
+        for l in r.loads:
+            if l["k"] >= r.k_start[i]:
+                k_end = min(k_end, l["k"])
+        windows.append((i, r.k_start[i], k_end))
+        in_phase = np.nonzero(r.phase == i)[0]
+        path.extend(p_ref[in_phase])  # the program, sample by sample
+    path = np.array(path)
+    ov, sp, jov, settle = [], [], [], [[], [], []]
+    contour = 0.0
+    for i, k0, k_end in windows:
+        w = np.nonzero(r.rows(k0, k_end))[0]
+        if not len(w):
+            continue
+        in_phase = np.nonzero(r.phase == i)[0]
+        p0, p1 = p[w[0]], p_ref[in_phase[-1]]
+        q0, q1 = q[w[0]], q_ref[in_phase[-1]]
+        step = p1 - p0
+        times, overs = [], []
+        for a in range(3):
+            if np.linalg.norm(step) == 0 or abs(step[a]) < 0.05 * np.linalg.norm(step):
+                settle[a].append(None)
+                continue
+            s = abs(step[a])
+            overs.append(100 * max(0.0, float(((p[w, a] - p1[a]) * np.sign(step[a])).max())) / s)
+            n_in = stays_within(np.abs(p[w, a] - p1[a]), 0.02 * s)
+            times.append(None if n_in is None else n_in * r.ts)
+            settle[a].append(times[-1])
+        ov.append(max(overs) if overs else None)
+        sp.append(spread_pct(times))
+        qstep = q1 - q0
+        prog = q_ref[in_phase]
+        jo = None
+        for j in range(6):
+            if np.linalg.norm(qstep) == 0 or abs(qstep[j]) < 0.05 * np.linalg.norm(qstep):
+                continue
+            d = 1.0 if qstep[j] > 0 else -1.0
+            extreme = max(prog[:, j] * d) * d
+            extreme = extreme if (extreme - q1[j]) * d > 0 else q1[j]
+            jo = max(jo or 0.0, 100 * max(0.0, float(((q[w, j] - extreme) * d).max())) / abs(qstep[j]))
+        jov.append(jo)
+        for x in p[w]:
+            contour = max(contour, polyline_distance(path, x))
+    out["position_overshoot_pct"] = worst(ov)
+    out["settling_spread_xyz_pct"] = worst(sp)
+    out["joint_overshoot_pct"] = worst(jov)
+    out["contour_error_max_m"] = contour if windows else None
+    out["settling_time_xyz_s"] = [worst(settle[a]) for a in range(3)] if windows else None
+
+
+def vector_step(r, y, y_p, y0, y1, k0, k_settle_last, k_last, k_L, k_L_end, base):
+    """METRICS.md for a regulated vector (rows are selected by sample index)."""
+    res = {}
+    kk = r.k
+    sw = np.nonzero((kk >= k0) & (kk <= k_settle_last))[0]
+    step = y1 - y0
+    comps = [a for a in range(3) if np.linalg.norm(step) > 0 and abs(step[a]) >= 0.05 * np.linalg.norm(step)]
+    overs, times = [], []
+    for a in comps:
+        s = abs(step[a])
+        overs.append(100 * max(0.0, float(((y[sw, a] - y1[a]) * np.sign(step[a])).max())) / s)
+        n_in = stays_within(np.abs(y[sw, a] - y1[a]), 0.02 * s) if len(sw) else None
+        times.append(n_in)
+    res["overshoot"] = max(overs) if overs else None
+    never = any(t is None for t in times)
+    res["settle"] = None if never or not times else max(times)
+    res["spread"] = None if never else spread_pct(times)
+    res["sse_abs"] = res["sse_pct"] = None
+    if not never and len(sw):
+        settle_abs = k0 + (res["settle"] or 0)
+        err = np.linalg.norm(y[sw] - y1, axis=1)
+        t_last = kk[sw[-1]]
+        lo = t_last - 0.1 * (t_last - settle_abs)
+        idx = np.arange(len(sw))
+        take = (kk[sw] >= lo) | (idx >= len(sw) - 3)
+        take &= kk[sw] >= min(settle_abs, kk[sw[max(0, len(sw) - 3)]])
+        res["sse_abs"] = float(err[take].mean())
+        res["sse_pct"] = 100 * res["sse_abs"] / np.linalg.norm(y1) if np.linalg.norm(y1) > 0 else None
+    pw = np.nonzero((kk >= k0) & (kk <= k_last))[0]
+    res["rms"] = float(np.sqrt((np.linalg.norm(y[pw] - y_p[pw], axis=1) ** 2).mean())) if len(pw) else None
+    res["peak"] = res["recovery"] = None
+    if k_L is not None:
+        dw = np.nonzero((kk >= k_L) & (kk < k_L_end))[0]
+        if len(dw):
+            e = np.linalg.norm(y[dw] - y1, axis=1)
+            res["peak"] = float(e.max())
+            n_in = stays_within(e, 0.02 * base)
+            res["recovery"] = None if n_in is None else n_in * r.ts
+    reach = np.nonzero((kk >= k0) & (kk <= k_last) & (y_p == y1).all(axis=1))[0]
+    res["after"] = None
+    if res["settle"] is not None and len(reach):
+        res["after"] = max(0.0, float(k0 + res["settle"] - kk[reach[0]])) * r.ts
+    if res["settle"] is not None:
+        res["settle"] *= r.ts
+    return res
+
+
+def force_phases(r, scen, out):
+    c = r.c
+    F_r, T_r = vec(c, "F_r"), vec(c, "T_r")
+    F_p, T_p = vec(c, "F_p"), vec(c, "T_p")
+    F_true, T_true = vec(c, "F_true"), vec(c, "T_true")
+    keys = {}
+    def add(name, v):
+        keys.setdefault(name, []).append(v)
+    for i, ph in enumerate(r.phases):
+        if ph["controller"] != "force_torque":
+            continue
+        rows = np.nonzero((r.phase == i) & (c["in_contact"] > 0.5))[0]
+        if not len(rows):
+            continue
+        k0, k_end = int(r.k[rows[0]]), r.phase_end(i)
+        last = rows[-1]
+        approach = "approach" in ph
+        F1, T1 = F_p[last], T_p[last]  # the program's final value (the ramp is done)
+        if ph["force"]["magnitude"] == 0:
+            F1 = np.zeros(3)
+        if ph["torque"]["magnitude"] == 0:
+            T1 = np.zeros(3)
+        def y0_of(sp, y1, first):
+            if approach or sp["initial"] == 0:
+                return np.zeros(3)
+            d = y1 / np.linalg.norm(y1) if np.linalg.norm(y1) > 0 else first / np.linalg.norm(first)
+            return sp["initial"] * d
+        F0 = y0_of(ph["force"], F1, F_p[rows[0]])
+        T0 = y0_of(ph["torque"], T1, T_p[rows[0]])
+        k_L, F_L, T_L, k_L_end = None, 0.0, 0.0, k_end
+        for l in r.loads:
+            if k0 <= l["k"] <= k_end and (k_L is None or l["k"] < k_L):
+                k_L, F_L, T_L = l["k"], l["F"], l["T"]
+                k_L_end = k_end if l["len"] == NEVER else min(k_end, l["k"] + l["len"])
+        if k_L is not None:
+            for l in r.loads:
+                if l["k"] > k_L:
+                    k_L_end = min(k_L_end, l["k"])
+        settle_last = (k_L - 1) if k_L is not None else k_end - 1
+        F_base = F_L if F_L > 0 else max(np.linalg.norm(F1), 1.0)
+        T_base = T_L if T_L > 0 else max(np.linalg.norm(T1), 0.1)
+        f = vector_step(r, F_r, F_p, F0, F1, k0, settle_last, k_end - 1, k_L, k_L_end, F_base)
+        t = vector_step(r, T_r, T_p, T0, T1, k0, settle_last, k_end - 1, k_L, k_L_end, T_base)
+        cf = vector_step(r, F_true, F_p, F0, F1, k0, settle_last, k_end - 1, k_L, k_L_end, F_base)
+        ct = vector_step(r, T_true, T_p, T0, T1, k0, settle_last, k_end - 1, k_L, k_L_end, T_base)
+        for pre, m in (("force", f), ("torque", t)):
+            u = "N" if pre == "force" else "Nm"
+            add(f"{pre}_overshoot_pct", m["overshoot"])
+            add(f"{pre}_steady_state_error_pct", m["sse_pct"])
+            add(f"{pre}_steady_state_error_abs_{u}", m["sse_abs"])
+            add(f"{pre}_settling_time_s", m["settle"])
+            add(f"{pre}_settle_after_setpoint_s", m["after"])
+            add(f"{pre}_error_rms_{u}", m["rms"])
+            add(f"{pre}_disturbance_peak_{u}", m["peak"])
+            add(f"{pre}_recovery_time_s", m["recovery"])
+            add(f"{pre}_axis_settling_spread_pct", m["spread"])
+        add("contact_force_disturbance_peak_N", cf["peak"])
+        add("contact_force_recovery_time_s", cf["recovery"])
+        add("contact_torque_disturbance_peak_Nm", ct["peak"])
+        add("contact_torque_recovery_time_s", ct["recovery"])
+        ratio = None
+        if f["settle"] is not None and t["settle"] is not None and t["settle"] > 0:
+            ratio = f["settle"] / t["settle"]
+        add("force_torque_settling_ratio", ratio)
+        rms = lambda a, b: float(np.sqrt((np.linalg.norm(a[rows] - b[rows], axis=1) ** 2).mean()))
+        synthesised = bool(scen.get("fixture"))
+        add("feedback_error_sensor_N", None if synthesised else rms(vec(c, "F_sensor"), F_true))
+        add("feedback_error_sensor_Nm", None if synthesised else rms(vec(c, "T_sensor"), T_true))
+        add("feedback_error_computed_N", rms(vec(c, "F_computed"), F_true))
+        add("feedback_error_computed_Nm", rms(vec(c, "T_computed"), T_true))
+    names = [
+        "force_overshoot_pct", "force_steady_state_error_pct", "force_steady_state_error_abs_N",
+        "force_settling_time_s", "force_settle_after_setpoint_s", "force_error_rms_N",
+        "force_disturbance_peak_N", "force_recovery_time_s", "force_axis_settling_spread_pct",
+        "torque_overshoot_pct", "torque_steady_state_error_pct", "torque_steady_state_error_abs_Nm",
+        "torque_settling_time_s", "torque_settle_after_setpoint_s", "torque_error_rms_Nm",
+        "torque_disturbance_peak_Nm", "torque_recovery_time_s", "torque_axis_settling_spread_pct",
+        "force_torque_settling_ratio", "contact_force_disturbance_peak_N",
+        "contact_force_recovery_time_s", "contact_torque_disturbance_peak_Nm",
+        "contact_torque_recovery_time_s", "feedback_error_sensor_N", "feedback_error_sensor_Nm",
+        "feedback_error_computed_N", "feedback_error_computed_Nm"]
+    for n in names:
+        out[n] = worst(keys.get(n, []))
+
+
+def recompute(run_dir):
+    cols, scen, _ = load(run_dir)
+    r = Run(cols, scen)
+    out = {}
+    run_level(r, out)
+    positioning(r, out)
+    force_phases(r, scen, out)
+    return out
+
+
+def close(a, b):
+    if a is None or b is None:
+        return a is None and b is None
+    if isinstance(a, list) or isinstance(b, list):
+        return isinstance(a, list) and isinstance(b, list) and len(a) == len(b) and all(
+            close(x, y) for x, y in zip(a, b))
+    return abs(a - b) <= 1e-9 * max(abs(a), abs(b)) + 1e-12
+
+
+def check(run_dir):
+    _, _, reported = load(run_dir)
+    mine = recompute(run_dir)
+    bad, n = [], 0
+    for name, value in reported.items():
+        if name.startswith("motor_") or name in ("moves", "force_phases"):
+            continue
+        n += 1
+        if name not in mine:
+            bad.append(f"{name}: not recomputed")
+        elif not close(mine[name], value):
+            bad.append(f"{name}: metrics.json {value}, recomputed {mine[name]}")
+    for b in bad:
+        print(f"{run_dir}: MISMATCH {b}")
+    print(f"{run_dir}: {n - len(bad)} of {n} metrics recomputed equal")
+    return not bad
+
+
+def main(argv):
+    if argv and argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    ok = True
+    if argv and argv[0] == "--ftlab":
+        ftlab, scenarios = argv[1], argv[2:]
+        with tempfile.TemporaryDirectory() as tmp:
+            for s in scenarios:
+                out = os.path.join(tmp, os.path.splitext(os.path.basename(s))[0])
+                subprocess.run([ftlab, "run", s, "--out", out], check=True, stdout=subprocess.DEVNULL)
+                ok = check(out) and ok
+    else:
+        for d in argv:
+            ok = check(d) and ok
+    print(f"{'all' if ok else 'NOT all'} metrics recomputed from the time series")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
