@@ -24,6 +24,8 @@ ftlab_add_test(math_tests
   control/pid_test.cc
   control/position_regulator_test.cc
   control/ft_feedback_test.cc
+  control/laws_test.cc
+  metrics/run_metrics_test.cc
   drives/dc_motor_test.cc
   plan/profile_test.cc
   LIBS ftlab_math)
@@ -35,6 +37,12 @@ ftlab_add_test(lib_tests
   sim/arm_model_test.cc
   sim/runner_test.cc
   sim/ft_physics_test.cc
+  sim/tasks_test.cc
+  sim/loads_test.cc
+  sim/drive_stage_test.cc
+  sim/faults_test.cc
+  sim/timeseries_log_test.cc
+  model/mujoco_errors_test.cc
   ik/ik_solver_test.cc
   plan/program_test.cc
   LIBS ftlab_lib)

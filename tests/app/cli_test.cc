@@ -1,6 +1,8 @@
 // The ftlab binary end to end: exit codes 0/1/2/3 and one-line messages naming the file and key.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <sstream>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -158,6 +160,37 @@ TEST(CliSweep, WritesOneRowPerVariant) {
 
 namespace ftlab {
 namespace {
+
+// One variant's MuJoCo error (a stack too small for the contact) and another's physics fault stop
+// only their own runs: every other variant finishes, on two threads, and each row says why.
+TEST(CliSweep, DivergingVariantsAreExit3OnTheirRowsAndTheOthersFinish) {
+  const std::string dir = test::TempDir("diverge");
+  std::string xml = test::ReadFile(test::SourcePath("mjcf/arm6.xml"));
+  const size_t at = xml.find("<size ");
+  ASSERT_NE(at, std::string::npos);
+  xml.insert(at + 6, "nstack=\"200\" ");  // loads, but overflows MuJoCo's stack at contact
+  const std::string tiny = test::WriteFile(dir + "/tiny_stack.xml", xml);
+  const auto r = test::RunFtlab("sweep scenarios/fig4_force.yaml --jobs 2 --vary model.mjcf=" +
+                                test::SourcePath("mjcf/arm6.xml") + "," + tiny +
+                                " --vary phases.0.gains.force.ki=800,1e7 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("MuJoCo error: Stack overflow"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("FT sensor overload"), std::string::npos) << r.output;
+  std::stringstream csv(test::ReadFile(dir + "/sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> exits;
+  while (std::getline(csv, line)) {
+    std::stringstream row(line);
+    std::string mjcf, ki, code;
+    std::getline(row, mjcf, ',');
+    std::getline(row, ki, ',');
+    std::getline(row, code, ',');
+    exits.push_back(code);
+  }
+  // Rows in the product's order (first axis fastest): the good model with ki 800 passes.
+  EXPECT_EQ(exits, (std::vector<std::string>{"0", "3", "3", "3"}));
+}
 
 TEST(CliSweep, ParallelJobsGiveTheSameTable) {
   const std::string a = test::TempDir("jobs1"), b = test::TempDir("jobs2");

@@ -1,5 +1,5 @@
-// Force-torque feedback against physics: known wrenches, a static contact (mj_contactForce), the
-// TCP Jacobian against finite differences, and statics with a weld.
+// The Force-Torque Sensor stage (sim/feedback) against physics: known wrenches, a static contact
+// (mj_contactForce), the TCP Jacobian against finite differences, and statics with a weld.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 #include "orientation/rotation.h"
 #include "model/arm_model.h"
 #include "model/arm_state.h"
+#include "sim/feedback.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -28,38 +29,20 @@ Vec6 ContactPoseQ(const ArmModel& arm, double x) {
 }
 
 struct Probe {
-  Mat6 J;          // TCP Jacobian (linear; angular), world = base here
+  Mat6 J;          // TCP Jacobian (linear; angular), in B (= world for arm6)
   Wrench sensor;   // tool on environment from the FT sensor, about the TCP
   Wrench computed; // eq. 12 from the applied joint torques
   Wrench truth;    // from the equations of motion
 };
 
+// The run's own Force-Torque Sensor stage (an ideal sensor: no bias, noise or filter).
 Probe Measure(const ArmModel& arm, const mjModel* m, mjData* d, const Vec6& tau) {
-  Probe p;
-  std::vector<mjtNum> jp(3 * m->nv), jr(3 * m->nv), Mq(m->nv);
-  mj_jacSite(m, d, jp.data(), jr.data(), arm.tcp_site());
-  for (int i = 0; i < 6; ++i) {
-    const int c = arm.dof_adr(i);
-    p.J.block<3, 1>(0, i) = Vec3(jp[c], jp[m->nv + c], jp[2 * m->nv + c]);
-    p.J.block<3, 1>(3, i) = Vec3(jr[c], jr[m->nv + c], jr[2 * m->nv + c]);
-  }
+  FeedbackStage stage(arm, FtSensorSpec{}, /*weld_fixture=*/false);
   ArmState s;
   SenseArm(arm, d, &s);
-  p.sensor = ToolWrenchFromSensor(s.f_S, s.tau_S, SiteRotation(d, arm.ft_site()),
-                                  Vec3(d->site_xpos + 3 * arm.ft_site()),
-                                  Vec3(d->site_xpos + 3 * arm.tcp_site()),
-                                  Vec3(d->subtree_com + 3 * arm.ft_body()), arm.tool_mass(),
-                                  Vec3(m->opt.gravity));
-  Vec6 Q_r, Q_c;
-  mj_mulM(m, d, Mq.data(), d->qacc);
-  for (int i = 0; i < 6; ++i) {
-    const int c = arm.dof_adr(i);
-    Q_r[i] = tau[i] + d->qfrc_passive[c] - s.bias[i];
-    Q_c[i] = -(Mq[c] - d->qfrc_smooth[c]);
-  }
-  p.computed = WrenchFromJointTorques(p.J, Q_r);
-  p.truth = WrenchFromJointTorques(p.J, Q_c, 1e-6, 0.0);
-  return p;
+  FtFeedback fb;
+  stage.Compute(m, d, s, tau, 0.0, 1e-3, &fb);
+  return {fb.J, fb.sensor, fb.computed, fb.truth};
 }
 
 double Diff(const Wrench& a, const Vec3& f, const Vec3& t) { return (a.f - f).norm() + (a.t - t).norm(); }
@@ -173,6 +156,15 @@ TEST(FtPhysics, StaticContactAllFeedbackPathsAgreeWithMujocoContactForces) {
   EXPECT_LT(Diff(p.truth, F_c, T_c), 1e-3) << p.truth.f.transpose() << " | " << F_c.transpose();
   EXPECT_LT(Diff(p.sensor, F_c, T_c), 0.05) << p.sensor.f.transpose();
   EXPECT_LT(Diff(p.computed, F_c, T_c), 0.05) << p.computed.f.transpose();
+  // With a weld fixture the stage synthesises the sensor's reading from the ground truth, so an
+  // ideal sensor then reports the truth itself.
+  FeedbackStage welded(arm, FtSensorSpec{}, /*weld_fixture=*/true);
+  ArmState s;
+  SenseArm(arm, d, &s);
+  FtFeedback fb;
+  welded.Compute(m, d, s, tau, 0.0, 1e-3, &fb);
+  EXPECT_TRUE(welded.synthesised_sensor());
+  EXPECT_LT(Diff(fb.sensor, fb.truth.f, fb.truth.t), 1e-9);
 }
 
 TEST(FtPhysics, EquationsOfMotionGiveTheWeldTorqueWhereMujocoSensorsDoNot) {

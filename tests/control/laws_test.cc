@@ -1,0 +1,113 @@
+// The built-in control laws against hand-derived commands.
+#include "control/laws.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ftlab {
+namespace {
+
+constexpr double kTol = 1e-12;
+
+Vec6 V6(double a, double b, double c, double d, double e, double f) {
+  return (Vec6() << a, b, c, d, e, f).finished();
+}
+
+TEST(JointPdLaw, KpErrorMinusKdRatePlusBiasClamped) {
+  JointPdGains g;
+  g.kp = Vec6::Constant(100.0);
+  g.kd = Vec6::Constant(10.0);
+  JointPdLaw law(g);
+  LawInput in;
+  in.q = V6(0, 0.1, 0, 0, 0, 0);
+  in.qd = V6(0, 0, 1, 0, 0, 0);
+  in.q_p = V6(0.5, 0.1, 0, 0, 0, 0);
+  in.bias = V6(1, 2, 3, 4, 5, 6);
+  in.torque_limit = Vec6::Constant(40.0);
+  const LawOutput out = law.Update(in);
+  EXPECT_EQ(out.kind, LawOutput::Kind::kJointTorque);
+  // Joint 1: 100 * 0.5 + 1 = 51 -> clamped to 40; joint 3: -10 * 1 + 3 = -7; others: bias.
+  EXPECT_NEAR(out.value[0], 40.0, kTol);
+  EXPECT_NEAR(out.value[1], 2.0, kTol);
+  EXPECT_NEAR(out.value[2], -7.0, kTol);
+  EXPECT_NEAR(out.value[5], 6.0, kTol);
+  EXPECT_EQ(law.name(), "joint_pd");
+}
+
+TEST(JointPidLaw, OnTheProgramOnlyTheInverseDynamicsFeedForwardActs) {
+  PositionGains g;
+  g.bandwidth = 20.0;  // kd = 3 w = 60 1/s
+  JointPidLaw law(g, 1e-3);
+  LawInput in;
+  in.M = 2.0 * Mat6::Identity();
+  in.bias = Vec6::Constant(0.5);
+  in.q = in.q_p = V6(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+  in.qd_p = Vec6::Constant(0.01);
+  in.qdd_p = Vec6::Constant(3.0);
+  law.Reset(in);
+  const LawOutput out = law.Update(in);
+  // No error: tau = M (qdd_p + kd qd_p) + bias = 2 (3 + 60 * 0.01) + 0.5 = 7.7 on every joint.
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(out.value[i], 7.7, 1e-9) << i;
+}
+
+TEST(ForceTorquePidLaw, ApproachIsVelocityControlWithOrientationHold) {
+  FtLawParams p;
+  p.translational_damping = 200;
+  p.rotational_damping = 5;
+  p.orientation_stiffness = 500;
+  ForceTorquePidLaw law(p);
+  LawInput in;
+  in.in_contact = false;
+  in.v_p = Vec3(0.01, 0, 0);
+  in.twist << 0.002, 0, 0, 0, 0.1, 0;
+  in.R_hold = Eigen::AngleAxisd(0.02, Vec3::UnitZ()).toRotationMatrix();
+  law.Reset(in);
+  const LawOutput out = law.Update(in);
+  EXPECT_EQ(out.kind, LawOutput::Kind::kTcpWrench);
+  // U_F = 200 (0.01 - 0.002) x = 1.6 N; U_T = -5 * 0.1 y + 500 * 0.02 z.
+  EXPECT_NEAR((out.value.head<3>() - Vec3(1.6, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((out.value.tail<3>() - Vec3(0, -0.5, 10.0)).norm(), 0.0, 1e-12);
+}
+
+TEST(ForceTorquePidLaw, InContactWithoutModelTheFeedForwardIsTheSetpoint) {
+  FtLawParams p;
+  p.gains.reference_time_constant = p.gains.response_time_constant = 0.0;
+  p.translational_damping = 100;
+  p.rotational_damping = 2;
+  ForceTorquePidLaw law(p);
+  LawInput in;
+  in.in_contact = true;
+  in.regulate = false;  // PIDs paused: feed-forward and damping only
+  in.F_p = Vec3(0, 0, -10);
+  in.T_p = Vec3(0.5, 0, 0);
+  in.feedback.f = Vec3(0, 0, -3);
+  in.twist << 0, 0, 0.01, 0, 0, 0.2;
+  law.Reset(in);
+  const LawOutput out = law.Update(in);
+  EXPECT_NEAR((out.value.head<3>() - Vec3(0, 0, -10 - 100 * 0.01)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((out.value.tail<3>() - Vec3(0.5, 0, -2 * 0.2)).norm(), 0.0, 1e-12);
+}
+
+TEST(ForceTorquePidLaw, ResetStartsTheReferenceModelAtTheGivenWrench) {
+  FtLawParams p;  // default model: tau_c = 3 ms, tau_d = 4 ms
+  p.translational_damping = p.rotational_damping = 0;
+  ForceTorquePidLaw law(p);
+  LawInput in;
+  in.in_contact = true;
+  in.regulate = false;
+  in.F_p = in.feedback.f = Vec3(3, -4, 12);
+  law.Reset(in);
+  // Started at rest at F_p, the model's shaped feed-forward is F_p itself: no transient.
+  const LawOutput out = law.Update(in);
+  EXPECT_NEAR((out.value.head<3>() - Vec3(3, -4, 12)).norm(), 0.0, 1e-9);
+}
+
+TEST(Laws, NamesAreTheScenarioKeys) {
+  EXPECT_EQ(BuiltInLawNames(), (std::vector<std::string>{"joint_pd", "joint_pid", "ft_pid"}));
+  EXPECT_EQ(JointPidLaw(PositionGains{}, 1e-3).name(), "joint_pid");
+  EXPECT_EQ(ForceTorquePidLaw(FtLawParams{}).name(), "ft_pid");
+}
+
+}  // namespace
+}  // namespace ftlab
