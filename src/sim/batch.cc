@@ -25,10 +25,7 @@ int RunVariant(const std::string& file, const std::vector<std::string>& sets, Ru
     RunOptions o;
     o.write_outputs = false;
     *out = RunScenario(s, plan, o);
-    if (out->status == RunResult::Status::kDiverged ||
-        out->status == RunResult::Status::kInterrupted) {
-      *message = out->diagnostic;
-    }
+    *message = out->diagnostic;  // why it diverged, or failures that are no bound
     return out->ExitCode();
   } catch (const InputError& e) {
     *message = e.what();

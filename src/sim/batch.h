@@ -14,7 +14,7 @@ namespace ftlab {
 struct CheckOutcome {
   std::string file;
   int exit_code = 0;           ///< 0 pass, 1 bound failed, 2 bad input, 3 diverged
-  std::string message;         ///< bad input / divergence text
+  std::string message;         ///< bad input, divergence, or failures that are no bound
   std::vector<CheckResult> checks;
 };
 

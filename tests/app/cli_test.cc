@@ -64,6 +64,22 @@ TEST(Cli, DivergenceExits3WithDiagnosticAndNoResults) {
   EXPECT_FALSE(fs::exists(out + "/timeseries.csv"));
 }
 
+// A force phase that never reaches the surface fails loudly (exit 1), naming its closest
+// approach, in `run` and in `check` - never a pass with every force metric null.
+TEST(Cli, AForcePhaseThatNeverTouchesFailsNamingTheClosestApproach) {
+  const std::string out = test::TempDir("never");
+  // 2 mm from the face at 2 mm/s: 0.3 s is too short to reach it.
+  const auto r = test::RunFtlab("run scenarios/fig4_force.yaml --set duration=0.3 --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("FAILED: phase 'force_operation' never touched the surface: the largest "
+                          "|F_r| during the approach was "),
+            std::string::npos)
+      << r.output;
+  const auto c = test::RunFtlab("check scenarios/fig4_force.yaml --set duration=0.3");
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.output.find("never touched the surface"), std::string::npos) << c.output;
+}
+
 TEST(Cli, ValidateShippedScenarios) {
   const auto r = test::RunFtlab("validate scenarios/hold.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;
