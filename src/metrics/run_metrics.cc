@@ -21,6 +21,8 @@ std::optional<double> Scaled(const std::optional<double>& samples, double ts) {
   return *samples * ts;
 }
 
+void Set(nlohmann::json* mt, MetricId id, nlohmann::json v) { (*mt)[MetricName(id)] = std::move(v); }
+
 // The worst (largest) value over phases.
 struct Worst {
   std::optional<double> v;
@@ -250,7 +252,7 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
 void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
                              const std::optional<Vec6>& voltage_peak, nlohmann::json* out) const {
   nlohmann::json& mt = *out;
-  auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
+  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   const bool joints = joint_samples_ > 0;
   set(M::kJointErrorMaxRad, OrNull(joint_err_max_, joints));
@@ -285,7 +287,7 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
 void RunMetrics::PutMoves(nlohmann::json* out) const {
   nlohmann::json& mt = *out;
   const double ts = setup_.ts;
-  auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
+  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   // Positioning (the seed's Fig. 3), per move; top-level values are the worst over moves.
   nlohmann::json moves = nlohmann::json::array();
@@ -325,7 +327,7 @@ void RunMetrics::PutMoves(nlohmann::json* out) const {
 void RunMetrics::PutForcePhases(nlohmann::json* out) const {
   nlohmann::json& mt = *out;
   const double ts = setup_.ts;
-  auto set = [&](MetricId id, nlohmann::json v) { mt[MetricName(id)] = std::move(v); };
+  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   // Force-torque phases (the seed's Figs. 4-6); top-level values are the worst over phases.
   nlohmann::json ft_phases = nlohmann::json::array();

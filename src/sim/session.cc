@@ -127,10 +127,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* re
   drives_.Preset(bias, d_);
   tau_cmd_ = drives_.torque();
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
-  if (!error.empty()) {
-    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, 0.0);
-    return;
-  }
+  if (StopOnMujocoError(error, 0.0)) return;
   if (record_) {
     record_->model.reset(mj_copyModel(nullptr, m_));
     record_->initial.reset(mj_makeData(m_));
@@ -152,6 +149,16 @@ void RunSession::Stop(RunStatus status, const std::string& what, double t) {
   sim_time_ = t;  // (MuJoCo resets d->time on bad qacc)
 }
 
+bool RunSession::StopOnFault(const std::string& fault, double t) {
+  if (fault.empty()) return false;
+  Stop(RunStatus::kDiverged, fault, t);
+  return true;
+}
+
+bool RunSession::StopOnMujocoError(const std::string& error, double t) {
+  return StopOnFault(error.empty() ? error : "MuJoCo error: " + error, t);
+}
+
 bool RunSession::Step() {
   if (status_ != RunStatus::kRunning) return false;
   if (step_ >= n_steps_) {
@@ -164,11 +171,7 @@ bool RunSession::Step() {
     return false;
   }
   // Physics, first half: positions, velocities, inertia and bias forces at the current time.
-  std::string error = GuardedMjCall(mj_step1, m_, d_);
-  if (!error.empty()) {
-    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, d_->time);
-    return false;
-  }
+  if (StopOnMujocoError(GuardedMjCall(mj_step1, m_, d_), d_->time)) return false;
   if (step_ % s_.substeps == 0 && !ControllerSample()) return false;
 
   // Torque Drives between the regulator and the motors; external loads on the tool.
@@ -181,16 +184,8 @@ bool RunSession::Step() {
   }
   // Physics, second half: accelerations (contacts, constraints) and integration.
   const double t = d_->time;
-  error = GuardedMjCall(mj_step2, m_, d_);
-  if (!error.empty()) {
-    Stop(RunStatus::kDiverged, "MuJoCo error: " + error, t);
-    return false;
-  }
-  const std::string warning = faults_->CheckWarnings(d_);
-  if (!warning.empty()) {
-    Stop(RunStatus::kDiverged, warning, t);
-    return false;
-  }
+  if (StopOnMujocoError(GuardedMjCall(mj_step2, m_, d_), t)) return false;
+  if (StopOnFault(faults_->CheckWarnings(d_), t)) return false;
   steps_ = ++step_;
   if (InterruptRequested()) {
     Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
@@ -207,22 +202,14 @@ bool RunSession::ControllerSample() {
   in_.t = t;
   // Sense.
   SenseArm(arm_, d_, &state_);
-  std::string fault = faults_->CheckState(state_);
-  if (!fault.empty()) {
-    Stop(RunStatus::kDiverged, fault, t);
-    return false;
-  }
+  if (StopOnFault(faults_->CheckState(state_), t)) return false;
   // A phase starts from where the arm is.
   while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
     StartPhase(phase_ + 1);
   }
   // Force-Torque Sensor: the feedback paths.
   feedback_.Compute(m_, d_, state_, drives_.torque(), t, s_.controller_period, &fb_);
-  fault = faults_->CheckSensor(fb_.raw);
-  if (!fault.empty()) {
-    Stop(RunStatus::kDiverged, fault, t);
-    return false;
-  }
+  if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
   Regulate();
   Observe(t);
   ++k_;

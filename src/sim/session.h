@@ -75,6 +75,9 @@ class RunSession {
   void Regulate();
   void Observe(double t);
   void Stop(RunStatus status, const std::string& what, double t);
+  // Stop as diverged if `fault` (a diagnostic, "" = none) is set; true if stopped.
+  bool StopOnFault(const std::string& fault, double t);
+  bool StopOnMujocoError(const std::string& error, double t);
 
   const Scenario& s_;
   const RunPlan& plan_;

@@ -17,11 +17,13 @@ void SetJointReference(const Vec6& q_p, LawInput* in) {
   in->qdd_p.setZero();
 }
 
-// joint_pd: a fixed joint target (or the joints at the phase start).
-class JointTargetTask : public Task {
+// joint_pd and hold: a fixed joint reference - the planned target, or (no target; a hold after a
+// force phase: where the contact left the arm) the joints at the phase start. A hold is the
+// seed's C mode: the previous target kept still while loads act.
+class FixedJointTask : public Task {
  public:
-  explicit JointTargetTask(const std::optional<Vec6>& target) : target_(target) {}
-  TaskKind kind() const override { return TaskKind::kJointPd; }
+  FixedJointTask(TaskKind kind, const std::optional<Vec6>& target) : kind_(kind), target_(target) {}
+  TaskKind kind() const override { return kind_; }
   void Start(const ArmState& state, LawInput* in) override {
     q_ref_ = target_.value_or(state.q);
     SetJointReference(q_ref_, in);
@@ -33,6 +35,7 @@ class JointTargetTask : public Task {
   }
 
  private:
+  TaskKind kind_;
   std::optional<Vec6> target_;
   Vec6 q_ref_ = Vec6::Zero();
 };
@@ -58,27 +61,6 @@ class MoveTask : public Task {
  private:
   std::shared_ptr<const JointProgram> program_;
   long k_start_ = 0;
-};
-
-// hold: the previous target still while loads act (the seed's C mode), or - after a force
-// phase - where the contact left the arm.
-class HoldTask : public Task {
- public:
-  HoldTask(const Vec6& q_hold, bool after_force) : q_hold_(q_hold), after_force_(after_force) {}
-  TaskKind kind() const override { return TaskKind::kHold; }
-  void Start(const ArmState& state, LawInput* in) override {
-    if (after_force_) q_hold_ = state.q;
-    SetJointReference(q_hold_, in);
-  }
-  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
-    SetJointReference(q_hold_, in);
-    st->joint_reference = true;
-    st->p_ref.setConstant(kNaN);
-  }
-
- private:
-  Vec6 q_hold_;
-  bool after_force_;
 };
 
 // force_torque: F_p, T_p along their directions (eq. 11), stepped or ramped from the initial
@@ -169,11 +151,12 @@ std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bo
   const Phase& ph = s.phases[k];
   const PhasePlan& pp = plan.phases[k];
   if (std::holds_alternative<JointPdPhase>(ph.spec)) {
-    return std::make_unique<JointTargetTask>(pp.target_q);
+    return std::make_unique<FixedJointTask>(TaskKind::kJointPd, pp.target_q);
   }
   if (std::holds_alternative<MovePhase>(ph.spec)) return std::make_unique<MoveTask>(pp.program);
   if (std::holds_alternative<HoldPhase>(ph.spec)) {
-    return std::make_unique<HoldTask>(pp.q_hold, after_force);
+    return std::make_unique<FixedJointTask>(
+        TaskKind::kHold, after_force ? std::nullopt : std::optional<Vec6>(pp.q_hold));
   }
   return std::make_unique<ForceTorqueTask>(std::get<ForceTorquePhase>(ph.spec),
                                            pp.regulate_after_touch, s.controller_period);
