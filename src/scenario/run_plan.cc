@@ -112,7 +112,7 @@ RunPlan PlanScenario(const Scenario& s) {
     } else if (const auto* ft = std::get_if<ForceTorquePhase>(&s.phases[k].spec)) {
       pp.regulate_after_touch = ft->regulate_after_touch >= 0
                                     ? ft->regulate_after_touch
-                                    : ft->force.ramp_time + 4 * ft->gains.response_time_constant;
+                                    : ft->force.ramp_time + 4 * ft->law.gains.response_time_constant;
     }
   }
   if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);

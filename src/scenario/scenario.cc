@@ -177,17 +177,21 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
   {
     MapReader g = r.Map("gains", true);
-    const FtRegulatorGains def;
-    p.gains.force = ReadPid(g, "force", def.force, ts);
-    p.gains.torque = ReadPid(g, "torque", def.torque, ts);
-    p.gains.feedforward = g.Bool("feedforward", def.feedforward);
-    p.gains.reference_time_constant =
-        g.Number("reference_time_constant", def.reference_time_constant, Range::NonNegative());
-    p.gains.response_time_constant =
-        g.Number("response_time_constant", def.response_time_constant, Range::NonNegative());
-    p.translational_damping = g.Number("translational_damping", p.translational_damping, Range::NonNegative());
-    p.rotational_damping = g.Number("rotational_damping", p.rotational_damping, Range::NonNegative());
-    p.orientation_stiffness = g.Number("orientation_stiffness", p.orientation_stiffness, Range::NonNegative());
+    const FtLawParams def;  // the defaults live in the law's parameter struct, once
+    FtLawParams& law = p.law;
+    law.gains.force = ReadPid(g, "force", def.gains.force, ts);
+    law.gains.torque = ReadPid(g, "torque", def.gains.torque, ts);
+    law.gains.feedforward = g.Bool("feedforward", def.gains.feedforward);
+    law.gains.reference_time_constant = g.Number(
+        "reference_time_constant", def.gains.reference_time_constant, Range::NonNegative());
+    law.gains.response_time_constant = g.Number(
+        "response_time_constant", def.gains.response_time_constant, Range::NonNegative());
+    law.translational_damping =
+        g.Number("translational_damping", def.translational_damping, Range::NonNegative());
+    law.rotational_damping =
+        g.Number("rotational_damping", def.rotational_damping, Range::NonNegative());
+    law.orientation_stiffness =
+        g.Number("orientation_stiffness", def.orientation_stiffness, Range::NonNegative());
     g.Done();
   }
   if (r.Has("approach")) {

@@ -11,6 +11,7 @@
 #include "common/types.h"
 #include "control/joint_pd.h"
 #include "control/ft_feedback.h"
+#include "control/laws.h"
 #include "control/position_regulator.h"
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
@@ -65,11 +66,7 @@ struct SetpointSpec {
 struct ForceTorquePhase {
   SetpointSpec force, torque;
   bool computed_feedback = false;  ///< false: FT sensor; true: (J^T)^-1 Q_r from joint torques
-  FtRegulatorGains gains;
-  double translational_damping = 200.0;  ///< N*s/m, Cartesian damping (stability, 0 at rest)
-  double rotational_damping = 5.0;       ///< N*m*s/rad
-  double orientation_stiffness = 0.0;    ///< N*m/rad: holds the start orientation in directions
-                                         ///< the environment leaves free (point contacts)
+  FtLawParams law;                 ///< `gains:` of the ft_pid law (PIDs, reference model, damping)
   bool approach = false;            ///< start in free space: move along the force direction
   double approach_speed = 0.01;     ///< m/s
   double touch_threshold = 1.0;     ///< N: |F_r| at which contact is detected

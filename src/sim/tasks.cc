@@ -172,13 +172,7 @@ std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period
   if (const auto* hold = std::get_if<HoldPhase>(&phase.spec)) {
     return std::make_unique<JointPidLaw>(hold->gains, controller_period);
   }
-  const auto& ft = std::get<ForceTorquePhase>(phase.spec);
-  FtLawParams p;
-  p.gains = ft.gains;
-  p.translational_damping = ft.translational_damping;
-  p.rotational_damping = ft.rotational_damping;
-  p.orientation_stiffness = ft.orientation_stiffness;
-  return std::make_unique<ForceTorquePidLaw>(p);
+  return std::make_unique<ForceTorquePidLaw>(std::get<ForceTorquePhase>(phase.spec).law);
 }
 
 bool KeepsLaw(const Phase& prev, const Phase& next) {

@@ -177,7 +177,7 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
       keys.push_back(base + "bandwidth");
       if (!v0) v0 = g->bandwidth;
     } else if (const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec)) {
-      const PidGains& g = loop == TuneLoop::kForce ? ft->gains.force : ft->gains.torque;
+      const PidGains& g = loop == TuneLoop::kForce ? ft->law.gains.force : ft->law.gains.torque;
       keys.push_back(base + (loop == TuneLoop::kForce ? "force.ki" : "torque.ki"));
       if (!v0) v0 = g.ki;
     }
