@@ -62,6 +62,7 @@ add_library(ftlab_lib STATIC
   src/model/arm_model.cc
   src/model/arm_state.cc
   src/sim/session.cc
+  src/sim/physics_recorder.cc
   src/sim/feedback.cc
   src/sim/loads.cc
   src/sim/drive_stage.cc

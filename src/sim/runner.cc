@@ -120,8 +120,14 @@ RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& 
     log = std::make_unique<TimeseriesLog>((fs::path(result.out_dir) / "timeseries.csv").string(),
                                           s.log_decimation);
   }
-  RunSession session(s, plan, options.record);
+  RunSession session(s, plan);
   if (log) session.AddObserver(log.get());
+  std::unique_ptr<PhysicsRecorder> recorder;
+  if (options.record) {
+    recorder = std::make_unique<PhysicsRecorder>(options.record, session.model(), session.data(),
+                                                 session.scheduled_steps());
+    session.AddStepObserver(recorder.get());
+  }
   const auto loop_start = Clock::now();
   while (session.Step()) {
   }

@@ -95,7 +95,7 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
   return m;
 }
 
-RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* record)
+RunSession::RunSession(const Scenario& s, const RunPlan& plan)
     : s_(s),
       plan_(plan),
       arm_(plan.arm),
@@ -103,7 +103,6 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* re
       data_(mj_makeData(model_.get())),
       m_(model_.get()),
       d_(data_.get()),
-      record_(record),
       drives_(s.drives, plan.arm),
       loads_(s.loads, plan.arm, model_.get(), s.timestep),
       feedback_(plan.arm, s.sensor, !s.fixture.empty()),
@@ -128,14 +127,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* re
   tau_cmd_ = drives_.torque();
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
   if (StopOnMujocoError(error, 0.0)) return;
-  if (record_) {
-    record_->model.reset(mj_copyModel(nullptr, m_));
-    record_->initial.reset(mj_makeData(m_));
-    mj_copyData(record_->initial.get(), m_, d_);
-  }
   n_steps_ = std::lround(s.duration / s.timestep);
-  n_inputs_ = static_cast<size_t>(m_->nu + 6 * m_->nbody);
-  if (record_) record_->inputs.assign(n_inputs_ * static_cast<size_t>(n_steps_), 0.0);
   faults_ = std::make_unique<FaultMonitor>(s, arm_, d_);
   in_.dt = s.controller_period;
   in_.torque_limit = arm_.torque_limit();
@@ -164,10 +156,7 @@ bool RunSession::Step() {
   if (step_ >= n_steps_) {
     status_ = RunStatus::kDone;
     sim_time_ = d_->time;
-    if (record_) {
-      record_->final_qpos.assign(d_->qpos, d_->qpos + m_->nq);
-      record_->final_qvel.assign(d_->qvel, d_->qvel + m_->nv);
-    }
+    for (StepObserver* o : step_observers_) o->OnEnd(m_, d_);
     return false;
   }
   // Physics, first half: positions, velocities, inertia and bias forces at the current time.
@@ -177,11 +166,7 @@ bool RunSession::Step() {
   // Torque Drives between the regulator and the motors; external loads on the tool.
   drives_.Step(tau_cmd_, d_, s_.timestep);
   loads_.Apply(m_, d_, step_, &load_f_, &load_t_);
-  if (record_) {
-    mjtNum* in = record_->inputs.data() + n_inputs_ * static_cast<size_t>(step_);
-    mju_copy(in, d_->ctrl, m_->nu);
-    mju_copy(in + m_->nu, d_->xfrc_applied, 6 * m_->nbody);
-  }
+  for (StepObserver* o : step_observers_) o->OnStep(m_, d_, step_);
   // Physics, second half: accelerations (contacts, constraints) and integration.
   const double t = d_->time;
   if (StopOnMujocoError(GuardedMjCall(mj_step2, m_, d_), t)) return false;

@@ -22,19 +22,10 @@
 #include "sim/faults.h"
 #include "sim/feedback.h"
 #include "sim/loads.h"
+#include "sim/physics_recorder.h"
 #include "sim/tasks.h"
 
 namespace ftlab {
-
-/// What the physics saw during a run, for replaying it with bare mj_step (the loop benchmark):
-/// the run's private model (timestep, contact stiffness, engaged fixture), the state after the
-/// initial mj_forward, and per physics step the inputs (ctrl, then xfrc_applied).
-struct PhysicsRecord {
-  MjModelPtr model;
-  MjDataPtr initial;
-  std::vector<mjtNum> inputs;  ///< (nu + 6 nbody) per step
-  std::vector<mjtNum> final_qpos, final_qvel;
-};
 
 /// How a session ended.
 enum class RunStatus { kRunning, kDone, kDiverged, kInterrupted };
@@ -49,13 +40,15 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan);
 class RunSession {
  public:
   /// Builds the model copy and data, puts the arm in its initial state (the motors deliver the
-  /// gravity torques). `record` (may be null) receives the physics inputs (benchmarks).
-  RunSession(const Scenario& s, const RunPlan& plan, PhysicsRecord* record = nullptr);
+  /// gravity torques).
+  RunSession(const Scenario& s, const RunPlan& plan);
   RunSession(const RunSession&) = delete;
   RunSession& operator=(const RunSession&) = delete;
 
   /// Adds an observer of every controller sample (not owned; must outlive the session).
   void AddObserver(SampleObserver* o) { observers_.push_back(o); }
+  /// Adds an observer of every physics step (not owned; must outlive the session).
+  void AddStepObserver(StepObserver* o) { step_observers_.push_back(o); }
   /// One physics step (and a controller sample when one is due). False once the run has ended:
   /// its scheduled steps are done, or it stopped (status()).
   bool Step();
@@ -66,7 +59,9 @@ class RunSession {
   double sim_time() const { return sim_time_; }                  ///< s
   const RunMetrics& metrics() const { return metrics_; }
   const DriveStage& drives() const { return drives_; }
+  const mjModel* model() const { return m_; }
   const mjData* data() const { return data_.get(); }
+  long scheduled_steps() const { return n_steps_; }
   const Sample& last_sample() const { return sample_; }
 
  private:
@@ -86,7 +81,6 @@ class RunSession {
   MjDataPtr data_;
   const mjModel* m_;
   mjData* d_;
-  PhysicsRecord* record_;
   // Stages.
   DriveStage drives_;
   LoadStage loads_;
@@ -97,11 +91,11 @@ class RunSession {
   // Observers.
   RunMetrics metrics_;
   std::vector<SampleObserver*> observers_;
+  std::vector<StepObserver*> step_observers_;
   // Loop state.
   std::vector<long> phase_start_k_;
   int phase_ = -1;
   long step_ = 0, n_steps_ = 0, steps_ = 0, k_ = 0;
-  size_t n_inputs_ = 0;
   RunStatus status_ = RunStatus::kRunning;
   std::string diagnostic_;
   double sim_time_ = 0.0;
