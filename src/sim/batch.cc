@@ -302,7 +302,7 @@ std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Sweep
   for (const auto& a : axes) out << quote(a.key) << ",";
   out << "exit_code";
   for (const auto& n : names) out << "," << n;
-  out << "\n";
+  out << ",message\n";
   for (const SweepRow& r : rows) {
     for (const auto& v : r.values) out << quote(v) << ",";
     out << r.exit_code;
@@ -311,7 +311,7 @@ std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Sweep
       const auto it = r.metrics.find(n);
       if (it != r.metrics.end() && it->is_number()) out << it->get<double>();
     }
-    out << "\n";
+    out << "," << quote(r.message) << "\n";
   }
   return out.str();
 }

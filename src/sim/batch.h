@@ -88,7 +88,8 @@ SweepTable MergeSweepParts(const std::string& dir);
 void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
                  Progress* progress = nullptr);
 
-/// The sweep as CSV: axis keys, exit_code, then every scalar metric (empty cell for null).
+/// The sweep as CSV: axis keys, exit_code, every scalar metric (empty cell for null), then the
+/// run's message (why it failed or diverged; empty for a pass).
 std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows);
 
 }  // namespace ftlab

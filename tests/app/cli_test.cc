@@ -206,6 +206,10 @@ TEST(CliSweep, DivergingVariantsAreExit3OnTheirRowsAndTheOthersFinish) {
   }
   // Rows in the product's order (first axis fastest): the good model with ki 800 passes.
   EXPECT_EQ(exits, (std::vector<std::string>{"0", "3", "3", "3"}));
+  // Each failed row carries its diagnostic in the last column.
+  const std::string table = test::ReadFile(dir + "/sweep.csv");
+  EXPECT_NE(table.find(",MuJoCo error: Stack overflow at t = "), std::string::npos) << table;
+  EXPECT_NE(table.find(",FT sensor overload: |F| = "), std::string::npos);
 }
 
 TEST(CliSweep, ParallelJobsGiveTheSameTable) {
