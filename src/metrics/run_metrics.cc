@@ -106,7 +106,8 @@ void RunMetrics::OnSample(const Sample& s) {
   if (k >= k_tail_) {
     sensor_force_sum_ += s.f_S.norm();
     weight_err_sum_ += (s.f_S - s.weight_S).norm();
-    tail_contact_ = tail_contact_ || contact;
+    // The weight checks the sensor only while nothing but gravity acts on the tool.
+    tail_contact_ = tail_contact_ || contact || !s.load_f_W.isZero(0) || !s.load_t_W.isZero(0);
     ++tail_samples_;
   }
   if (s.loads_settled && !contact) {

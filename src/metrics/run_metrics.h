@@ -107,7 +107,7 @@ class RunMetrics : public SampleObserver {
   Vec3 p_load_ = Vec3::Zero();
   double disturbance_peak_ = 0;
   long k_tail_ = 0, tail_samples_ = 0;
-  bool tail_contact_ = false;
+  bool tail_contact_ = false;  // contact or a load in the last 10%: the weight check is off
   double sensor_force_sum_ = 0, weight_err_sum_ = 0;
   Vec6 ikine_err_sq_ = Vec6::Zero();
   long ikine_samples_ = 0;

@@ -142,8 +142,9 @@ def run_level(r, out):
     f_b, w_b, f_true = vec(c, "F_B"), vec(c, "W_tool_B"), vec(c, "F_true")
     out["sensor_force_final_N"] = float(np.linalg.norm(f_b[tail], axis=1).mean()) if tail.any() else None
     contact = np.linalg.norm(f_true[tail], axis=1) >= CONTACT_N
+    loaded = (vec(c, "load_F_W")[tail] != 0).any() or (vec(c, "load_T_W")[tail] != 0).any()
     out["tool_weight_error_N"] = (float(np.linalg.norm(f_b[tail] - w_b[tail], axis=1).mean())
-                                  if tail.any() and not contact.any() else None)
+                                  if tail.any() and not contact.any() and not loaded else None)
     goal = np.array([c["goal_x"][-1], c["goal_y"][-1], c["goal_z"][-1]])
     if np.isnan(goal).any():
         out["position_error_final_m"] = out["orientation_error_final_rad"] = None
