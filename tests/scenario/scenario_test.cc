@@ -277,3 +277,27 @@ TEST(ScenarioMove, TooShortPhaseAndMissingTargetAreErrors) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+TEST(ScenarioLaw, DefaultsByTaskAndValidatedAgainstIt) {
+  const std::string fig4_path = test::SourcePath("scenarios/fig4_force.yaml");
+  const Scenario s = LoadScenario(fig4_path);
+  EXPECT_EQ(s.phases[0].law, "ft_pid");
+  EXPECT_EQ(LoadScenario(test::SourcePath("scenarios/fig3_positioning.yaml")).phases[0].law,
+            "joint_pid");
+  EXPECT_EQ(LoadScenario(test::SourcePath("scenarios/hold.yaml")).phases[0].law, "joint_pd");
+  try {
+    LoadScenario(fig4_path, {"phases.0.law=joint_pid"});
+    ADD_FAILURE() << "a joint law on a force task was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set phases.0.law=joint_pid: phases.0.law: expected one of "
+                                     "'ft_pid', got \"joint_pid\"");
+  }
+  // The resolved scenario names the law, so a re-run of it uses the same one.
+  EXPECT_NE(ResolvedYaml(s).find("law: ft_pid"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftlab
