@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -88,15 +89,25 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
     std::printf("DIVERGED: %s\n", r.diagnostic.c_str());
     return;
   }
+  // Only the scalar metrics that apply; times at the controller-sample resolution they have.
+  const int time_digits =
+      std::max(0, static_cast<int>(std::ceil(-std::log10(s.controller_period) - 1e-9)));
+  int not_applying = 0;
   for (const auto& [name, value] : r.metrics.items()) {
     if (value.is_null()) {
-      std::printf("  %-32s null\n", name.c_str());
-    } else if (!value.is_number()) {
-      std::printf("  %-32s %s\n", name.c_str(), value.dump().c_str());
-    } else {
-      std::printf("  %-32s %.6g\n", name.c_str(), value.get<double>());
+      ++not_applying;
+    } else if (value.is_number()) {
+      const bool time = name.size() > 2 && name.compare(name.size() - 2, 2, "_s") == 0;
+      if (time) {
+        std::printf("  %-34s %.*f\n", name.c_str(), time_digits, value.get<double>());
+      } else {
+        std::printf("  %-34s %.6g\n", name.c_str(), value.get<double>());
+      }
     }
   }
+  std::printf("  (%d metrics do not apply to this run; per-phase and per-joint values are in "
+              "metrics.json)\n",
+              not_applying);
   for (const auto& c : r.checks) {
     const std::string value = c.value ? Num(*c.value) : "null";
     std::printf("  expect %-32s %-14s %-24s %s\n", c.bound.metric.c_str(), value.c_str(),

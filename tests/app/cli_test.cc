@@ -28,6 +28,17 @@ TEST(Cli, RunHoldWritesResultsAndExits0) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("results: " + out), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out + "/metrics.json"));
+  // The summary lists the metrics that apply, not the nulls.
+  EXPECT_EQ(r.output.find(" null\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  joint_error_final_rad "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("metrics do not apply to this run"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SummaryPrintsTimesAtTheControllerResolution) {
+  const auto r = test::RunFtlab("run scenarios/fig5_torque.yaml --out " + test::TempDir("cli_t"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  force_settling_time_s              0.023\n"), std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, FailedBoundExits1AndSaysWhich) {
