@@ -58,6 +58,7 @@ add_library(ftlab_lib STATIC
   src/scenario/yaml_reader.cc
   src/scenario/scenario.cc
   src/scenario/run_plan.cc
+  src/scenario/law_library.cc
   src/model/mujoco_errors.cc
   src/model/arm_model.cc
   src/model/arm_state.cc
@@ -78,7 +79,7 @@ add_library(ftlab_lib STATIC
   src/plan/program.cc
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ftlab_lib PUBLIC ftlab_math mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp
+target_link_libraries(ftlab_lib PUBLIC ftlab_math ${CMAKE_DL_LIBS} mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp
                                        nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 
@@ -112,3 +113,11 @@ if(FTLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# An example users' control law, built as a user would: a shared library against the law
+# interface only (headers), loaded by a scenario's `law: {name, library}` (README).
+add_library(ftlab_admittance MODULE examples/laws/admittance_law.cc)
+target_include_directories(ftlab_admittance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ftlab_admittance PRIVATE Eigen3::Eigen)
+set_target_properties(ftlab_admittance PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/laws)
+add_dependencies(ftlab ftlab_admittance)

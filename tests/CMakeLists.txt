@@ -10,8 +10,12 @@ function(ftlab_add_test name)
   target_compile_definitions(${name} PRIVATE
     FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FTLAB_BINARY="$<TARGET_FILE:ftlab>"
-    FTLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+    FTLAB_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    FTLAB_LAW_DIR="${CMAKE_BINARY_DIR}/laws")
+  # Shipped scenarios name the example law library; test binaries find it through the path.
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws")
+  add_dependencies(${name} ftlab_admittance)
 endfunction()
 
 # Pure math: links ftlab_math only (no MuJoCo).
@@ -34,6 +38,7 @@ ftlab_add_test(lib_tests
   io/atomic_file_test.cc
   scenario/scenario_test.cc
   scenario/scenario_mutation_test.cc
+  scenario/law_library_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc
   sim/ft_physics_test.cc
@@ -63,5 +68,5 @@ add_test(NAME metrics_recomputed_from_timeseries
          COMMAND ${FTLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/recompute/recompute_metrics.py
                  --ftlab $<TARGET_FILE:ftlab> scenarios/fig3_positioning.yaml
                  scenarios/fig4_force.yaml scenarios/fig5_torque.yaml scenarios/hold.yaml
-                 scenarios/pose_targets.yaml
+                 scenarios/pose_targets.yaml scenarios/fig4_admittance.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 #include "scenario/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -206,6 +207,36 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
     if (p.force.magnitude <= 0) r.Fail("approach", "needs a force setpoint (it moves along it)");
   }
   return p;
+}
+
+// law: {name, library, params: {...}}: a users' law from a library, for the phase's task, with
+// every declared parameter read as a number in its range.
+void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
+  ph->law = l.String("name", std::nullopt);
+  const std::string library = l.String("library", std::nullopt);
+  const std::string path = FindLawLibrary(library, scenario_dir);
+  if (path.empty()) {
+    l.Fail("library", "law library '" + library + "' not found (a path, absolute or relative to "
+                      "the scenario's folder, or a name looked up as lib<name>.so in "
+                      "$FTLAB_LAW_PATH and in laws/ beside the ftlab executable)");
+  }
+  std::string error;
+  UserLaw law = LoadUserLaw(path, ph->law, &error);
+  if (!law.factory) l.Fail(error.find("has no law") != std::string::npos ? "name" : "library", error);
+  const auto& tasks = law.factory->tasks;
+  if (std::find(tasks.begin(), tasks.end(), ph->controller) == tasks.end()) {
+    std::string served;
+    for (const std::string& t : tasks) served += (served.empty() ? "" : ", ") + t;
+    l.Fail("name", "law '" + ph->law + "' serves " + served + ", not a '" + ph->controller +
+                       "' phase");
+  }
+  MapReader p = l.Map("params", true);
+  for (const LawParam& lp : law.factory->params) {
+    ph->law_params[lp.name] = p.Number(lp.name, lp.def, Range::Closed(lp.min, lp.max));
+  }
+  p.Done();
+  l.Done();
+  ph->user_law = std::make_shared<const UserLaw>(std::move(law));
 }
 
 FtSensorSpec ReadSensor(MapReader& m) {
@@ -448,11 +479,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     ph.name = r.String("name", "phase" + std::to_string(k));
     ph.controller =
         r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
-    // The control law of the task (control/laws.h): one built-in law per task kind today.
+    // The control law of the task: its built-in law (control/laws.h), or a users' law from a
+    // library with typed parameters (control/law_registry.h).
     const std::string law = ph.controller == "joint_pd"       ? "joint_pd"
                             : ph.controller == "force_torque" ? "ft_pid"
                                                               : "joint_pid";
-    ph.law = r.String("law", law, {law});
+    if (r.IsMap("law")) {
+      MapReader l = r.Map("law");
+      ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
+      // The resolved copy names the library that was loaded, absolutely (as the model).
+      resolved["phases"][k]["law"]["library"] =
+          fs::absolute(ph.user_law->library).lexically_normal().string();
+    } else {
+      ph.law = r.String("law", law, {law});
+    }
     ph.start = t_phase;
     const bool last = k + 1 == phases.size();
     if (r.Has("duration") || !last) {

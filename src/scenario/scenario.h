@@ -16,6 +16,7 @@
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
 #include "plan/program.h"
+#include "scenario/law_library.h"
 #include "scenario/render_spec.h"
 #include "scenario/yaml_reader.h"
 #include "model/arm_model.h"
@@ -85,6 +86,8 @@ struct Phase {
   std::string name;
   std::string controller;           ///< the task: "joint_pd", "move", "hold", "force_torque"
   std::string law;                  ///< the control law (`law:`; default by task, see laws.h)
+  std::shared_ptr<const UserLaw> user_law;  ///< a users' law from a library (`law: {name, library}`)
+  LawParams law_params;             ///< its validated parameters (`law.params`)
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
   std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller
   double start = 0.0;               ///< s, from the phase durations

@@ -163,6 +163,7 @@ std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bo
 }
 
 std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period) {
+  if (phase.user_law) return phase.user_law->factory->make(phase.law_params, controller_period);
   if (const auto* pd = std::get_if<JointPdPhase>(&phase.spec)) {
     return std::make_unique<JointPdLaw>(pd->gains);
   }
@@ -182,7 +183,8 @@ bool KeepsLaw(const Phase& prev, const Phase& next) {
     return nullptr;
   };
   const PositionGains *a = gains(prev), *b = gains(next);
-  return a && b && prev.law == next.law && a->bandwidth == b->bandwidth &&
+  return a && b && !prev.user_law && !next.user_law && prev.law == next.law &&
+         a->bandwidth == b->bandwidth &&
          a->derivative_filter == b->derivative_filter &&
          a->inertia_compensation == b->inertia_compensation;
 }
