@@ -169,6 +169,7 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
   for (size_t k = 0; k < s.phases.size(); ++k) {
     const Phase& ph = s.phases[k];
     const std::string base = "phases." + std::to_string(k) + ".gains.";
+    if (ph.user_law) continue;  // its own parameters, not ftlab's gains
     if (loop == TuneLoop::kPosition) {
       const PositionGains* g = nullptr;
       if (const auto* mv = std::get_if<MovePhase>(&ph.spec)) g = &mv->gains;
@@ -185,7 +186,9 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
   if (keys.empty()) {
     throw ScenarioError(file + ": no " +
                         std::string(loop == TuneLoop::kPosition ? "move or hold" : "force_torque") +
-                        " phase to tune for --loop " + TuneLoopName(loop));
+                        " phase to tune for --loop " + TuneLoopName(loop) +
+                        " (a phase under a users' law is tuned through its law.params, e.g. with "
+                        "sweep)");
   }
   if (!(*v0 > 0)) {
     // ki = 0 (e.g. a point contact's torque): start the search from the force loop's scale.

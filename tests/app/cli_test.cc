@@ -444,6 +444,17 @@ namespace {
 // ftlab tune from a detuned force loop: the gain it writes meets every bound the shipped
 // scenario is regression-checked against (an independent judge), the fragment applies through
 // --set-file, and the run with it reproduces the "after" numbers the tuner reported.
+// tune tunes ftlab's built-in laws; a phase under a users' law is not silently "tuned".
+TEST(CliTune, APhaseUnderAUsersLawIsNotTuned) {
+  const auto r = test::RunFtlab("tune scenarios/fig4_admittance.yaml --loop force --out " +
+                                test::TempDir("tune_user") + "/g.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no force_torque phase to tune for --loop force (a phase under a "
+                          "users' law is tuned through its law.params"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliTune, DetunedForceLoopIsTunedBackWithinTheShippedBounds) {
   const std::string dir = test::TempDir("tune");
   const std::string frag = dir + "/force_gains.yaml";
