@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,14 @@ int main(int argc, char** argv) {
   bool outputs = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::printf("Usage: ftlab_bench_loop [--timestep S] [--repeat N] [--no-outputs] [--set K=V]... "
+                  "[SCENARIO...]\n"
+                  "Cost per physics step of full ftlab runs against bare mj_step replaying the same\n"
+                  "physics, as a ratio; the replay must end bit-identical (default: the shipped\n"
+                  "scenarios at their own timestep, best of N = 3). Run from the repository's folder.\n");
+      return 0;
+    }
     if (a == "--timestep" && i + 1 < argc) {
       sets.push_back(std::string("physics.timestep=") + argv[++i]);
     } else if (a == "--repeat" && i + 1 < argc) {
@@ -33,6 +42,9 @@ int main(int argc, char** argv) {
       outputs = false;
     } else if (a == "--set" && i + 1 < argc) {
       sets.push_back(argv[++i]);
+    } else if (a.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "ftlab_bench_loop: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
     } else {
       files.push_back(a);
     }
@@ -47,8 +59,16 @@ int main(int argc, char** argv) {
               "loop us/st", "mj_step us", "ratio", "realtime", "run ms", "fixed ms");
   bool all_same = true;
   for (const std::string& f : files) {
-    ftlab::Scenario s = ftlab::LoadScenario(f, sets);
-    const ftlab::RunPlan plan = ftlab::PlanScenario(s);
+    ftlab::Scenario s;
+    std::optional<ftlab::RunPlan> planned;
+    try {
+      s = ftlab::LoadScenario(f, sets);
+      planned.emplace(ftlab::PlanScenario(s));
+    } catch (const ftlab::InputError& e) {
+      std::fprintf(stderr, "ftlab_bench_loop: %s\n", e.what());
+      return 2;
+    }
+    const ftlab::RunPlan& plan = *planned;
     double run_best = 1e300, bare_best = 1e300, loop_best = 1e300;
     long steps = 0;
     double sim_time = 0;

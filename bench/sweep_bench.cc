@@ -18,10 +18,21 @@ int main(int argc, char** argv) {
   ftlab::KeepLargeAllocationsInHeap();  // as the ftlab CLI does
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int repeat = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--jobs") jobs = std::max(1, std::atoi(argv[i + 1]));
-    if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (a == "-h" || a == "--help") {
+      std::printf("Usage: ftlab_bench_sweep [--jobs N] [--repeat R]\n"
+                  "Three sweeps with --jobs 1 and --jobs N (default: the cores) in one process: the\n"
+                  "speedup, the machine's own 2-thread ceiling, and whether the tables are identical\n"
+                  "(best of R = 3 repeats). Run from the repository's folder.\n");
+      return 0;
+    }
+    if ((a == "--jobs" || a == "--repeat") && i + 1 < argc) {
+      (a == "--jobs" ? jobs : repeat) = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "ftlab_bench_sweep: unknown argument '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
   }
   struct Case {
     const char* file;

@@ -3,6 +3,7 @@
 # series logged every 100th sample), for D = 36, 360 and 3600 s. Prints the process's peak RSS
 # (VmHWM, from metrics.json) and the loop's speed for each; flat memory means the peak does not
 # grow with D.   scripts/long_run_rss.sh [BUILD_DIR] [DURATIONS...]
+case "${1:-}" in -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;; esac
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}

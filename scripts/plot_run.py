@@ -158,6 +158,9 @@ def main():
         print(__doc__.strip(), file=sys.stderr)
         return 2
     d = sys.argv[1]
+    if d in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0
     try:
         if os.path.exists(os.path.join(d, "sweep.csv")):
             written = plot_sweep(d)

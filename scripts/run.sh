@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up (packages + build), then run one scenario and say where its results are.
 #   scripts/run.sh [SCENARIO] [ftlab run options...]     (default: scenarios/fig4_force.yaml)
+case "${1:-}" in -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;; esac
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh"

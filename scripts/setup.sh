@@ -2,6 +2,7 @@
 # ftlab set-up: installs the Debian packages the project needs (as root, on Debian 12) and builds
 # into build/ (Release). Idempotent: packages already present are not reinstalled and an up-to-date
 # build does nothing.
+case "${1:-}" in -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;; esac
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"

@@ -16,6 +16,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 FTLAB=${FTLAB:-$here/build/ftlab}
 usage() { sed -n '2,18p' "$0" >&2; exit 2; }
+case "${1:-}" in -h | --help) sed -n '2,18p' "$0"; exit 0 ;; esac
 [ $# -ge 1 ] || usage
 mode=$1
 shift

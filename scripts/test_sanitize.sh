@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (into build-asan/).
 # Run after scripts/setup.sh (packages); CI runs it after scripts/test.sh.
+case "${1:-}" in -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;; esac
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"

@@ -214,7 +214,8 @@ int main(int argc, char** argv) {
   auto* tune = app.add_subcommand(
       "tune", "Search a loop's gain for no overshoot and fastest settling; write a scenario fragment");
   tune->add_option("scenario", tune_path, "Scenario YAML file")->required();
-  tune->add_option("--loop", tune_loop, "position | force | torque")
+  tune->add_option("--loop", tune_loop, "position | force | torque (required: which loop to tune)")
+      ->required()
       ->check(CLI::IsMember({"position", "force", "torque"}));
   tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
   tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);

@@ -91,6 +91,32 @@ TEST(Cli, AForcePhaseThatNeverTouchesFailsNamingTheClosestApproach) {
   EXPECT_NE(c.output.find("never touched the surface"), std::string::npos) << c.output;
 }
 
+// Every executable and script answers --help with its usage, exit 0 and no work done (no build,
+// no benchmark, no run); a missing required option is exit 2 saying which.
+TEST(Cli, EveryExecutableAndScriptAnswersHelp) {
+  const std::string bin = fs::path(FTLAB_BINARY).parent_path().string();
+  std::vector<std::string> commands = {
+      "'" + std::string(FTLAB_BINARY) + "' --help", "bash scripts/run.sh --help",
+      "bash scripts/setup.sh --help", "bash scripts/test.sh --help",
+      "bash scripts/test_sanitize.sh -h", "bash scripts/long_run_rss.sh --help",
+      "bash scripts/sweep_slurm.sh --help", "/usr/bin/python3 scripts/plot_run.py --help",
+      "/usr/bin/python3 tests/recompute/recompute_metrics.py --help"};
+  for (const char* b : {"ftlab_bench_loop", "ftlab_bench_sweep", "ftlab_bench_render", "ftlab_bench_ik"}) {
+    if (fs::exists(bin + "/" + b)) commands.push_back("'" + bin + "/" + b + "' --help");  // not in ASan
+  }
+  for (const std::string& c : commands) {
+    const auto r = test::RunShell(c);
+    EXPECT_EQ(r.exit_code, 0) << c << "\n" << r.output;
+    EXPECT_GT(r.output.size(), 20u) << c;
+    EXPECT_EQ(r.output.find("Built target"), std::string::npos) << c << " built something";
+    EXPECT_EQ(r.output.find("N jobs s"), std::string::npos) << c << " ran its benchmark";
+    EXPECT_EQ(r.output.find("mj_step us"), std::string::npos) << c << " ran its benchmark";
+  }
+  const auto tune = test::RunFtlab("tune scenarios/fig4_force.yaml");
+  EXPECT_EQ(tune.exit_code, 2);
+  EXPECT_NE(tune.output.find("--loop is required"), std::string::npos) << tune.output;
+}
+
 TEST(Cli, ValidateShippedScenarios) {
   const auto r = test::RunFtlab("validate scenarios/hold.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;
