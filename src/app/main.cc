@@ -363,7 +363,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check) {
-      const auto files = ftlab::CollectScenarios(check_paths, "scenarios");
+      // Without arguments: scenarios/ here, else the shipped scenarios of this build's source.
+      std::string default_dir = "scenarios";
+      if (check_paths.empty() && !std::filesystem::is_directory(default_dir)) {
+        default_dir = std::string(FTLAB_SOURCE_DIR) + "/scenarios";
+        if (!std::filesystem::is_directory(default_dir)) {
+          std::fprintf(stderr, "ftlab: check: no scenarios/ folder here and none at %s; pass "
+                               "scenario files or folders: ftlab check SCENARIO|DIR...\n",
+                       default_dir.c_str());
+          return kExitBadInput;
+        }
+      }
+      const auto files = ftlab::CollectScenarios(check_paths, default_dir);
       ftlab::Progress progress("check", static_cast<long>(files.size()));
       const auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
       progress.Done();

@@ -46,6 +46,18 @@ Mat3 ReadOrientation(MapReader& o, OrientationForm* form_out) {
     o.Fail("form", e.what());
   }
   const Eigen::VectorXd v = o.Vector("values", form.value_count(), std::nullopt, Range::Any());
+  // An angle beyond a whole turn in radians is almost surely degrees given without `degrees: true`.
+  if (form.has_angles() && !degrees) {
+    const int n = form.kind == OrientationForm::Kind::kAxisAngle ? 1 : static_cast<int>(v.size());
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(v[i]) > 2 * M_PI) {
+        std::ostringstream msg;
+        msg << "angle " << v[i] << " rad is more than a whole turn (2 pi = 6.283 rad); angles "
+            << "are radians unless the orientation says degrees: true";
+        o.Fail("values", msg.str());
+      }
+    }
+  }
   Mat3 R;
   try {
     R = FormToMatrix(form, std::vector<double>(v.data(), v.data() + v.size()), degrees);
@@ -423,11 +435,14 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     MapReader m = top.Map("model");
     const std::string mjcf = m.String("mjcf", std::nullopt);
     fs::path p(mjcf);
-    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    // A path in the file resolves against the file's folder; one given on the command line
+    // (--set model.mjcf=...) against the working directory, as every command-line path.
+    if (p.is_relative() && !ctx->overrides.count("model.mjcf")) p = fs::path(path).parent_path() / p;
     s.model.mjcf = p.lexically_normal().string();
     if (!fs::is_regular_file(s.model.mjcf)) {
       m.Fail("mjcf", "model file '" + s.model.mjcf + "' does not exist (relative paths resolve "
-                     "against the scenario's folder)");
+                     "against the scenario's folder, or with --set against the working "
+                     "directory)");
     }
     s.model.tcp_site = m.String("tcp_site", std::nullopt);
     s.model.ft_site = m.String("ft_site", std::nullopt);

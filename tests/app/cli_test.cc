@@ -117,6 +117,25 @@ TEST(Cli, EveryExecutableAndScriptAnswersHelp) {
   EXPECT_NE(tune.output.find("--loop is required"), std::string::npos) << tune.output;
 }
 
+// Paths on the command line resolve against the working directory; `check` finds the shipped
+// scenarios from any folder; radians beyond a turn are refused as a likely unit slip.
+TEST(Cli, CommandLinePathsResolveAgainstTheWorkingDirectory) {
+  const std::string exe = "'" + std::string(FTLAB_BINARY) + "'";
+  const auto from_elsewhere = test::RunShell("cd / && " + exe + " check");
+  EXPECT_EQ(from_elsewhere.exit_code, 0) << from_elsewhere.output;
+  EXPECT_NE(from_elsewhere.output.find("scenarios: 6 passed, 0 failed"), std::string::npos)
+      << from_elsewhere.output;
+  const auto mjcf = test::RunFtlab("validate scenarios/hold.yaml --set model.mjcf=mjcf/arm6.xml");
+  EXPECT_EQ(mjcf.exit_code, 0) << mjcf.output;
+  const auto rad = test::RunFtlab(
+      "validate scenarios/fig4_force.yaml --set initial.pose.orientation.degrees=false");
+  EXPECT_EQ(rad.exit_code, 2);
+  EXPECT_NE(rad.output.find("initial.pose.orientation.values: angle 85 rad is more than a whole "
+                            "turn"),
+            std::string::npos)
+      << rad.output;
+}
+
 TEST(Cli, ValidateShippedScenarios) {
   const auto r = test::RunFtlab("validate scenarios/hold.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;
