@@ -27,6 +27,7 @@ struct Sample {
   bool has_goal = false;
   Vec3 p_goal = Vec3::Zero();
   Mat3 R_goal = Mat3::Identity();
+  Vec3 rpy_goal = Vec3::Zero();  ///< rad, R_goal as RPY (constant: computed once, not per row)
   // Position reference (NaN where the task has no joint or TCP reference).
   Vec6 q_ref = Vec6::Zero(), q_err = Vec6::Zero();  ///< rad
   Vec3 p_ref = Vec3::Zero();                        ///< m, planned TCP position (moves)

@@ -46,9 +46,8 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
   return out;
 }
 
-const std::vector<std::string>& BuiltInLawNames() {
-  static const std::vector<std::string> kNames = {kJointPd, kJointPid, kFtPid};
-  return kNames;
+const std::string& BuiltInLawFor(const std::string& task) {
+  return task == "joint_pd" ? kJointPd : task == "force_torque" ? kFtPid : kJointPid;
 }
 
 }  // namespace ftlab

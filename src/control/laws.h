@@ -64,7 +64,8 @@ class ForceTorquePidLaw : public ControlLaw {
   ForceTorqueRegulator regulator_;
 };
 
-/// The names of the built-in laws, for messages ("joint_pd", "joint_pid", "ft_pid").
-const std::vector<std::string>& BuiltInLawNames();
+/// The built-in law of a task ("joint_pd" -> "joint_pd", "move" / "hold" -> "joint_pid",
+/// "force_torque" -> "ft_pid"): the scenario's default for `law:`.
+const std::string& BuiltInLawFor(const std::string& task);
 
 }  // namespace ftlab

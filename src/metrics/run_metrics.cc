@@ -253,26 +253,25 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
 void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
                              const std::optional<Vec6>& voltage_peak, nlohmann::json* out) const {
   nlohmann::json& mt = *out;
-  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   const bool joints = joint_samples_ > 0;
-  set(M::kJointErrorMaxRad, OrNull(joint_err_max_, joints));
-  set(M::kJointErrorRmsRad,
+  Set(out, M::kJointErrorMaxRad, OrNull(joint_err_max_, joints));
+  Set(out, M::kJointErrorRmsRad,
       OrNull((joint_err_sq_ / std::max<double>(joint_samples_, 1)).cwiseSqrt().maxCoeff(), joints));
-  set(M::kJointErrorFinalRad, OrNull(joint_err_final_));
+  Set(out, M::kJointErrorFinalRad, OrNull(joint_err_final_));
   // A drift applies to runs that hold still: no move, joint target or approach is planned.
   bool still = true;
   for (const auto& ph : setup_.phases) still = still && !ph.moves;
-  set(M::kTcpDriftMaxM, OrNull(drift_max_, still && any_sample_));
-  set(M::kTcpDriftFinalM, OrNull(drift_final_, still && any_sample_));
-  set(M::kTcpDisturbancePeakM, OrNull(disturbance_peak_, have_p_load_));
-  set(M::kJointTorqueMaxNm, OrNull(torque_max_, any_sample_));
+  Set(out, M::kTcpDriftMaxM, OrNull(drift_max_, still && any_sample_));
+  Set(out, M::kTcpDriftFinalM, OrNull(drift_final_, still && any_sample_));
+  Set(out, M::kTcpDisturbancePeakM, OrNull(disturbance_peak_, have_p_load_));
+  Set(out, M::kJointTorqueMaxNm, OrNull(torque_max_, any_sample_));
   const double tail_n = static_cast<double>(tail_samples_);
-  set(M::kSensorForceFinalN, OrNull(sensor_force_sum_ / tail_n, tail_samples_ > 0));
+  Set(out, M::kSensorForceFinalN, OrNull(sensor_force_sum_ / tail_n, tail_samples_ > 0));
   // The tool's weight checks the sensor only while the tool touches nothing.
-  set(M::kToolWeightErrorN, OrNull(weight_err_sum_ / tail_n, tail_samples_ > 0 && !tail_contact_));
-  set(M::kPositionErrorFinalM, OrNull((last_.p_BT - last_.p_goal).norm(), last_.has_goal));
-  set(M::kOrientationErrorFinalRad,
+  Set(out, M::kToolWeightErrorN, OrNull(weight_err_sum_ / tail_n, tail_samples_ > 0 && !tail_contact_));
+  Set(out, M::kPositionErrorFinalM, OrNull((last_.p_BT - last_.p_goal).norm(), last_.has_goal));
+  Set(out, M::kOrientationErrorFinalRad,
       OrNull(RotationDistance(last_.R_BT, last_.R_goal), last_.has_goal));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
@@ -280,7 +279,7 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   };
   mt["motor_current_peak_A"] = vec(current_peak);
   mt["motor_voltage_peak_V"] = vec(voltage_peak);
-  set(M::kIkineFtErrorNm,
+  Set(out, M::kIkineFtErrorNm,
       OrNull((ikine_err_sq_ / std::max<long>(ikine_samples_, 1)).cwiseSqrt().maxCoeff(),
              ikine_samples_ > 0));
 }
@@ -288,7 +287,6 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
 void RunMetrics::PutMoves(nlohmann::json* out) const {
   nlohmann::json& mt = *out;
   const double ts = setup_.ts;
-  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   // Positioning (the seed's Fig. 3), per move; top-level values are the worst over moves.
   nlohmann::json moves = nlohmann::json::array();
@@ -314,21 +312,20 @@ void RunMetrics::PutMoves(nlohmann::json* out) const {
                      {"never_settles", pm.never_settles}});
   }
   const bool has_moves = !moves_.empty();
-  set(M::kPositionOvershootPct, OrNull(overshoot.v));
+  Set(out, M::kPositionOvershootPct, OrNull(overshoot.v));
   mt["settling_time_xyz_s"] = has_moves ? nlohmann::json({OrNull(settling[0].v),
                                                            OrNull(settling[1].v),
                                                            OrNull(settling[2].v)})
                                         : nlohmann::json(nullptr);
-  set(M::kSettlingSpreadXyzPct, OrNull(spread.v));
-  set(M::kJointOvershootPct, OrNull(joint_overshoot.v));
-  set(M::kContourErrorMaxM, OrNull(contour_max_, has_moves));
+  Set(out, M::kSettlingSpreadXyzPct, OrNull(spread.v));
+  Set(out, M::kJointOvershootPct, OrNull(joint_overshoot.v));
+  Set(out, M::kContourErrorMaxM, OrNull(contour_max_, has_moves));
   mt["moves"] = moves;
 }
 
 void RunMetrics::PutForcePhases(nlohmann::json* out) const {
   nlohmann::json& mt = *out;
   const double ts = setup_.ts;
-  auto set = [out](MetricId id, nlohmann::json v) { Set(out, id, std::move(v)); };
   using M = MetricId;
   // Force-torque phases (the seed's Figs. 4-6); top-level values are the worst over phases.
   nlohmann::json ft_phases = nlohmann::json::array();
@@ -408,7 +405,7 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
       {M::kFeedbackErrorSensorNm, &fb_st},
       {M::kFeedbackErrorComputedNm, &fb_ct},
   };
-  for (const auto& [id, w] : worst) set(id, OrNull(w->v));
+  for (const auto& [id, w] : worst) Set(out, id, OrNull(w->v));
   mt["force_phases"] = ft_phases;
 }
 

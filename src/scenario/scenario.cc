@@ -496,9 +496,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
         r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
     // The control law of the task: its built-in law (control/laws.h), or a users' law from a
     // library with typed parameters (control/law_registry.h).
-    const std::string law = ph.controller == "joint_pd"       ? "joint_pd"
-                            : ph.controller == "force_torque" ? "ft_pid"
-                                                              : "joint_pid";
+    const std::string& law = BuiltInLawFor(ph.controller);
     if (r.IsMap("law")) {
       MapReader l = r.Map("law");
       ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);

@@ -7,11 +7,21 @@
 
 #include "common/interrupt.h"
 #include "model/mujoco_errors.h"
+#include "orientation/rotation.h"
 
 namespace ftlab {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The sensed joints and TCP pose into a law input or a sample (both name them alike).
+template <typename Record>
+void CopySensed(const ArmState& s, Record* r) {
+  r->q = s.q;
+  r->qd = s.qd;
+  r->p_BT = s.p_BT;
+  r->R_BT = s.R_BT;
+}
 
 // The run's final commanded TCP pose: the last move's end or the last joint_pd pose target.
 void FinalGoal(const Scenario& s, const RunPlan& plan, Sample* out) {
@@ -113,6 +123,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
     phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
   }
   FinalGoal(s, plan, &sample_);
+  sample_.rpy_goal = MatrixToRpy(sample_.R_goal);
   // Initial state: the robot holds its pose when the run starts (motors deliver the gravity
   // torques).
   mj_resetData(m_, d_);
@@ -218,12 +229,9 @@ void RunSession::StartPhase(int k) {
 
 void RunSession::Regulate() {
   const auto* ft = std::get_if<ForceTorquePhase>(&s_.phases[phase_].spec);
-  in_.q = state_.q;
-  in_.qd = state_.qd;
+  CopySensed(state_, &in_);
   in_.M = state_.M;
   in_.bias = state_.bias;
-  in_.p_BT = state_.p_BT;
-  in_.R_BT = state_.R_BT;
   in_.J = fb_.J;
   in_.twist = fb_.twist;
   in_.feedback = ft && ft->computed_feedback ? fb_.computed : fb_.sensor;
@@ -252,10 +260,7 @@ void RunSession::Observe(double t) {
   x.t = t;
   x.phase = phase_;
   x.kind = task_->kind();
-  x.q = state_.q;
-  x.qd = state_.qd;
-  x.p_BT = state_.p_BT;
-  x.R_BT = state_.R_BT;
+  CopySensed(state_, &x);
   x.f_S = state_.f_S;
   x.f_B = state_.f_B;
   x.tau_B = state_.tau_B;

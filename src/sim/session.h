@@ -62,7 +62,6 @@ class RunSession {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return data_.get(); }
   long scheduled_steps() const { return n_steps_; }
-  const Sample& last_sample() const { return sample_; }
 
  private:
   bool ControllerSample();  // false: stopped

@@ -74,7 +74,7 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
        [](const Sample& s, double* o) { Put<3>(s.has_goal ? s.p_goal : Vec3::Constant(kNaN), o); }},
       {{"goal_roll", "goal_pitch", "goal_yaw"}, "rad",
        [](const Sample& s, double* o) {
-         Put<3>(s.has_goal ? MatrixToRpy(s.R_goal) : Vec3::Constant(kNaN), o);
+         Put<3>(s.has_goal ? s.rpy_goal : Vec3::Constant(kNaN), o);
        }},
       {{"loads_settled"}, "", [](const Sample& s, double* o) { o[0] = s.loads_settled ? 1.0 : 0.0; }},
   };

@@ -104,7 +104,10 @@ TEST(ForceTorquePidLaw, ResetStartsTheReferenceModelAtTheGivenWrench) {
 }
 
 TEST(Laws, NamesAreTheScenarioKeys) {
-  EXPECT_EQ(BuiltInLawNames(), (std::vector<std::string>{"joint_pd", "joint_pid", "ft_pid"}));
+  EXPECT_EQ(BuiltInLawFor("joint_pd"), "joint_pd");
+  EXPECT_EQ(BuiltInLawFor("move"), "joint_pid");
+  EXPECT_EQ(BuiltInLawFor("hold"), "joint_pid");
+  EXPECT_EQ(BuiltInLawFor("force_torque"), "ft_pid");
   EXPECT_EQ(JointPidLaw(PositionGains{}, 1e-3).name(), "joint_pid");
   EXPECT_EQ(ForceTorquePidLaw(FtLawParams{}).name(), "ft_pid");
 }

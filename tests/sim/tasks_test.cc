@@ -98,7 +98,7 @@ TEST(ForceTorqueTask, ApproachTouchRampAndRegulation) {
   in = At(106);
   task->Program(st, &in, &ts);
   EXPECT_TRUE(in.regulate);
-  EXPECT_LT((in.F_p - QuinticRamp(F0, 20.0, 5, 10) * dir).norm(), 1e-12);
+  EXPECT_LT((in.F_p - (F0 + 0.5 * (20.0 - F0)) * dir).norm(), 1e-12);  // halfway: s(1/2) = 1/2
   in = At(111);
   task->Program(st, &in, &ts);
   EXPECT_EQ(in.F_p, 20.0 * dir);
