@@ -106,40 +106,61 @@ std::vector<CheckResult> CheckBounds(const std::vector<Bound>& bounds,
   return out;
 }
 
-RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options) {
-  const auto wall_start = Clock::now();
-  RunResult result;
-  result.out_dir = options.write_outputs ? (options.out_dir.empty() ? s.out_dir : options.out_dir)
-                                         : "";
-  std::unique_ptr<TimeseriesLog> log;
+ScenarioRun::ScenarioRun(const Scenario& s, const RunPlan& plan, const RunOptions& options)
+    : s_(s), plan_(plan), options_(options), wall_start_(Clock::now()) {
+  result_.out_dir = options.write_outputs
+                        ? (options.out_dir.empty() ? s.out_dir : options.out_dir)
+                        : "";
+  std::string csv;
   if (options.write_outputs) {
-    MakeDirectories(result.out_dir);
+    MakeDirectories(result_.out_dir);
     for (const char* f : {"metrics.json", "timeseries.csv", "scenario.yaml"}) {
-      fs::remove(fs::path(result.out_dir) / f);  // never leave an older run's results beside ours
+      fs::remove(fs::path(result_.out_dir) / f);  // never leave an older run's results beside ours
     }
-    log = std::make_unique<TimeseriesLog>((fs::path(result.out_dir) / "timeseries.csv").string(),
-                                          s.log_decimation);
+    csv = (fs::path(result_.out_dir) / "timeseries.csv").string();
   }
-  RunSession session(s, plan);
-  if (log) session.AddObserver(log.get());
-  std::unique_ptr<PhysicsRecorder> recorder;
+  if (!csv.empty() || options.table) {
+    log_ = std::make_unique<TimeseriesLog>(csv, s.log_decimation, options.table);
+  }
+  session_ = std::make_unique<RunSession>(s, plan);
+  if (log_) session_->AddObserver(log_.get());
   if (options.record) {
-    recorder = std::make_unique<PhysicsRecorder>(options.record, session.model(), session.data(),
-                                                 session.scheduled_steps());
-    session.AddStepObserver(recorder.get());
+    recorder_ = std::make_unique<PhysicsRecorder>(options.record, session_->model(),
+                                                  session_->data(), session_->scheduled_steps());
+    session_->AddStepObserver(recorder_.get());
   }
-  const auto loop_start = Clock::now();
-  while (session.Step()) {
+}
+
+ScenarioRun::~ScenarioRun() = default;
+
+bool ScenarioRun::Step() {
+  if (!stepping_) {
+    stepping_ = true;
+    loop_start_ = Clock::now();
   }
-  result.loop_time_s = Seconds(loop_start);
+  const bool more = session_->Step();
+  if (!more) loop_time_s_ = Seconds(loop_start_);
+  return more;
+}
+
+RunResult ScenarioRun::Finish() {
+  const RunSession& session = *session_;
+  RunResult& result = result_;
+  result.loop_time_s = !stepping_ ? 0.0
+                       : session.status() == RunStatus::kRunning ? Seconds(loop_start_)
+                                                                 : loop_time_s_;
   result.steps = session.steps();
   result.sim_time_s = session.sim_time();
   if (session.status() != RunStatus::kDone) {
-    // Diverged or interrupted: `log` is dropped uncommitted, so no timeseries.csv appears.
-    result.status = session.status() == RunStatus::kInterrupted ? RunResult::Status::kInterrupted
-                                                                : RunResult::Status::kDiverged;
-    result.diagnostic = session.diagnostic();
-    result.wall_time_s = Seconds(wall_start);
+    // Diverged, interrupted or ended early: `log` is dropped uncommitted, so no timeseries.csv
+    // appears, and no metrics of a part of the run are reported as the run's.
+    result.status = session.status() == RunStatus::kDiverged ? RunResult::Status::kDiverged
+                                                             : RunResult::Status::kInterrupted;
+    result.diagnostic = session.status() == RunStatus::kRunning
+                            ? "ended at t = " + std::to_string(session.sim_time()) + " s of " +
+                                  std::to_string(s_.duration) + " s, before the run was done"
+                            : session.diagnostic();
+    result.wall_time_s = Seconds(wall_start_);
     return result;
   }
 
@@ -148,21 +169,28 @@ RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& 
       drives.dc_motor() ? std::optional<Vec6>(drives.current_peak()) : std::nullopt,
       drives.dc_motor() ? std::optional<Vec6>(drives.voltage_peak()) : std::nullopt);
   result.failures = session.metrics().Failures();
-  result.checks = CheckBounds(s.expect, result.metrics);
+  result.checks = CheckBounds(s_.expect, result.metrics);
   bool failed = !result.failures.empty();
   for (const CheckResult& c : result.checks) failed = failed || !c.pass;
   if (failed) result.status = RunResult::Status::kExpectFailed;
   for (const std::string& f : result.failures) {
     result.diagnostic += (result.diagnostic.empty() ? "" : "; ") + f;
   }
-  result.wall_time_s = Seconds(wall_start);
-  if (options.write_outputs) {
-    log->Commit();
-    WriteFileAtomic((fs::path(result.out_dir) / "scenario.yaml").string(), ResolvedYaml(s));
-    WriteFileAtomic((fs::path(result.out_dir) / "metrics.json").string(),
-                    MetricsDocument(s, plan, result, session.data()));
+  result.wall_time_s = Seconds(wall_start_);
+  result.metrics_document = MetricsDocument(s_, plan_, result, session.data());
+  if (options_.write_outputs) {
+    log_->Commit();
+    WriteFileAtomic((fs::path(result.out_dir) / "scenario.yaml").string(), ResolvedYaml(s_));
+    WriteFileAtomic((fs::path(result.out_dir) / "metrics.json").string(), result.metrics_document);
   }
   return result;
+}
+
+RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options) {
+  ScenarioRun run(s, plan, options);
+  while (run.Step()) {
+  }
+  return run.Finish();
 }
 
 }  // namespace ftlab

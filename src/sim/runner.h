@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "scenario/run_plan.h"
 #include "scenario/scenario.h"
 #include "sim/session.h"
+#include "sim/timeseries_log.h"
 
 namespace ftlab {
 
@@ -19,6 +22,7 @@ struct RunOptions {
   std::string out_dir;              ///< "" = the scenario's outputs.dir
   bool write_outputs = true;        ///< false: simulate and compute metrics only
   PhysicsRecord* record = nullptr;  ///< not null: fill it (costs memory; benchmarks only)
+  TimeseriesTable* table = nullptr; ///< not null: keep the time series in it (the Python API)
 };
 
 struct CheckResult {
@@ -40,10 +44,41 @@ struct RunResult {
   double wall_time_s = 0.0;     ///< not deterministic; kept out of `metrics`
   double loop_time_s = 0.0;     ///< of wall_time_s: the stepping loop (the rest is set-up,
                                 ///< metrics and committing the outputs)
+  std::string metrics_document; ///< metrics.json's text ("" when diverged or interrupted)
 
   /// 0 ok, 1 an expect bound or a failure, 3 diverged, 128 + signal when interrupted (130
   /// SIGINT, 143 SIGTERM).
   int ExitCode() const;
+};
+
+/// One run, step by step: the session with its outputs. RunScenario is `ScenarioRun r(...); while
+/// (r.Step()) {} return r.Finish();`; the Python API's Session steps it itself.
+class ScenarioRun {
+ public:
+  /// Removes an earlier run's results from the output folder (when writing outputs) and builds
+  /// the session; throws IoError if the folder cannot be made.
+  ScenarioRun(const Scenario& s, const RunPlan& plan, const RunOptions& options);
+  ~ScenarioRun();
+  ScenarioRun(const ScenarioRun&) = delete;
+  ScenarioRun& operator=(const ScenarioRun&) = delete;
+  /// One physics step; false once the run has ended (see RunSession::Step).
+  bool Step();
+  const RunSession& session() const { return *session_; }
+  /// Ends the run where it is (the steps left are not taken): status, metrics, checks, and
+  /// the outputs committed when the run completed. Call once.
+  RunResult Finish();
+
+ private:
+  const Scenario& s_;
+  const RunPlan& plan_;
+  RunOptions options_;
+  std::chrono::steady_clock::time_point wall_start_, loop_start_;
+  bool stepping_ = false;
+  double loop_time_s_ = 0.0;
+  RunResult result_;
+  std::unique_ptr<TimeseriesLog> log_;
+  std::unique_ptr<RunSession> session_;
+  std::unique_ptr<PhysicsRecorder> recorder_;
 };
 
 /// Runs `s` with its plan (PlanScenario). Bad input was rejected before; a diverging simulation

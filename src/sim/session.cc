@@ -199,14 +199,27 @@ bool RunSession::ControllerSample() {
   // Sense.
   SenseArm(arm_, d_, &state_);
   if (StopOnFault(faults_->CheckState(state_), t)) return false;
-  // A phase starts from where the arm is.
-  while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
-    StartPhase(phase_ + 1);
+  // A phase starts from where the arm is. A law (a users' one, too) that throws, or commands
+  // a non-finite value, stops the run with its message, as a diverged one.
+  try {
+    while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
+      StartPhase(phase_ + 1);
+    }
+    // Force-Torque Sensor: the feedback paths.
+    feedback_.Compute(m_, d_, state_, drives_.torque(), t, s_.controller_period, &fb_);
+    if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
+    Regulate();
+  } catch (const std::exception& e) {
+    Stop(RunStatus::kDiverged,
+         "control law '" + s_.phases[std::max(phase_, 0)].law + "' failed: " + FoldLines(e.what()),
+         t);
+    return false;
   }
-  // Force-Torque Sensor: the feedback paths.
-  feedback_.Compute(m_, d_, state_, drives_.torque(), t, s_.controller_period, &fb_);
-  if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
-  Regulate();
+  if (!tau_cmd_.allFinite()) {
+    Stop(RunStatus::kDiverged,
+         "control law '" + s_.phases[phase_].law + "' commanded a non-finite torque", t);
+    return false;
+  }
   Observe(t);
   ++k_;
   return true;

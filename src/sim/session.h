@@ -62,6 +62,8 @@ class RunSession {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return data_.get(); }
   long scheduled_steps() const { return n_steps_; }
+  /// The record of the last controller sample (the observers' view).
+  const Sample& last_sample() const { return sample_; }
 
  private:
   bool ControllerSample();  // false: stopped

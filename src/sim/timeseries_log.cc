@@ -89,8 +89,13 @@ std::vector<Column> LogColumns() {
   return c;
 }
 
-TimeseriesLog::TimeseriesLog(const std::string& path, int decimation)
-    : writer_(path, LogColumns()), decimation_(decimation), row_(writer_.width()) {}
+TimeseriesLog::TimeseriesLog(const std::string& path, int decimation, TimeseriesTable* table)
+    : writer_(path.empty() ? nullptr : std::make_unique<TimeseriesWriter>(path, LogColumns())),
+      table_(table),
+      decimation_(decimation),
+      row_(LogColumns().size()) {
+  if (table_) table_->columns = LogColumns();
+}
 
 void TimeseriesLog::OnSample(const Sample& s) {
   if (s.k % decimation_ != 0) return;
@@ -99,7 +104,15 @@ void TimeseriesLog::OnSample(const Sample& s) {
     g.get(s, r);
     r += g.names.size();
   }
-  writer_.WriteRow(row_.data());
+  if (writer_) writer_->WriteRow(row_.data());
+  if (table_) table_->values.insert(table_->values.end(), row_.begin(), row_.end());
+}
+
+void WriteTimeseriesCsv(const std::string& path, const TimeseriesTable& table) {
+  TimeseriesWriter w(path, table.columns);
+  const size_t n = table.columns.size();
+  for (size_t i = 0; i < table.rows(); ++i) w.WriteRow(table.values.data() + i * n);
+  w.Commit();
 }
 
 }  // namespace ftlab

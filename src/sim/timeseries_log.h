@@ -23,15 +23,29 @@ const std::vector<ColumnGroup>& LogColumnGroups();
 /// The table expanded to CSV columns.
 std::vector<Column> LogColumns();
 
+/// The time series in memory: the columns and their values, row after row.
+struct TimeseriesTable {
+  std::vector<Column> columns;
+  std::vector<double> values;  ///< row-major, columns.size() per row
+  size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+};
+
+/// Writes `table` as timeseries.csv to `path` (atomically; the same text as a run's own).
+void WriteTimeseriesCsv(const std::string& path, const TimeseriesTable& table);
+
 class TimeseriesLog : public SampleObserver {
  public:
-  /// Streams to `path` (committed by Commit); every `decimation`-th sample.
-  TimeseriesLog(const std::string& path, int decimation);
+  /// Every `decimation`-th sample: streamed to `path` (committed by Commit; "" = no file) and,
+  /// if `table` is not null, kept in it.
+  TimeseriesLog(const std::string& path, int decimation, TimeseriesTable* table = nullptr);
   void OnSample(const Sample& s) override;
-  void Commit() { writer_.Commit(); }
+  void Commit() {
+    if (writer_) writer_->Commit();
+  }
 
  private:
-  TimeseriesWriter writer_;
+  std::unique_ptr<TimeseriesWriter> writer_;
+  TimeseriesTable* table_;
   int decimation_;
   std::vector<double> row_;
 };

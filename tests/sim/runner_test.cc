@@ -44,6 +44,49 @@ TEST(Runner, HoldProducesAllOutputsAndMeetsItsBounds) {
   EXPECT_EQ(again.loads.size(), 1u);
 }
 
+TEST(Runner, SteppedRunKeepsTheTableThatIsTheCsvAndEndsLikeRunScenario) {
+  const std::string out = test::TempDir("stepped"), copy = test::TempDir("stepped_copy");
+  Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"), {"duration=0.3", "loads=[]"});
+  const RunPlan plan = PlanScenario(s);
+  TimeseriesTable table;
+  RunOptions o;
+  o.out_dir = out;
+  o.table = &table;
+  ScenarioRun run(s, plan, o);
+  long steps = 0;
+  while (run.Step()) ++steps;
+  EXPECT_EQ(steps, 300);  // 0.3 s at 1 ms
+  const RunResult r = run.Finish();
+  EXPECT_EQ(r.steps, 300);
+  // The table holds every logged row: 0.3 s at 500 Hz, and written out it is the streamed CSV.
+  EXPECT_EQ(table.rows(), 150u);
+  EXPECT_EQ(table.columns.size(), LogColumns().size());
+  WriteTimeseriesCsv(copy + "/timeseries.csv", table);
+  EXPECT_EQ(test::ReadFile(copy + "/timeseries.csv"), test::ReadFile(out + "/timeseries.csv"));
+  EXPECT_EQ(r.metrics_document, test::ReadFile(out + "/metrics.json"));
+  // The same run in one call: the same metrics.
+  RunOptions plain;
+  plain.write_outputs = false;
+  EXPECT_EQ(RunScenario(s, plan, plain).metrics.dump(), r.metrics.dump());
+}
+
+TEST(Runner, ARunEndedBeforeItsEndReportsNoMetricsAndWritesNothing) {
+  const std::string out = test::TempDir("ended_early");
+  Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"));
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.out_dir = out;
+  ScenarioRun run(s, plan, o);
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(run.Step());
+  const RunResult r = run.Finish();
+  EXPECT_EQ(r.status, RunResult::Status::kInterrupted);
+  EXPECT_NE(r.diagnostic.find("before the run was done"), std::string::npos) << r.diagnostic;
+  EXPECT_TRUE(r.metrics.is_null() || r.metrics.empty());
+  EXPECT_TRUE(r.metrics_document.empty());
+  EXPECT_FALSE(fs::exists(out + "/timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+}
+
 TEST(Runner, SameScenarioGivesIdenticalMetrics) {
   const RunResult a = RunHold({}, test::TempDir("det_a"));
   const RunResult b = RunHold({}, test::TempDir("det_b"));
