@@ -5,12 +5,27 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 namespace ftlab {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Each host law in a registry of its own, so a UserLaw's factory pointer stays valid whatever
+// is registered later.
+std::mutex host_mu;
+std::map<std::string, std::shared_ptr<const LawRegistry>>& HostLaws() {
+  static auto* laws = new std::map<std::string, std::shared_ptr<const LawRegistry>>;
+  return *laws;  // never destroyed: laws may be looked up until the process ends
+}
+
+std::vector<std::string>& SearchDirs() {
+  static auto* dirs = new std::vector<std::string>;
+  return *dirs;
+}
 
 std::string ExecutableDir() {
   std::error_code ec;
@@ -32,6 +47,10 @@ std::string FindLawLibrary(const std::string& library, const std::string& scenar
     for (std::string d; std::getline(ss, d, ':');) {
       if (!d.empty()) dirs.push_back(d);
     }
+  }
+  {
+    std::lock_guard<std::mutex> lock(host_mu);
+    dirs.insert(dirs.end(), SearchDirs().begin(), SearchDirs().end());
   }
   const std::string exe_dir = ExecutableDir();
   if (!exe_dir.empty()) dirs.push_back(exe_dir + "/laws");
@@ -74,6 +93,36 @@ UserLaw LoadUserLaw(const std::string& path, const std::string& name, std::strin
     *error = "'" + path + "' has no law '" + name + "' (it has " +
              (names.empty() ? std::string("none") : names) + ")";
   }
+  return out;
+}
+
+void AddLawSearchDir(const std::string& dir) {
+  std::lock_guard<std::mutex> lock(host_mu);
+  SearchDirs().push_back(dir);
+}
+
+void RegisterHostLaw(LawFactory factory) {
+  auto registry = std::make_shared<LawRegistry>();
+  const std::string name = factory.name;
+  registry->Add(std::move(factory));
+  std::lock_guard<std::mutex> lock(host_mu);
+  HostLaws()[name] = std::move(registry);
+}
+
+UserLaw FindHostLaw(const std::string& name, std::string* error) {
+  UserLaw out;
+  std::lock_guard<std::mutex> lock(host_mu);
+  const auto it = HostLaws().find(name);
+  if (it != HostLaws().end()) {
+    out.registry = it->second;
+    out.factory = it->second->Find(name);
+    return out;
+  }
+  std::string names;
+  for (const auto& [n, r] : HostLaws()) names += (names.empty() ? "'" : ", '") + n + "'";
+  *error = "law '" + name + "' is neither built in nor registered by this program (registered: " +
+           (names.empty() ? std::string("none") : names) +
+           "); a law from a shared library needs `library:`";
   return out;
 }
 

@@ -225,16 +225,25 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
 // every declared parameter read as a number in its range.
 void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
   ph->law = l.String("name", std::nullopt);
-  const std::string library = l.String("library", std::nullopt);
-  const std::string path = FindLawLibrary(library, scenario_dir);
-  if (path.empty()) {
-    l.Fail("library", "law library '" + library + "' not found (a path, absolute or relative to "
-                      "the scenario's folder, or a name looked up as lib<name>.so in "
-                      "$FTLAB_LAW_PATH and in laws/ beside the ftlab executable)");
-  }
   std::string error;
-  UserLaw law = LoadUserLaw(path, ph->law, &error);
-  if (!law.factory) l.Fail(error.find("has no law") != std::string::npos ? "name" : "library", error);
+  UserLaw law;
+  if (!l.Has("library")) {
+    // A law registered by the program embedding ftlab (a Python law).
+    law = FindHostLaw(ph->law, &error);
+    if (!law.factory) l.Fail("name", error);
+  } else {
+    const std::string library = l.String("library", std::nullopt);
+    const std::string path = FindLawLibrary(library, scenario_dir);
+    if (path.empty()) {
+      l.Fail("library", "law library '" + library + "' not found (a path, absolute or relative "
+                        "to the scenario's folder, or a name looked up as lib<name>.so in "
+                        "$FTLAB_LAW_PATH and in laws/ beside the ftlab executable)");
+    }
+    law = LoadUserLaw(path, ph->law, &error);
+    if (!law.factory) {
+      l.Fail(error.find("has no law") != std::string::npos ? "name" : "library", error);
+    }
+  }
   const auto& tasks = law.factory->tasks;
   if (std::find(tasks.begin(), tasks.end(), ph->controller) == tasks.end()) {
     std::string served;
@@ -501,8 +510,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       MapReader l = r.Map("law");
       ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
       // The resolved copy names the library that was loaded, absolutely (as the model).
-      resolved["phases"][k]["law"]["library"] =
-          fs::absolute(ph.user_law->library).lexically_normal().string();
+      if (!ph.user_law->library.empty()) {
+        resolved["phases"][k]["law"]["library"] =
+            fs::absolute(ph.user_law->library).lexically_normal().string();
+      }
     } else {
       ph.law = r.String("law", law, {law});
     }

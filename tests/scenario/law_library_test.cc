@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+
 #include "scenario/run_plan.h"
+#include "sim/runner.h"
 #include "scenario/scenario.h"
 #include "test_util.h"
 
@@ -109,6 +113,102 @@ TEST(LawScenario, TheLawRunsInThePlanAndTheResolvedScenarioNamesItsLibrary) {
   EXPECT_EQ(s.phases[0].law, "admittance");
   EXPECT_EQ(s.phases[0].law_params.at("integral"), 300);
   EXPECT_NE(ResolvedYaml(s).find(kExample), std::string::npos);
+}
+
+// A law registered by the embedding program (the Python module's way), without a library.
+class ConstantTorque : public ControlLaw {
+ public:
+  ConstantTorque(double tau, bool throws, bool nan) : tau_(tau), throws_(throws), nan_(nan) {}
+  const std::string& name() const override {
+    static const std::string kName = "host_test";
+    return kName;
+  }
+  void Reset(const LawInput&) override {}
+  LawOutput Update(const LawInput& in) override {
+    if (throws_ && in.t >= 0.05) throw std::runtime_error("broken law\nsecond line");
+    LawOutput o;
+    o.value = in.bias + Vec6::Constant(nan_ && in.t >= 0.05 ? std::nan("") : tau_);
+    return o;
+  }
+
+ private:
+  double tau_;
+  bool throws_, nan_;
+};
+
+void RegisterTestLaw(const std::string& name, bool throws, bool nan) {
+  LawFactory f;
+  f.name = name;
+  f.tasks = {"joint_pd"};
+  f.params = {{"tau", "N*m", 0.0, -10.0, 10.0, "added torque"}};
+  f.make = [throws, nan](const LawParams& p, double) {
+    return std::make_unique<ConstantTorque>(p.at("tau"), throws, nan);
+  };
+  RegisterHostLaw(std::move(f));
+}
+
+RunResult RunHoldWith(const std::string& law) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"),
+                            {"duration=0.2", "loads=[]", "phases.0.law=" + law});
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.write_outputs = false;
+  return RunScenario(s, plan, o);
+}
+
+TEST(HostLaw, FoundByNameWithoutALibraryAndItsParamsValidated) {
+  RegisterTestLaw("host_ok", false, false);
+  const Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"),
+                                  {"phases.0.law={name: host_ok, params: {tau: 0.5}}"});
+  ASSERT_TRUE(s.phases[0].user_law);
+  EXPECT_EQ(s.phases[0].user_law->library, "");
+  EXPECT_EQ(s.phases[0].law_params.at("tau"), 0.5);
+  // The resolved scenario names no library, so it loads again where the law is registered.
+  EXPECT_EQ(ResolvedYaml(s).find("library"), std::string::npos);
+  try {
+    LoadScenario(test::SourcePath("scenarios/hold.yaml"),
+                 {"phases.0.law={name: host_ok, params: {tau: 11}}"});
+    ADD_FAILURE() << "tau 11 is beyond [-10, 10]";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("phases.0.law.params.tau"), std::string::npos) << e.what();
+  }
+  try {
+    LoadScenario(test::SourcePath("scenarios/hold.yaml"), {"phases.0.law={name: host_nope}"});
+    ADD_FAILURE() << "an unknown law loads";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("law 'host_nope' is neither built in nor registered"), std::string::npos) << m;
+    EXPECT_NE(m.find("'host_ok'"), std::string::npos) << m;
+  }
+}
+
+TEST(HostLaw, ALawThatThrowsOrCommandsNaNStopsTheRunWithOneLine) {
+  RegisterTestLaw("host_ok", false, false);  // (each test runs in its own process)
+  RegisterTestLaw("host_throws", true, false);
+  RegisterTestLaw("host_nan", false, true);
+  const RunResult ok = RunHoldWith("{name: host_ok}");
+  EXPECT_TRUE(ok.status == RunResult::Status::kOk ||
+              ok.status == RunResult::Status::kExpectFailed) << ok.diagnostic;
+  const RunResult thrown = RunHoldWith("{name: host_throws}");
+  EXPECT_EQ(thrown.status, RunResult::Status::kDiverged);
+  EXPECT_EQ(thrown.ExitCode(), 3);
+  EXPECT_NE(thrown.diagnostic.find("control law 'host_throws' failed: broken law"),
+            std::string::npos) << thrown.diagnostic;
+  EXPECT_EQ(thrown.diagnostic.find('\n'), std::string::npos) << thrown.diagnostic;
+  EXPECT_NE(thrown.diagnostic.find("t = 0.05"), std::string::npos) << thrown.diagnostic;
+  const RunResult nan = RunHoldWith("{name: host_nan}");
+  EXPECT_EQ(nan.status, RunResult::Status::kDiverged);
+  EXPECT_NE(nan.diagnostic.find("control law 'host_nan' commanded a non-finite torque"),
+            std::string::npos) << nan.diagnostic;
+}
+
+TEST(HostLaw, SearchDirsFindBareLibraryNames) {
+  const std::string dir = test::TempDir("law_search");
+  std::filesystem::copy_file(kExample, dir + "/libsearched_law.so",
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(FindLawLibrary("searched_law", "/"), "");
+  AddLawSearchDir(dir);
+  EXPECT_EQ(FindLawLibrary("searched_law", "/"), dir + "/libsearched_law.so");
 }
 
 }  // namespace
