@@ -17,6 +17,8 @@ packages=(
   liborocos-kdl-dev                                 # IK benchmark reference (KDL NR_JL)
   ffmpeg python3 python3-matplotlib python3-numpy   # video, plots
   python3-yaml                                      # tests: metrics recomputed from the CSV
+  pybind11-dev python3-dev python3-pytest           # the Python package and its tests
+  slurm-wlm munge                                   # a real single-node Slurm for the sweep test
 )
 
 missing=()

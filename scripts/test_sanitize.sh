@@ -5,7 +5,7 @@ case "${1:-}" in -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTLAB_SANITIZE=ON \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTLAB_SANITIZE=ON -DFTLAB_BUILD_PYTHON=OFF \
       -DFTLAB_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)"
 cd build-asan

@@ -70,3 +70,21 @@ add_test(NAME metrics_recomputed_from_timeseries
                  scenarios/fig4_force.yaml scenarios/fig5_torque.yaml scenarios/hold.yaml
                  scenarios/pose_targets.yaml scenarios/fig4_admittance.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The Python package (pytest from Debian's python3-pytest), against the CLI's outputs and the CSV
+# recomputation.
+if(FTLAB_BUILD_PYTHON)
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTLAB_BINARY=$<TARGET_FILE:ftlab>;FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws")
+endif()
+
+# The Slurm sweep on a real single-node cluster started by the test (root: always runs; other
+# users: skipped with the reason). Not in the sanitizer build (the same script, a slower binary).
+if(NOT FTLAB_SANITIZE)
+  add_test(NAME slurm_sweep
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:ftlab>)
+  set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

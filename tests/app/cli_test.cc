@@ -100,7 +100,13 @@ TEST(Cli, EveryExecutableAndScriptAnswersHelp) {
       "bash scripts/setup.sh --help", "bash scripts/test.sh --help",
       "bash scripts/test_sanitize.sh -h", "bash scripts/long_run_rss.sh --help",
       "bash scripts/sweep_slurm.sh --help", "/usr/bin/python3 scripts/plot_run.py --help",
-      "/usr/bin/python3 tests/recompute/recompute_metrics.py --help"};
+      "/usr/bin/python3 tests/recompute/recompute_metrics.py --help",
+      "bash tests/slurm/slurm_sweep_test.sh --help"};
+  if (fs::exists(bin + "/python/ftlab")) {  // the Python package (not in the ASan build)
+    for (const char* py : {"examples/python/pi_force_law.py", "bench/python_law_bench.py"}) {
+      commands.push_back("PYTHONPATH='" + bin + "/python' /usr/bin/python3 " + py + " --help");
+    }
+  }
   for (const char* b : {"ftlab_bench_loop", "ftlab_bench_sweep", "ftlab_bench_render", "ftlab_bench_ik"}) {
     if (fs::exists(bin + "/" + b)) commands.push_back("'" + bin + "/" + b + "' --help");  // not in ASan
   }
@@ -329,7 +335,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --array=*) array=${1#--array=} ;;
     --wrap=*) wrap=${1#--wrap=} ;;
-    --parsable|--job-name=*|--cpus-per-task=*|--output=*|--dependency=*) ;;
+    --parsable|--job-name=*|--cpus-per-task=*|--output=*|--dependency=*|--chdir=*|--export=*) ;;
     *) args+=("$1") ;;
   esac
   shift

@@ -1,0 +1,577 @@
+// The Python binding `ftlab._ftlab` (pybind11): a thin front end over the library, like the CLI.
+// The package python/ftlab/__init__.py wraps it into the documented API (README: "Python").
+// The GIL is released around every simulation loop; a Python control law takes it for each of
+// its calls only, so runs on several threads (ftlab.sweep) share the cores.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/interrupt.h"
+#include "control/law_registry.h"
+#include "ik/ik_json.h"
+#include "ik/ik_solver.h"
+#include "model/arm_model.h"
+#include "model/mujoco_errors.h"
+#include "orientation/orientation_json.h"
+#include "orientation/rotation.h"
+#include "render/replay.h"
+#include "scenario/law_library.h"
+#include "scenario/run_plan.h"
+#include "scenario/scenario.h"
+#include "sim/batch.h"
+#include "sim/runner.h"
+#include "sim/timeseries_log.h"
+
+namespace py = pybind11;
+
+namespace ftlab {
+namespace {
+
+// nlohmann::json -> Python (dict, list, float, int, bool, str, None).
+py::object ToPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::null: return py::none();
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<long long>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& e : j) l.append(ToPython(e));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = ToPython(v);
+      return std::move(d);
+    }
+    default: return py::none();
+  }
+}
+
+const char* StatusName(RunResult::Status s) {
+  switch (s) {
+    case RunResult::Status::kOk: return "ok";
+    case RunResult::Status::kExpectFailed: return "expect_failed";
+    case RunResult::Status::kDiverged: return "diverged";
+    case RunResult::Status::kInterrupted: return "interrupted";
+  }
+  return "?";
+}
+
+// A loaded, planned scenario (shared by a session and its result).
+struct Loaded {
+  explicit Loaded(Scenario s) : scenario(std::move(s)), plan(PlanScenario(scenario)) {}
+  Scenario scenario;
+  RunPlan plan;
+};
+
+std::shared_ptr<Loaded> Load(const std::string& path, const std::vector<std::string>& sets) {
+  return std::make_shared<Loaded>(LoadScenario(path, sets));
+}
+
+// A finished run as Python sees it.
+struct PyResult {
+  RunResult r;
+  std::string scenario_name, resolved_yaml;
+  std::shared_ptr<TimeseriesTable> table;
+
+  void Save(const std::string& dir) const {
+    if (r.metrics_document.empty()) {
+      throw InputError("run '" + scenario_name + "' has no results to save (" +
+                       StatusName(r.status) + ": " + r.diagnostic + ")");
+    }
+    MakeDirectories(dir);
+    WriteTimeseriesCsv(dir + "/timeseries.csv", *table);
+    WriteFileAtomic(dir + "/scenario.yaml", resolved_yaml);
+    WriteFileAtomic(dir + "/metrics.json", r.metrics_document);
+  }
+};
+
+// The last controller sample (Session.state()).
+class LastSample : public SampleObserver {
+ public:
+  void OnSample(const Sample& s) override { last = s; }
+  Sample last;
+};
+
+// A run stepped from Python.
+class PySession {
+ public:
+  PySession(const std::string& path, const std::vector<std::string>& sets, const std::string& out)
+      : loaded_(Load(path, sets)), table_(std::make_shared<TimeseriesTable>()) {
+    RunOptions o;
+    o.write_outputs = !out.empty();
+    o.out_dir = out;
+    o.table = table_.get();
+    run_ = std::make_unique<ScenarioRun>(loaded_->scenario, loaded_->plan, o);
+  }
+
+  // n physics steps (fewer if the run ends); true while the run goes on.
+  bool Step(long n) {
+    if (done_) return false;
+    bool more = true;
+    // Without the GIL, in chunks: between them Python's signal handlers run (Ctrl-C raises
+    // KeyboardInterrupt here, leaving the session where it stopped).
+    constexpr long kChunk = 4096;
+    for (long done = 0; done < n && more;) {
+      const long chunk = std::min(kChunk, n - done);
+      {
+        py::gil_scoped_release release;
+        for (long i = 0; i < chunk && more; ++i) more = run_->Step();
+      }
+      done += chunk;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+    if (!more) done_ = true;
+    return more;
+  }
+
+  py::dict State() const {
+    const RunSession& s = run_->session();
+    const Sample& x = s.last_sample();
+    py::dict d;
+    d["t"] = s.data()->time;  // s, physics time
+    d["t_sample"] = x.t;       // s, time of the last controller sample
+    d["steps"] = s.steps();
+    d["k"] = x.k;
+    d["phase"] = x.phase;
+    d["phase_name"] =
+        x.phase >= 0 ? loaded_->scenario.phases[x.phase].name : std::string();
+    d["status"] = s.status() == RunStatus::kRunning ? "running"
+                  : s.status() == RunStatus::kDone  ? "done"
+                  : s.status() == RunStatus::kDiverged ? "diverged"
+                                                       : "interrupted";
+    d["q"] = Vec6(x.q);
+    d["qd"] = Vec6(x.qd);
+    d["tcp_position"] = Vec3(x.p_BT);
+    d["tcp_R"] = Mat3(x.R_BT);
+    d["F_sensor"] = Vec3(x.sensor.f);
+    d["T_sensor"] = Vec3(x.sensor.t);
+    d["F_true"] = Vec3(x.truth.f);
+    d["T_true"] = Vec3(x.truth.t);
+    d["F_p"] = Vec3(x.F_p);
+    d["T_p"] = Vec3(x.T_p);
+    d["tau_cmd"] = Vec6(x.tau_cmd);
+    d["touched"] = x.touched;
+    return d;
+  }
+
+  PyResult Finish() {
+    if (finished_) throw InputError("session already finished");
+    finished_ = true;
+    PyResult p;
+    p.r = run_->Finish();
+    p.scenario_name = loaded_->scenario.name;
+    p.resolved_yaml = ResolvedYaml(loaded_->scenario);
+    p.table = table_;
+    return p;
+  }
+
+  double duration() const { return loaded_->scenario.duration; }
+  long scheduled_steps() const { return run_->session().scheduled_steps(); }
+
+ private:
+  std::shared_ptr<Loaded> loaded_;
+  std::shared_ptr<TimeseriesTable> table_;
+  std::unique_ptr<ScenarioRun> run_;
+  bool done_ = false, finished_ = false;
+};
+
+PyResult RunOne(const std::string& path, const std::vector<std::string>& sets,
+                const std::string& out) {
+  PySession s(path, sets, out);
+  s.Step(std::numeric_limits<long>::max());
+  return s.Finish();
+}
+
+// The result's time series: column -> numpy array (a copy), and column -> unit.
+py::dict TimeseriesColumns(const PyResult& p) {
+  py::dict d;
+  const TimeseriesTable& t = *p.table;
+  const size_t n = t.columns.size(), rows = p.r.metrics_document.empty() ? 0 : t.rows();
+  for (size_t c = 0; c < n; ++c) {
+    py::array_t<double> a(static_cast<py::ssize_t>(rows));
+    auto v = a.mutable_unchecked<1>();
+    for (size_t i = 0; i < rows; ++i) v(static_cast<py::ssize_t>(i)) = t.values[i * n + c];
+    d[py::str(t.columns[c].name)] = a;
+  }
+  return d;
+}
+
+py::dict TimeseriesUnits(const PyResult& p) {
+  py::dict d;
+  for (const Column& c : p.table->columns) d[py::str(c.name)] = c.unit;
+  return d;
+}
+
+// --- Python control laws -------------------------------------------------------------------
+
+// A Python object owned from C++ frames that may run without the GIL: copies share it, and the
+// last one drops the reference under the GIL.
+using PyRef = std::shared_ptr<py::object>;
+PyRef Hold(py::object o) {
+  return PyRef(new py::object(std::move(o)), [](py::object* p) {
+    if (Py_IsInitialized()) {
+      py::gil_scoped_acquire gil;
+      delete p;
+    }
+  });
+}
+
+// A control law whose Reset and Update are a Python object's reset(inp) and update(inp).
+// update returns an ftlab.LawOutput (joint_torque(...) or wrench(...)).
+class PythonLaw : public ControlLaw {
+ public:
+  PythonLaw(std::string name, PyRef law) : name_(std::move(name)), law_(std::move(law)) {
+    py::gil_scoped_acquire gil;
+    update_ = Hold(law_->attr("update"));
+    if (py::hasattr(*law_, "reset")) reset_ = Hold(law_->attr("reset"));
+  }
+  const std::string& name() const override { return name_; }
+  void Reset(const LawInput& in) override {
+    if (!reset_) return;
+    py::gil_scoped_acquire gil;
+    (*reset_)(py::cast(&in, py::return_value_policy::reference));
+  }
+  LawOutput Update(const LawInput& in) override {
+    py::gil_scoped_acquire gil;
+    py::object out = (*update_)(py::cast(&in, py::return_value_policy::reference));
+    try {
+      return out.cast<LawOutput>();
+    } catch (const py::cast_error&) {
+      throw InputError("law '" + name_ + "': update() returned " +
+                       std::string(py::str(py::type::of(out).attr("__name__"))) +
+                       ", expected ftlab.LawOutput (ftlab.joint_torque(tau) or "
+                       "ftlab.wrench(F, T))");
+    }
+  }
+
+ private:
+  std::string name_;
+  PyRef law_, update_, reset_;
+};
+
+// ftlab.register_law(name, make, tasks, params, meaning): make(params: dict, dt) -> a law.
+void RegisterPythonLaw(const std::string& name, py::object make,
+                       const std::vector<std::string>& tasks, const std::vector<LawParam>& params,
+                       const std::string& meaning) {
+  if (name.empty()) throw InputError("register_law: the name is empty");
+  for (const std::string& t : tasks) {
+    if (t != "force_torque" && t != "move" && t != "hold" && t != "joint_pd") {
+      throw InputError("register_law: task '" + t +
+                       "' is none of force_torque, move, hold, joint_pd");
+    }
+  }
+  if (!PyCallable_Check(make.ptr())) throw InputError("register_law: make is not callable");
+  LawFactory f;
+  f.name = name;
+  f.meaning = meaning;
+  f.tasks = tasks;
+  f.params = params;
+  PyRef maker = Hold(std::move(make));
+  f.make = [name, maker](const LawParams& p, double dt) -> std::unique_ptr<ControlLaw> {
+    py::gil_scoped_acquire gil;
+    py::dict d;
+    for (const auto& [k, v] : p) d[py::str(k)] = v;
+    py::object law = (*maker)(d, dt);
+    if (!py::hasattr(law, "update")) {
+      throw InputError("law '" + name + "': make(params, dt) returned an object without update()");
+    }
+    return std::make_unique<PythonLaw>(name, Hold(std::move(law)));
+  };
+  RegisterHostLaw(std::move(f));
+}
+
+// --- CLI mirrors ---------------------------------------------------------------------------
+
+py::object Orient(const std::string& from, const std::vector<double>& values, bool degrees,
+                  bool extrinsic, const std::string& to) {
+  const OrientationForm f = OrientationForm::Parse(from, extrinsic);
+  if (!to.empty()) OrientationForm::Parse(to, extrinsic);
+  const Mat3 R = FormToMatrix(f, values, degrees);
+  return ToPython(OrientationReport(R, degrees, extrinsic, to));
+}
+
+py::object Ik(const std::string& model, const std::string& site, const std::vector<double>& pos,
+              const std::string& form, const std::vector<double>& values, bool degrees,
+              bool extrinsic, const std::vector<double>& seed, const std::string& mode,
+              const std::string& residual, double budget_ms) {
+  if (pos.size() != 3) throw InputError("ik: pos needs 3 values (x, y, z in m)");
+  if (!seed.empty() && seed.size() != 6) throw InputError("ik: seed needs 6 joint values");
+  for (double x : pos) {
+    if (!std::isfinite(x)) throw InputError("ik: pos has a non-finite value");
+  }
+  ArmNames names;
+  names.mjcf = model;
+  names.tcp_site = site;
+  const ArmModel arm = ArmModel::Load(names);
+  const OrientationForm f = OrientationForm::Parse(form, extrinsic);
+  IkTarget target;
+  target.p_BT = Vec3(pos[0], pos[1], pos[2]);
+  target.R_BT = FormToMatrix(f, values, degrees);
+  IkOptions options;
+  options.derivatives = ParseIkDerivatives(mode);
+  options.form = residual.empty() ? DefaultIkResidualForm(f) : ParseIkResidualForm(residual);
+  options.time_budget_s = budget_ms * 1e-3;
+  Vec6 q0;
+  for (size_t i = 0; i < seed.size(); ++i) q0[i] = seed[i] * (degrees ? M_PI / 180 : 1);
+  IkSolver solver(arm);
+  IkResult r;
+  {
+    py::gil_scoped_release release;
+    r = solver.Solve(target, seed.empty() ? nullptr : &q0, options);
+  }
+  py::object j = ToPython(IkResultJson(r, arm, options));
+  return j;
+}
+
+py::dict Render(const std::string& run_dir, const std::string& camera, double fps, double slowmo,
+                int width, int height, bool msaa, bool frames, const std::string& out) {
+  const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
+  RenderSpec spec = s.render;
+  if (!camera.empty()) spec.camera.name = camera;
+  if (fps > 0) spec.fps = fps;
+  if (slowmo > 0) spec.slow_motion = slowmo;
+  if (width > 0) spec.width = width;
+  if (height > 0) spec.height = height;
+  if (!msaa) spec.multisample = false;
+  RenderOutputs ro;
+  if (frames) {
+    ro.frames_dir = out.empty() ? run_dir + "/frames" : out;
+  } else {
+    ro.video_path = out.empty() ? run_dir + "/video.mp4" : out;
+  }
+  RenderStats st;
+  {
+    py::gil_scoped_release release;
+    st = RenderRun(run_dir, spec, ro);
+  }
+  py::dict d;
+  d["frames"] = st.frames;
+  d["path"] = frames ? ro.frames_dir : ro.video_path;
+  d["render_s"] = st.render_s;
+  d["total_s"] = st.total_s;
+  return d;
+}
+
+std::vector<SweepAxis> Axes(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& vary) {
+  if (vary.empty()) throw InputError("sweep: at least one axis is required (vary={key: [values]})");
+  std::vector<SweepAxis> axes;
+  for (const auto& [key, values] : vary) {
+    std::string spec = key + "=";
+    for (size_t i = 0; i < values.size(); ++i) spec += (i ? "," : "") + values[i];
+    axes.push_back(ParseSweepAxis(spec));
+  }
+  return axes;
+}
+
+py::dict SweepDict(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
+  py::list out;
+  for (const SweepRow& r : rows) {
+    py::dict row;
+    row["index"] = r.index;
+    py::dict values;
+    for (size_t a = 0; a < axes.size(); ++a) values[py::str(axes[a].key)] = r.values[a];
+    row["values"] = values;
+    row["exit_code"] = r.exit_code;
+    row["message"] = r.message;
+    row["metrics"] = ToPython(r.metrics);
+    out.append(row);
+  }
+  py::dict d;
+  d["rows"] = out;
+  d["csv"] = SweepCsv(axes, rows);
+  return d;
+}
+
+// One shard of a sweep into DIR/part-K-of-N.json (a process of ftlab.sweep's process pool).
+void SweepPart(const std::string& path,
+               const std::vector<std::pair<std::string, std::vector<std::string>>>& vary,
+               const std::vector<std::string>& sets, int shard_k, int shard_n,
+               const std::string& dir) {
+  const std::vector<SweepAxis> axes = Axes(vary);
+  const Shard shard = ParseShard(std::to_string(shard_k) + "/" + std::to_string(shard_n));
+  std::vector<SweepRow> rows;
+  {
+    py::gil_scoped_release release;
+    rows = RunSweep(path, axes, sets, 1, shard);
+  }
+  WriteFileAtomic(dir + "/" + SweepPartName(shard), SweepPartJson(path, axes, sets, shard, rows));
+}
+
+py::dict SweepMerge(const std::string& dir) {
+  const SweepTable t = MergeSweepParts(dir);
+  return SweepDict(t.axes, t.rows);
+}
+
+py::dict Sweep(const std::string& path, const std::vector<std::pair<std::string, std::vector<std::string>>>& vary,
+               const std::vector<std::string>& sets, int jobs, int shard_k, int shard_n) {
+  const std::vector<SweepAxis> axes = Axes(vary);
+  Shard shard = ParseShard(std::to_string(shard_k) + "/" + std::to_string(shard_n));
+  LoadScenario(path, sets);  // bad input fails here, as in the CLI
+  std::vector<SweepRow> rows;
+  {
+    py::gil_scoped_release release;
+    rows = RunSweep(path, axes, sets, jobs, shard);
+  }
+  if (InterruptRequested()) throw Interrupted("sweep interrupted");
+  return SweepDict(axes, rows);
+}
+
+}  // namespace
+}  // namespace ftlab
+
+PYBIND11_MODULE(_ftlab, m) {
+  using namespace ftlab;
+  m.doc() = "ftlab: robot force-torque testbed on MuJoCo (the C++ core; use the ftlab package)";
+  InstallMujocoHandlers();  // (Python keeps its own signal handlers)
+#ifdef FTLAB_BUILD_LAW_DIR
+  AddLawSearchDir(FTLAB_BUILD_LAW_DIR);  // the example law of this build (bare library names)
+#endif
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+  });
+
+  py::class_<LawInput>(m, "LawInput", "What a control law reads at one controller sample "
+                                      "(read-only; frames as in the C++ LawInput)")
+      .def_readonly("k", &LawInput::k)
+      .def_readonly("t", &LawInput::t)
+      .def_readonly("dt", &LawInput::dt)
+      .def_readonly("q", &LawInput::q)
+      .def_readonly("qd", &LawInput::qd)
+      .def_readonly("M", &LawInput::M)
+      .def_readonly("bias", &LawInput::bias)
+      .def_readonly("p_BT", &LawInput::p_BT)
+      .def_readonly("R_BT", &LawInput::R_BT)
+      .def_readonly("J", &LawInput::J)
+      .def_readonly("twist", &LawInput::twist)
+      .def_property_readonly("F_r", [](const LawInput& i) -> Vec3 { return i.feedback.f; })
+      .def_property_readonly("T_r", [](const LawInput& i) -> Vec3 { return i.feedback.t; })
+      .def_readonly("torque_limit", &LawInput::torque_limit)
+      .def_readonly("q_p", &LawInput::q_p)
+      .def_readonly("qd_p", &LawInput::qd_p)
+      .def_readonly("qdd_p", &LawInput::qdd_p)
+      .def_readonly("F_p", &LawInput::F_p)
+      .def_readonly("T_p", &LawInput::T_p)
+      .def_readonly("in_contact", &LawInput::in_contact)
+      .def_readonly("v_p", &LawInput::v_p)
+      .def_readonly("R_hold", &LawInput::R_hold)
+      .def_readonly("regulate", &LawInput::regulate);
+
+  py::class_<LawOutput>(m, "LawOutput", "A law's command: joint torques or a TCP wrench")
+      .def_property_readonly("kind",
+                             [](const LawOutput& o) {
+                               return o.kind == LawOutput::Kind::kJointTorque ? "joint_torque"
+                                                                              : "wrench";
+                             })
+      .def_readonly("value", &LawOutput::value);
+  m.def(
+      "joint_torque",
+      [](const Vec6& tau) {
+        LawOutput o;
+        o.kind = LawOutput::Kind::kJointTorque;
+        o.value = tau;
+        return o;
+      },
+      py::arg("tau"), "A command of joint torques tau (N*m, 6)");
+  m.def(
+      "wrench",
+      [](const Vec3& F, const Vec3& T) {
+        LawOutput o;
+        o.kind = LawOutput::Kind::kTcpWrench;
+        o.value << F, T;
+        return o;
+      },
+      py::arg("F"), py::arg("T"),
+      "A command of a TCP wrench (U_F in N, U_T in N*m, base frame), mapped through J^T");
+
+  py::class_<LawParam>(m, "LawParam")
+      .def(py::init([](std::string name, double def, double min, double max, std::string unit,
+                       std::string meaning) {
+             return LawParam{std::move(name), std::move(unit), def, min, max, std::move(meaning)};
+           }),
+           py::arg("name"), py::arg("default"), py::arg("min") = 0.0, py::arg("max") = 1e300,
+           py::arg("unit") = "", py::arg("meaning") = "")
+      .def_readonly("name", &LawParam::name);
+  m.def("register_law", &RegisterPythonLaw, py::arg("name"), py::arg("make"), py::arg("tasks"),
+        py::arg("params"), py::arg("meaning") = "");
+
+  py::class_<PyResult>(m, "Result")
+      .def_property_readonly("status", [](const PyResult& p) { return StatusName(p.r.status); })
+      .def_property_readonly("exit_code", [](const PyResult& p) { return p.r.ExitCode(); })
+      .def_property_readonly("diagnostic", [](const PyResult& p) { return p.r.diagnostic; })
+      .def_property_readonly("metrics", [](const PyResult& p) { return ToPython(p.r.metrics); })
+      .def_property_readonly("failures", [](const PyResult& p) { return p.r.failures; })
+      .def_property_readonly("checks",
+                             [](const PyResult& p) {
+                               py::list l;
+                               for (const CheckResult& c : p.r.checks) {
+                                 py::dict d;
+                                 d["metric"] = c.bound.metric;
+                                 d["value"] = c.value ? py::object(py::float_(*c.value)) : py::none();
+                                 d["min"] = c.bound.min ? py::object(py::float_(*c.bound.min)) : py::none();
+                                 d["max"] = c.bound.max ? py::object(py::float_(*c.bound.max)) : py::none();
+                                 d["pass"] = c.pass;
+                                 l.append(d);
+                               }
+                               return l;
+                             })
+      .def_property_readonly("timeseries_columns", &TimeseriesColumns)
+      .def_property_readonly("timeseries_units", &TimeseriesUnits)
+      .def_property_readonly("metrics_json", [](const PyResult& p) { return p.r.metrics_document; })
+      .def_property_readonly("scenario_yaml", [](const PyResult& p) { return p.resolved_yaml; })
+      .def_property_readonly("out_dir", [](const PyResult& p) { return p.r.out_dir; })
+      .def_property_readonly("steps", [](const PyResult& p) { return p.r.steps; })
+      .def_property_readonly("sim_time_s", [](const PyResult& p) { return p.r.sim_time_s; })
+      .def_property_readonly("wall_time_s", [](const PyResult& p) { return p.r.wall_time_s; })
+      .def_property_readonly("loop_time_s", [](const PyResult& p) { return p.r.loop_time_s; })
+      .def("save", &PyResult::Save, py::arg("dir"));
+
+  py::class_<PySession>(m, "Session")
+      .def(py::init<const std::string&, const std::vector<std::string>&, const std::string&>(),
+           py::arg("path"), py::arg("sets"), py::arg("out"))
+      .def("step", &PySession::Step, py::arg("n") = 1)
+      .def("state", &PySession::State)
+      .def("finish", &PySession::Finish)
+      .def_property_readonly("duration", &PySession::duration)
+      .def_property_readonly("scheduled_steps", &PySession::scheduled_steps);
+
+  m.def("run", &RunOne, py::arg("path"), py::arg("sets"), py::arg("out"));
+  m.def("sweep", &Sweep, py::arg("path"), py::arg("vary"), py::arg("sets"), py::arg("jobs"),
+        py::arg("shard_k"), py::arg("shard_n"));
+  m.def("sweep_part", &SweepPart, py::arg("path"), py::arg("vary"), py::arg("sets"),
+        py::arg("shard_k"), py::arg("shard_n"), py::arg("dir"));
+  m.def("sweep_merge", &SweepMerge, py::arg("dir"));
+  m.def("validate", [](const std::string& path, const std::vector<std::string>& sets) {
+    LoadScenario(path, sets);
+  });
+  m.def("orient", &Orient, py::arg("from_form"), py::arg("values"), py::arg("degrees"),
+        py::arg("extrinsic"), py::arg("to"));
+  m.def("ik", &Ik, py::arg("model"), py::arg("site"), py::arg("pos"), py::arg("form"),
+        py::arg("values"), py::arg("degrees"), py::arg("extrinsic"), py::arg("seed"),
+        py::arg("mode"), py::arg("residual"), py::arg("budget_ms"));
+  m.def("render", &Render, py::arg("run_dir"), py::arg("camera"), py::arg("fps"),
+        py::arg("slowmo"), py::arg("width"), py::arg("height"), py::arg("msaa"),
+        py::arg("frames"), py::arg("out"));
+  m.attr("law_api_version") = kLawApiVersion;
+}
