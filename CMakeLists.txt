@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # SHA-256 of the manifests (libcrypto)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -60,6 +61,7 @@ target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 # Everything that touches MuJoCo, files or scenarios.
 add_library(ftlab_lib STATIC
   src/io/atomic_file.cc
+  src/io/run_folder.cc
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc
@@ -87,7 +89,8 @@ add_library(ftlab_lib STATIC
 )
 target_include_directories(ftlab_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_lib PUBLIC ftlab_math ${CMAKE_DL_LIBS} mujoco::mujoco Ceres::ceres Eigen3::Eigen yaml-cpp
-                                       nlohmann_json::nlohmann_json Threads::Threads)
+                                       nlohmann_json::nlohmann_json Threads::Threads OpenSSL::Crypto)
+target_compile_definitions(ftlab_lib PRIVATE FTLAB_VERSION="${PROJECT_VERSION}")
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 
 # Offscreen rendering (OSMesa only: MuJoCo's GL loader tries EGL first and fails with both).

@@ -12,6 +12,7 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev      # physics (Debian's mujocoConfig needs qhull)
   libeigen3-dev libceres-dev                        # math, bounded least squares (IK)
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev   # CLI, scenario files, JSON outputs
+  libssl-dev                                        # SHA-256 of the output manifests
   libosmesa6-dev                                    # offscreen rendering
   libgtest-dev libgmock-dev libbenchmark-dev        # tests, benchmarks
   liborocos-kdl-dev                                 # IK benchmark reference (KDL NR_JL)

@@ -4,11 +4,15 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -17,6 +21,7 @@
 #include "ik/ik_json.h"
 #include "ik/ik_solver.h"
 #include "io/atomic_file.h"
+#include "io/run_folder.h"
 #include "orientation/orientation_json.h"
 #include "orientation/rotation.h"
 #include "scenario/scenario.h"
@@ -118,7 +123,7 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   ftlab::InstallInterruptHandlers();
   ftlab::KeepLargeAllocationsInHeap();
   ftlab::InstallMujocoHandlers();
@@ -271,33 +276,47 @@ int main(int argc, char** argv) {
     if (*run) {
       ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
       const ftlab::RunPlan plan = ftlab::PlanScenario(s);
+      if (video || frames) {  // before simulating, not after
+        ftlab::CheckFfmpeg();
+        ftlab::CheckRenderSpec(plan.arm.model(), s.render, video);
+      }
       ftlab::RunOptions options;
       options.out_dir = out_dir;
+      options.what = "ftlab run";
+      // Video, frames and plots are artifacts of the same set: made in the staging folder and
+      // published with the run's files.
+      int plot_code = 0;
+      std::string rendered;
+      if (video || frames || plots) {
+        options.before_publish = [&](const std::string& staging) {
+          if (video || frames) {
+            ftlab::RenderOutputs ro;
+            if (video) ro.video_path = staging + "/video.mp4";
+            if (frames) ro.frames_dir = staging + "/frames";
+            const auto st = ftlab::RenderRun(staging, s.render, ro);
+            rendered = "rendered " + std::to_string(st.frames) + " frames (" +
+                       Num(st.frames / std::max(st.total_s, 1e-9)) + " fps end to end)" +
+                       (video ? ": video.mp4" : "") + (frames ? " frames/" : "");
+          }
+          if (plots) plot_code = RunPlots(staging);
+          if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
+        };
+      }
       const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
       PrintSummary(s, r);
+      if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
       if (r.status == ftlab::RunResult::Status::kInterrupted) {
         std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
                      r.diagnostic.c_str());
         return r.ExitCode();
       }
-      if (r.status != ftlab::RunResult::Status::kDiverged && (video || frames)) {
-        ftlab::RenderOutputs ro;
-        if (video) ro.video_path = r.out_dir + "/video.mp4";
-        if (frames) ro.frames_dir = r.out_dir + "/frames";
-        const auto st = ftlab::RenderRun(r.out_dir, s.render, ro);
-        std::printf("rendered %ld frames (%.0f fps end to end)%s%s\n", st.frames,
-                    st.frames / std::max(st.total_s, 1e-9), video ? ": video.mp4" : "",
-                    frames ? " frames/" : "");
-      }
-      if (r.status != ftlab::RunResult::Status::kDiverged && plots) {
-        const int code = RunPlots(r.out_dir);
-        if (code != 0) return 2;
-      }
       if (r.status == ftlab::RunResult::Status::kDiverged) {
-        std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (no results written)\n",
-                     scenario_path.c_str(), r.diagnostic.c_str());
+        std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
+                             "up to the fault, metrics.json with status diverged})\n",
+                     scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
       } else {
-        std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml}\n", r.out_dir.c_str());
+        std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
+                    r.out_dir.c_str());
         for (const auto& c : r.checks) {
           if (!c.pass) {
             std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
@@ -350,16 +369,31 @@ int main(int argc, char** argv) {
       if (render_w > 0) spec.width = render_w;
       if (render_h > 0) spec.height = render_h;
       if (no_msaa) spec.multisample = false;
-      ftlab::RenderOutputs ro;
-      if (frames) {
-        ro.frames_dir = render_dir + "/frames";
-      } else {
-        ro.video_path = render_dir + "/video.mp4";
+      ftlab::CheckFfmpeg();
+      {
+        const ftlab::ArmModel arm = ftlab::ArmModel::Load(s.model);
+        ftlab::CheckRenderSpec(arm.model(), spec, !frames);
       }
-      const auto st = ftlab::RenderRun(render_dir, spec, ro);
-      std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
-                  (frames ? ro.frames_dir : ro.video_path).c_str(),
-                  st.frames / std::max(st.total_s, 1e-9));
+      // Under the folder's lock: only this artifact is replaced (whole, in one rename), and the
+      // manifest is updated for it.
+      const ftlab::FolderLock lock(render_dir, "ftlab render");
+      const std::string name = frames ? "frames" : "video.mp4";
+      const std::string fresh = render_dir + "/." + name + "." + std::to_string(getpid()) +
+                                (frames ? ".partial" : ".partial.mp4");
+      ftlab::RenderOutputs ro;
+      (frames ? ro.frames_dir : ro.video_path) = fresh;
+      ftlab::RenderStats st;
+      try {
+        st = ftlab::RenderRun(render_dir, spec, ro);
+        ftlab::ReplaceArtifact(render_dir, name, fresh);
+      } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove_all(fresh, ec);
+        throw;
+      }
+      ftlab::UpdateManifest(render_dir, {name});
+      std::printf("rendered %ld frames to %s/%s (%.0f fps end to end)\n", st.frames,
+                  render_dir.c_str(), name.c_str(), st.frames / std::max(st.total_s, 1e-9));
       return 0;
     }
     if (*check) {
@@ -375,6 +409,11 @@ int main(int argc, char** argv) {
         }
       }
       const auto files = ftlab::CollectScenarios(check_paths, default_dir);
+      if (files.empty()) {
+        throw ftlab::ScenarioError("check: no scenario files (*.yaml) in " +
+                                   (check_paths.empty() ? default_dir : check_paths[0]) +
+                                   ": nothing to check");
+      }
       ftlab::Progress progress("check", static_cast<long>(files.size()));
       const auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
       progress.Done();
@@ -412,8 +451,11 @@ int main(int argc, char** argv) {
         if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
           throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
         }
+        const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
         const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
         ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
+        ftlab::UpdateManifest(merge_dir, {"sweep.csv"},
+                              {{"kind", "sweep"}, {"status", "merged"}, {"scenario", t.scenario}});
         const int worst = print_rows(t.axes, t.rows);
         std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
         return worst;
@@ -428,6 +470,10 @@ int main(int argc, char** argv) {
       const size_t total = ftlab::SweepSize(axes);
       const long mine = static_cast<long>(
           total > static_cast<size_t>(shard.k - 1) ? (total - shard.k + shard.n) / shard.n : 0);
+      // An unsharded sweep holds its folder; the shards of one sweep share theirs (each writes
+      // its own part).
+      std::unique_ptr<ftlab::FolderLock> lock;
+      if (shard_spec.empty()) lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
       ftlab::Progress progress("sweep", mine);
       const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
       progress.Done();
@@ -436,6 +482,9 @@ int main(int argc, char** argv) {
       const int worst = print_rows(axes, rows);
       if (shard_spec.empty()) {
         ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
+        ftlab::UpdateManifest(dir, {"sweep.csv"},
+                              {{"kind", "sweep"}, {"status", "complete"}, {"scenario", base.name},
+                               {"scenario_file", sweep_path}});
         std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
       } else {
         const std::string part = dir + "/" + ftlab::SweepPartName(shard);
@@ -466,4 +515,18 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  // A closed pipe (ffmpeg gone, `ftlab ... | head`) is a write error to report, not a signal
+  // that kills the process mid-publish.
+  std::signal(SIGPIPE, SIG_IGN);
+  const int code = Main(argc, argv);
+  // What was printed must have reached stdout: a failed write (full disk, closed pipe) is an
+  // error, never exit 0.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "ftlab: cannot write to standard output: %s\n", std::strerror(errno));
+    return code == 0 || code == 1 ? kExitBadInput : code;
+  }
+  return code;
 }

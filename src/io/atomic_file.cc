@@ -2,13 +2,25 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 
 namespace ftlab {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_path_(path_ + ".partial") {
+namespace {
+
+// A temporary name no other writer uses (this process's id and a counter): two writers of one
+// path each write their own file, and the last rename wins with a whole file.
+std::string TemporaryName(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + "." + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".partial";
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_path_(TemporaryName(path_)) {
   file_ = std::fopen(tmp_path_.c_str(), "wb");
   if (!file_) throw IoError(tmp_path_ + ": cannot create: " + std::strerror(errno));
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);

@@ -14,7 +14,7 @@ class IoError : public InputError {
   using InputError::InputError;
 };
 
-/// Writes to "<path>.partial"; Commit() flushes, fsyncs and renames it to `path`. If the object is
+/// Writes to "<path>.<pid>-<n>.partial" (a name of its own); Commit() flushes, fsyncs and renames it to `path`. If the object is
 /// destroyed without Commit() (error, exception, divergence), the partial file is removed, so a
 /// failed run never leaves a file that looks complete. Throws IoError.
 class AtomicFile {

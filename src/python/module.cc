@@ -19,6 +19,7 @@
 #include "control/law_registry.h"
 #include "ik/ik_json.h"
 #include "ik/ik_solver.h"
+#include "io/run_folder.h"
 #include "model/arm_model.h"
 #include "model/mujoco_errors.h"
 #include "orientation/orientation_json.h"
@@ -59,16 +60,6 @@ py::object ToPython(const nlohmann::json& j) {
   }
 }
 
-const char* StatusName(RunResult::Status s) {
-  switch (s) {
-    case RunResult::Status::kOk: return "ok";
-    case RunResult::Status::kExpectFailed: return "expect_failed";
-    case RunResult::Status::kDiverged: return "diverged";
-    case RunResult::Status::kInterrupted: return "interrupted";
-  }
-  return "?";
-}
-
 // A loaded, planned scenario (shared by a session and its result).
 struct Loaded {
   explicit Loaded(Scenario s) : scenario(std::move(s)), plan(PlanScenario(scenario)) {}
@@ -83,18 +74,21 @@ std::shared_ptr<Loaded> Load(const std::string& path, const std::vector<std::str
 // A finished run as Python sees it.
 struct PyResult {
   RunResult r;
-  std::string scenario_name, resolved_yaml;
+  std::string scenario_name, scenario_file, resolved_yaml;
   std::shared_ptr<TimeseriesTable> table;
 
+  // The run folder as `ftlab run --out dir` writes it, published the same way (lock, staging,
+  // manifest).
   void Save(const std::string& dir) const {
     if (r.metrics_document.empty()) {
       throw InputError("run '" + scenario_name + "' has no results to save (" +
-                       StatusName(r.status) + ": " + r.diagnostic + ")");
+                       RunStatusName(r.status) + ": " + r.diagnostic + ")");
     }
-    MakeDirectories(dir);
-    WriteTimeseriesCsv(dir + "/timeseries.csv", *table);
-    WriteFileAtomic(dir + "/scenario.yaml", resolved_yaml);
-    WriteFileAtomic(dir + "/metrics.json", r.metrics_document);
+    RunFolderTransaction folder(dir, "python save " + scenario_file);
+    WriteTimeseriesCsv(folder.staging() + "/timeseries.csv", *table);
+    WriteFileAtomic(folder.staging() + "/scenario.yaml", resolved_yaml);
+    WriteFileAtomic(folder.staging() + "/metrics.json", r.metrics_document);
+    folder.Publish(RunManifestInfo(scenario_name, scenario_file, r, folder.staging()));
   }
 };
 
@@ -173,6 +167,7 @@ class PySession {
     PyResult p;
     p.r = run_->Finish();
     p.scenario_name = loaded_->scenario.name;
+    p.scenario_file = loaded_->scenario.file;
     p.resolved_yaml = ResolvedYaml(loaded_->scenario);
     p.table = table_;
     return p;
@@ -517,7 +512,7 @@ PYBIND11_MODULE(_ftlab, m) {
         py::arg("params"), py::arg("meaning") = "");
 
   py::class_<PyResult>(m, "Result")
-      .def_property_readonly("status", [](const PyResult& p) { return StatusName(p.r.status); })
+      .def_property_readonly("status", [](const PyResult& p) { return RunStatusName(p.r.status); })
       .def_property_readonly("exit_code", [](const PyResult& p) { return p.r.ExitCode(); })
       .def_property_readonly("diagnostic", [](const PyResult& p) { return p.r.diagnostic; })
       .def_property_readonly("metrics", [](const PyResult& p) { return ToPython(p.r.metrics); })

@@ -20,17 +20,38 @@ struct OffscreenRenderer::Impl {
   std::vector<unsigned char> rgb, flipped;
 };
 
+void CheckRenderSize(const mjModel* m, int width, int height, bool video) {
+  if (width < 16 || height < 16 || width > m->vis.global.offwidth ||
+      height > m->vis.global.offheight) {
+    throw RenderError("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                      " is outside 16x16.." + std::to_string(m->vis.global.offwidth) + "x" +
+                      std::to_string(m->vis.global.offheight) +
+                      " (the model's <visual><global offwidth offheight>)");
+  }
+  if (video && (width % 2 != 0 || height % 2 != 0)) {
+    throw RenderError("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                      ": a video needs an even width and height (H.264 in yuv420p)");
+  }
+}
+
+void CheckRenderSpec(const mjModel* m, const RenderSpec& spec, bool video) {
+  CheckRenderSize(m, spec.width, spec.height, video);
+  if (!spec.camera.name.empty() && mj_name2id(m, mjOBJ_CAMERA, spec.camera.name.c_str()) < 0) {
+    std::string names;
+    for (int i = 0; i < m->ncam; ++i) {
+      const char* n = mj_id2name(m, mjOBJ_CAMERA, i);
+      if (n) names += (names.empty() ? "'" : ", '") + std::string(n) + "'";
+    }
+    throw RenderError("camera '" + spec.camera.name + "' not found in the model (it has " +
+                      (names.empty() ? std::string("none") : names) + ")");
+  }
+}
+
 OffscreenRenderer::OffscreenRenderer(const mjModel* m, int width, int height, bool multisample,
                                      bool shadows, bool reflections, bool smooth_textures)
     : impl_(std::make_unique<Impl>()), width_(width), height_(height), shadows_(shadows),
       reflections_(reflections) {
-  if (width < 16 || height < 16 || width > m->vis.global.offwidth ||
-      height > m->vis.global.offheight) {
-    throw RenderError("render size " + std::to_string(width) + "x" + std::to_string(height) +
-                      " is outside 16.." + std::to_string(m->vis.global.offwidth) + "x" +
-                      std::to_string(m->vis.global.offheight) +
-                      " (the model's <visual><global offwidth offheight>)");
-  }
+  CheckRenderSize(m, width, height, false);
   Impl& im = *impl_;
   im.model.reset(mj_copyModel(nullptr, m));
   im.model->vis.quality.offsamples = multisample ? 4 : 0;

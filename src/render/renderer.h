@@ -35,6 +35,13 @@ struct Overlay {
 /// One OSMesa context + MuJoCo render context for a model, at a fixed size. Not thread-safe: use
 /// a renderer from one thread (several may share a thread: each makes its context current when it
 /// draws). The model's <visual><global offwidth offheight> bound the size.
+/// Throws RenderError unless width x height fits 16x16..the model's offscreen buffer, and, for
+/// a video, both are even.
+void CheckRenderSize(const mjModel* m, int width, int height, bool video);
+/// The checks a render can make before anything is simulated or drawn: the size (above) and
+/// the camera's name (naming the model's cameras).
+void CheckRenderSpec(const mjModel* m, const RenderSpec& spec, bool video);
+
 class OffscreenRenderer {
  public:
   /// multisample: 4x MSAA (offsamples = 4; MuJoCo's offscreen framebuffer, read back with

@@ -21,6 +21,13 @@ std::string FindProgram(const std::string& program) {
   return "";
 }
 
+void CheckFfmpeg() {
+  if (FindProgram("ffmpeg").empty()) {
+    throw IoError("ffmpeg not found on PATH: video and frames need it (Debian package ffmpeg; "
+                  "scripts/setup.sh installs it)");
+  }
+}
+
 FfmpegWriter::FfmpegWriter(Kind kind, const std::string& path, int width, int height, double fps)
     : kind_(kind), path_(path), frame_bytes_(static_cast<size_t>(width) * height * 3) {
   const std::string ffmpeg = FindProgram("ffmpeg");

@@ -13,6 +13,8 @@ namespace ftlab {
 
 /// Full path of `program` on PATH, or "" if absent.
 std::string FindProgram(const std::string& program);
+/// Throws IoError unless ffmpeg is on PATH (video and frames need it): checked before a run.
+void CheckFfmpeg();
 
 /// Streams RGB frames to `ffmpeg`, which writes `path` (an .mp4: libx264, yuv420p, constant frame
 /// rate; or a folder: frame_00000.png, ...). Frames are queued (bounded) and written by a worker

@@ -138,6 +138,14 @@ size_t SweepSize(const std::vector<SweepAxis>& axes) {
 std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
                                const std::vector<std::string>& sets, int jobs, const Shard& shard,
                                Progress* progress) {
+  for (size_t a = 0; a < axes.size(); ++a) {
+    for (size_t b = 0; b < a; ++b) {
+      if (axes[a].key == axes[b].key) {
+        throw ScenarioError("--vary " + axes[a].key + " is given twice: the axes of a sweep "
+                            "must be distinct keys (put all values on one --vary)");
+      }
+    }
+  }
   // The shard's variants first (first axis fastest), then the runs.
   std::vector<SweepRow> rows;
   const size_t total = SweepSize(axes);

@@ -45,7 +45,8 @@ std::string MetricsDocument(const Scenario& s, const RunPlan& plan, const RunRes
   nlohmann::json doc;
   doc["scenario"] = s.name;
   doc["file"] = s.file;
-  doc["status"] = r.status == RunResult::Status::kOk ? "ok" : "expect_failed";
+  doc["status"] = RunStatusName(r.status);
+  if (r.status == RunResult::Status::kDiverged) doc["diagnostic"] = r.diagnostic;
   doc["metrics"] = r.metrics;
   nlohmann::json checks = nlohmann::json::array();
   for (const CheckResult& c : r.checks) {
@@ -81,6 +82,16 @@ std::string MetricsDocument(const Scenario& s, const RunPlan& plan, const RunRes
 
 }  // namespace
 
+const char* RunStatusName(RunResult::Status s) {
+  switch (s) {
+    case RunResult::Status::kOk: return "ok";
+    case RunResult::Status::kExpectFailed: return "expect_failed";
+    case RunResult::Status::kDiverged: return "diverged";
+    case RunResult::Status::kInterrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
 int RunResult::ExitCode() const {
   switch (status) {
     case Status::kOk: return 0;
@@ -113,11 +124,11 @@ ScenarioRun::ScenarioRun(const Scenario& s, const RunPlan& plan, const RunOption
                         : "";
   std::string csv;
   if (options.write_outputs) {
-    MakeDirectories(result_.out_dir);
-    for (const char* f : {"metrics.json", "timeseries.csv", "scenario.yaml"}) {
-      fs::remove(fs::path(result_.out_dir) / f);  // never leave an older run's results beside ours
-    }
-    csv = (fs::path(result_.out_dir) / "timeseries.csv").string();
+    // The folder's lock at once (a second writer fails before simulating), the artifacts into
+    // a staging folder beside it.
+    folder_ = std::make_unique<RunFolderTransaction>(result_.out_dir,
+                                                     options.what + " " + s.file);
+    csv = (fs::path(folder_->staging()) / "timeseries.csv").string();
   }
   if (!csv.empty() || options.table) {
     log_ = std::make_unique<TimeseriesLog>(csv, s.log_decimation, options.table);
@@ -152,8 +163,8 @@ RunResult ScenarioRun::Finish() {
   result.steps = session.steps();
   result.sim_time_s = session.sim_time();
   if (session.status() != RunStatus::kDone) {
-    // Diverged, interrupted or ended early: `log` is dropped uncommitted, so no timeseries.csv
-    // appears, and no metrics of a part of the run are reported as the run's.
+    // Interrupted or ended early: nothing is published (an earlier set stays as it was), and
+    // no metrics of a part of the run are reported as the run's. Diverged: the evidence.
     result.status = session.status() == RunStatus::kDiverged ? RunResult::Status::kDiverged
                                                              : RunResult::Status::kInterrupted;
     result.diagnostic = session.status() == RunStatus::kRunning
@@ -161,6 +172,12 @@ RunResult ScenarioRun::Finish() {
                                   std::to_string(s_.duration) + " s, before the run was done"
                             : session.diagnostic();
     result.wall_time_s = Seconds(wall_start_);
+    if (result.status == RunResult::Status::kDiverged && folder_) {
+      result.metrics_document = MetricsDocument(s_, plan_, result, session.data());
+      Publish(false);
+    } else {
+      result.out_dir.clear();
+    }
     return result;
   }
 
@@ -178,12 +195,28 @@ RunResult ScenarioRun::Finish() {
   }
   result.wall_time_s = Seconds(wall_start_);
   result.metrics_document = MetricsDocument(s_, plan_, result, session.data());
-  if (options_.write_outputs) {
-    log_->Commit();
-    WriteFileAtomic((fs::path(result.out_dir) / "scenario.yaml").string(), ResolvedYaml(s_));
-    WriteFileAtomic((fs::path(result.out_dir) / "metrics.json").string(), result.metrics_document);
-  }
+  if (folder_) Publish(true);
   return result;
+}
+
+void ScenarioRun::Publish(bool completed) {
+  const std::string& staging = folder_->staging();
+  log_->Commit();
+  WriteFileAtomic(staging + "/scenario.yaml", ResolvedYaml(s_));
+  WriteFileAtomic(staging + "/metrics.json", result_.metrics_document);
+  if (completed && options_.before_publish) options_.before_publish(staging);
+  folder_->Publish(RunManifestInfo(s_.name, s_.file, result_, staging));
+}
+
+nlohmann::json RunManifestInfo(const std::string& name, const std::string& file,
+                               const RunResult& r, const std::string& staging) {
+  return {{"kind", "run"},
+          {"status", RunStatusName(r.status)},
+          {"exit_code", r.ExitCode()},
+          {"scenario", name},
+          {"scenario_file", file},
+          {"scenario_sha256", Sha256File(staging + "/scenario.yaml")},
+          {"ftlab_version", FTLAB_VERSION}};
 }
 
 RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "scenario/run_plan.h"
 #include "scenario/scenario.h"
+#include "io/run_folder.h"
 #include "sim/session.h"
 #include "sim/timeseries_log.h"
 
@@ -23,6 +25,10 @@ struct RunOptions {
   bool write_outputs = true;        ///< false: simulate and compute metrics only
   PhysicsRecord* record = nullptr;  ///< not null: fill it (costs memory; benchmarks only)
   TimeseriesTable* table = nullptr; ///< not null: keep the time series in it (the Python API)
+  std::string what = "run";         ///< the command, for the output folder's lock (messages)
+  /// Called with the staging folder before a completed run is published: more artifacts of
+  /// the same set (video, frames, plots) go there.
+  std::function<void(const std::string& staging)> before_publish;
 };
 
 struct CheckResult {
@@ -69,6 +75,10 @@ class ScenarioRun {
   RunResult Finish();
 
  private:
+  // Writes the run's files into the staging folder, runs before_publish (a completed run),
+  // and publishes the set.
+  void Publish(bool completed);
+
   const Scenario& s_;
   const RunPlan& plan_;
   RunOptions options_;
@@ -76,15 +86,27 @@ class ScenarioRun {
   bool stepping_ = false;
   double loop_time_s_ = 0.0;
   RunResult result_;
+  std::unique_ptr<RunFolderTransaction> folder_;  // when writing outputs
   std::unique_ptr<TimeseriesLog> log_;
   std::unique_ptr<RunSession> session_;
   std::unique_ptr<PhysicsRecorder> recorder_;
 };
 
+/// "ok", "expect_failed", "diverged", "interrupted" (metrics.json's and the manifest's status).
+const char* RunStatusName(RunResult::Status s);
+
+/// The manifest's description of a run folder being published from `staging` (status, exit
+/// code, scenario name, file and the SHA-256 of its resolved copy, ftlab's version).
+nlohmann::json RunManifestInfo(const std::string& name, const std::string& file,
+                               const RunResult& r, const std::string& staging);
+
 /// Runs `s` with its plan (PlanScenario). Bad input was rejected before; a diverging simulation
 /// (non-finite state, fault, MuJoCo warning or error) is a status, not an exception. Throws
-/// IoError if outputs cannot be written. Outputs: timeseries.csv, scenario.yaml, metrics.json
-/// (last), all written atomically; outputs of an earlier run in the same folder are removed first.
+/// IoError if outputs cannot be written, or at once if another ftlab holds the folder.
+/// Outputs: timeseries.csv, scenario.yaml, metrics.json and manifest.json, published together
+/// (io/run_folder.h) in place of an earlier run's set. A diverged run publishes its evidence
+/// (the time series up to the fault; metrics.json with status "diverged" and why); an
+/// interrupted one publishes nothing.
 RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options);
 
 /// Checks `metrics` against the bounds.

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenario/scenario.h"
+#include "io/run_folder.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -65,14 +66,17 @@ TEST(Cli, BadInputExits2WithFileAndKey) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
-TEST(Cli, DivergenceExits3WithDiagnosticAndNoResults) {
+TEST(Cli, DivergenceExits3WithDiagnosticAndItsEvidence) {
   const std::string out = test::TempDir("cli_div");
   const auto r = test::RunFtlab("run scenarios/hold.yaml --out " + out +
-                                " --set 'loads.0.force=[0, 1e12, 0]'");
+                                " --set 'loads.0.force=[0, 1e12, 0]' --video");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("simulation diverged"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
-  EXPECT_FALSE(fs::exists(out + "/timeseries.csv"));
+  EXPECT_NE(r.output.find("evidence: " + out), std::string::npos) << r.output;
+  EXPECT_NE(test::ReadFile(out + "/metrics.json").find("\"status\": \"diverged\""),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(out + "/timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out + "/video.mp4"));  // the video is of completed runs only
 }
 
 // A force phase that never reaches the surface fails loudly (exit 1), naming its closest
@@ -452,8 +456,18 @@ TEST(CliMjcfMutation, BrokenModelsAreCleanErrorsNamingTheFile) {
 namespace ftlab {
 namespace {
 
-// SIGINT / SIGTERM during a run: exit 128 + signal, and no output file at all - neither under a
-// final name (that would look complete) nor as .partial litter.
+// SIGINT / SIGTERM during a run: exit 128 + signal, and the folder's earlier complete set
+// untouched - no file of the interrupted run under a final name (that would look complete),
+// no staging folder or .partial litter beside it.
+bool StagingExists(const std::string& out) {
+  const fs::path p(out);
+  const std::string prefix = "." + p.filename().string() + ".staging-";
+  for (const auto& e : fs::directory_iterator(p.parent_path())) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 int InterruptRun(int sig, const std::string& out) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -464,11 +478,9 @@ int InterruptRun(int sig, const std::string& out) {
           "duration=600", "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(98);
   }
-  // Wait until the run is stepping (its time series is being written), then interrupt.
-  for (int i = 0; i < 3000 && !std::filesystem::exists(out + "/timeseries.csv.partial"); ++i) {
-    usleep(10000);
-  }
-  EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv.partial"));
+  // Wait until the run is stepping (its staging folder is being written), then interrupt.
+  for (int i = 0; i < 3000 && !StagingExists(out); ++i) usleep(10000);
+  EXPECT_TRUE(StagingExists(out));
   usleep(100000);
   kill(pid, sig);
   int status = 0;
@@ -476,13 +488,22 @@ int InterruptRun(int sig, const std::string& out) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-TEST(CliInterrupt, SigintAndSigtermLeaveNoOutputs) {
+TEST(CliInterrupt, SigintAndSigtermLeaveTheEarlierSetUntouched) {
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string out = test::TempDir("run" + std::to_string(sig));
+    // (exit 1: 0.2 s without the load leaves hold's bounds null; a complete set all the same)
+    ASSERT_EQ(test::RunFtlab("run scenarios/hold.yaml --set duration=0.2 --set 'loads=[]' --out " +
+                             out).exit_code, 1);
+    const std::string before = test::ReadFile(out + "/manifest.json");
     EXPECT_EQ(InterruptRun(sig, out), 128 + sig);
+    EXPECT_EQ(test::ReadFile(out + "/manifest.json"), before);
+    EXPECT_EQ(VerifyManifest(out), "");
+    EXPECT_FALSE(StagingExists(out));
     std::vector<std::string> left;
-    for (const auto& e : std::filesystem::directory_iterator(out)) left.push_back(e.path().filename());
-    EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
+    for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename());
+    std::sort(left.begin(), left.end());
+    EXPECT_EQ(left, (std::vector<std::string>{"manifest.json", "metrics.json", "scenario.yaml",
+                                              "timeseries.csv"}));
   }
 }
 

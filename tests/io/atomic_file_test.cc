@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 #include <limits>
 #include <sstream>
 
@@ -15,6 +16,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Files in `dir` whose name ends in ".partial" (each writer's temporary, named for it).
+std::vector<std::string> Partials(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > 8 && n.compare(n.size() - 8, 8, ".partial") == 0) out.push_back(n);
+  }
+  return out;
+}
+
 TEST(AtomicFile, AppearsOnlyWhenCommitted) {
   const std::string dir = test::TempDir("atomic");
   const std::string path = dir + "/out.txt";
@@ -22,17 +33,32 @@ TEST(AtomicFile, AppearsOnlyWhenCommitted) {
     AtomicFile f(path);
     f.Write("half");
     EXPECT_FALSE(fs::exists(path));
-    EXPECT_TRUE(fs::exists(path + ".partial"));
+    EXPECT_EQ(Partials(dir).size(), 1u);
   }  // destroyed without Commit: nothing left
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(path + ".partial"));
+  EXPECT_TRUE(Partials(dir).empty());
   {
     AtomicFile f(path);
     f.Write("whole");
     f.Commit();
   }
   EXPECT_EQ(test::ReadFile(path), "whole");
-  EXPECT_FALSE(fs::exists(path + ".partial"));
+  EXPECT_TRUE(Partials(dir).empty());
+}
+
+TEST(AtomicFile, TwoWritersOfOnePathEachWriteTheirOwnFileAndTheLastRenameWins) {
+  const std::string dir = test::TempDir("atomic_two");
+  const std::string path = dir + "/out.txt";
+  AtomicFile a(path), b(path);
+  EXPECT_NE(a.path(), "");
+  EXPECT_EQ(Partials(dir).size(), 2u);  // before: both wrote "<path>.partial"
+  a.Write(std::string(1000, 'a'));
+  b.Write(std::string(10, 'b'));
+  a.Commit();
+  EXPECT_EQ(test::ReadFile(path), std::string(1000, 'a'));
+  b.Commit();
+  EXPECT_EQ(test::ReadFile(path), std::string(10, 'b'));
+  EXPECT_TRUE(Partials(dir).empty());
 }
 
 TEST(AtomicFile, UnwritableFolderThrows) {

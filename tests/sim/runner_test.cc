@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "io/run_folder.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -114,16 +115,30 @@ TEST(Runner, ImpossibleBoundFailsWithExit1) {
   EXPECT_TRUE(found);
 }
 
-TEST(Runner, AbsurdLoadDivergesWithExit3AndNoResults) {
+TEST(Runner, AbsurdLoadDivergesWithExit3AndPublishesItsEvidenceNeverAPass) {
   const std::string out = test::TempDir("diverge");
   // 1e12 N on a 0.55 kg tool: MuJoCo flags the acceleration (and would silently reset the state).
   const RunResult r = RunHold({"loads.0.force=[0, 1e12, 0]"}, out);
   EXPECT_EQ(r.ExitCode(), 3);
   EXPECT_FALSE(r.diagnostic.empty());
   EXPECT_NE(r.diagnostic.find("t = "), std::string::npos) << r.diagnostic;
-  for (const char* f : {"timeseries.csv", "metrics.json", "scenario.yaml"}) {
-    EXPECT_FALSE(fs::exists(out + "/" + f)) << f;
-  }
+  // The evidence: the time series up to the fault (the load starts at 0.5 s of 1.5 s), and a
+  // metrics.json whose status says why, with no metric values.
+  const nlohmann::json doc = nlohmann::json::parse(test::ReadFile(out + "/metrics.json"));
+  EXPECT_EQ(doc["status"], "diverged");
+  EXPECT_EQ(doc["diagnostic"], r.diagnostic);
+  EXPECT_TRUE(doc["metrics"].is_null());
+  std::ifstream csv(out + "/timeseries.csv");
+  std::string line, last;
+  long rows = -1;
+  while (std::getline(csv, line)) ++rows, last = line;
+  EXPECT_GT(rows, 200);
+  EXPECT_LT(rows, 300);  // 0.5 s at 500 Hz, and the few samples to the fault
+  EXPECT_LT(std::stod(last.substr(0, last.find(','))), 0.6);
+  const nlohmann::json manifest = nlohmann::json::parse(test::ReadFile(out + "/manifest.json"));
+  EXPECT_EQ(manifest["status"], "diverged");
+  EXPECT_EQ(manifest["exit_code"], 3);
+  EXPECT_EQ(VerifyManifest(out), "");
 }
 
 }  // namespace
