@@ -62,6 +62,7 @@ target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 add_library(ftlab_lib STATIC
   src/io/atomic_file.cc
   src/io/run_folder.cc
+  src/io/input_file.cc
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc

@@ -88,3 +88,10 @@ if(NOT FTLAB_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:ftlab>)
   set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# Hostile input by class, against the binary (both builds: under ASan/UBSan too).
+add_test(NAME hostile_tests
+         COMMAND ${FTLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/hostile
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(hostile_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "FTLAB_BINARY=$<TARGET_FILE:ftlab>;FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws")

@@ -2,6 +2,8 @@
 // bound failed, 2 bad input or usage, 3 simulation diverged.
 #include <CLI/CLI.hpp>
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -66,7 +68,9 @@ double ParseNumber(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size()) throw ftlab::InputError("'" + text + "' is not a number");
+  if (used != text.size() || !std::isfinite(x)) {
+    throw ftlab::InputError("'" + text + "' is not a finite number");
+  }
   return x;
 }
 
@@ -80,11 +84,60 @@ int RunPlots(const std::string& run_dir) {
     std::fprintf(stderr, "ftlab: --plots needs python3 with matplotlib (Debian: python3-matplotlib)\n");
     return 2;
   }
-  const std::string cmd = "'" + python + "' '" + script + "' '" + run_dir + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::fprintf(stderr, "ftlab: plotting failed: %s\n", cmd.c_str());
-  return rc == 0 ? 0 : 2;
+  // Spawned and waited for with the interrupt flag polled (std::system would hold SIGINT and
+  // SIGTERM off until the plots are done): an interrupt stops the plotting within 20 ms.
+  const char* args[] = {python.c_str(), script.c_str(), run_dir.c_str(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(args),
+                  environ) != 0) {
+    std::fprintf(stderr, "ftlab: cannot start %s: %s\n", python.c_str(), std::strerror(errno));
+    return 2;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (ftlab::InterruptRequested()) {
+      kill(pid, SIGTERM);
+      waitpid(pid, &status, 0);
+      throw ftlab::Interrupted("interrupted while plotting (no results written)");
+    }
+    usleep(20000);
+  }
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok) std::fprintf(stderr, "ftlab: plotting failed: %s %s %s\n", python.c_str(), script.c_str(), run_dir.c_str());
+  return ok ? 0 : 2;
 }
+
+// A command-line number checked as scenario keys are: finite, in range, written as a person
+// would ("expected a whole number in [1, 4096], got 0"), not CLI11's 309-digit bounds.
+CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool integer) {
+  std::string range = integer ? "a whole number" : "a finite number";
+  if (std::isfinite(hi)) {
+    range += std::string(" in ") + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) + "]";
+  } else if (!std::isfinite(lo)) {
+    // any finite number
+  } else {
+    range += (lo_open ? " > " : " >= ") + Num(lo);
+  }
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        size_t used = 0;
+        double x = 0.0;
+        try {
+          x = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = used == text.size() && std::isfinite(x) &&
+                        (lo_open ? x > lo : x >= lo) && x <= hi &&
+                        (!integer || x == std::floor(x));
+        return ok ? std::string() : "expected " + range + ", got '" + text + "'";
+      },
+      range);
+}
+const CLI::Validator kPositive = NumberIn(0, INFINITY, true, false);
+const CLI::Validator kFinite = NumberIn(-INFINITY, INFINITY, false, false);
+const CLI::Validator kJobs = NumberIn(1, 4096, false, true);
+const CLI::Validator kPixels = NumberIn(1, 16384, false, true);
 
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
@@ -149,10 +202,10 @@ int Main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "Re-render a finished run from its saved states");
   render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
   render->add_option("--camera", render_camera, "MJCF camera name (default: the scenario's)");
-  render->add_option("--fps", render_fps, "Frames per second")->check(CLI::PositiveNumber);
-  render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(CLI::PositiveNumber);
-  render->add_option("--width", render_w, "Width (pixels)")->check(CLI::PositiveNumber);
-  render->add_option("--height", render_h, "Height (pixels)")->check(CLI::PositiveNumber);
+  render->add_option("--fps", render_fps, "Frames per second")->check(kPositive);
+  render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(kPositive);
+  render->add_option("--width", render_w, "Width (pixels)")->check(kPixels);
+  render->add_option("--height", render_h, "Height (pixels)")->check(kPixels);
   render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
   render->add_flag("--frames", frames, "Write PNG frames instead of video.mp4");
 
@@ -169,7 +222,9 @@ int Main(int argc, char** argv) {
   orient->add_option("--to", to_form, "Print only this form");
   orient->add_flag("--deg", degrees, "Angles in degrees (input and output)");
   orient->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
-  orient->add_option("values", orient_values, "The rotation's values in --from form")->required();
+  orient->add_option("values", orient_values, "The rotation's values in --from form")
+      ->required()
+      ->check(kFinite);
 
   std::string ik_model, ik_site, ik_mode = "analytic", ik_residual;
   std::vector<double> ik_pos, ik_seed;
@@ -179,26 +234,27 @@ int Main(int argc, char** argv) {
   ik->add_option("--model", ik_model, "MJCF file")->required();
   ik->add_option("--site", ik_site, "TCP site name")->required();
   ik->add_option("--pos", ik_pos, "Target position X Y Z in the base frame (m)")
-      ->expected(3)->required();
+      ->expected(3)->required()
+      ->check(kFinite);
   ik->add_option("--orient", ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
       ->expected(2, 10)->required()->allow_extra_args(false);
   ik->add_flag("--deg", degrees, "Angles (orientation and --seed) in degrees");
   ik->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
-  ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6);
+  ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6)->check(kFinite);
   ik->add_option("--mode", ik_mode, "jacobian-free | analytic")
       ->check(CLI::IsMember({"jacobian-free", "analytic"}));
   ik->add_option("--residual", ik_residual,
                  "oa | axis-angle | rpy | rotvec (default: follows the --orient form)")
       ->check(CLI::IsMember({"oa", "axis-angle", "rpy", "rotvec"}));
   ik->add_option("--budget-ms", ik_budget_ms, "Time budget for restarts (ms)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
 
   std::vector<std::string> check_paths;
   auto* check = app.add_subcommand("check", "Run scenarios and check their expect: bounds (regression)");
   check->add_option("scenarios", check_paths, "Scenario files or folders (default: scenarios/)");
   check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
+  check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
 
   std::string sweep_path;
   std::vector<std::string> vary;
@@ -212,7 +268,7 @@ int Main(int argc, char** argv) {
                     "Join DIR/part-*-of-N.json into DIR/sweep.csv (no runs)");
   sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
   sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
-  sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
+  sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
 
   std::string tune_path, tune_loop = "force", tune_out;
   double tune_span = 16.0;
@@ -223,9 +279,9 @@ int Main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"position", "force", "torque"}));
   tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
-  tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(CLI::PositiveNumber);
+  tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
   tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
-      ->check(CLI::Range(1.0, 1e6));
+      ->check(NumberIn(1.0, 1e6, false, false));
   tune->add_option("--out", tune_out, "Fragment file (default: runs/<name>_tune/<loop>_gains.yaml)");
 
   std::vector<std::string> set_files;
@@ -235,11 +291,32 @@ int Main(int argc, char** argv) {
                     "--set wins)");
   }
 
+  // An unknown command is named as such (CLI11 would say only "A subcommand is required").
+  std::string commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands += (commands.empty() ? "" : ", ") + sub->get_name();
+  }
+  if (argc < 2) {
+    std::fprintf(stderr, "ftlab: a command is required (%s); ftlab --help\n", commands.c_str());
+    return kExitBadInput;
+  }
+  bool known = argv[1][0] == '-';
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    known = known || sub->get_name() == argv[1];
+  }
+  if (!known) {
+    std::fprintf(stderr, "ftlab: unknown command '%s' (commands: %s); ftlab --help\n", argv[1],
+                 commands.c_str());
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line: what is wrong, and where help is.
+    std::fprintf(stderr, "ftlab: %s (ftlab %s --help)\n", e.what(),
+                 argc > 1 && argv[1][0] != '-' ? argv[1] : "");
+    return kExitBadInput;
   }
 
   try {
@@ -509,6 +586,13 @@ int Main(int argc, char** argv) {
   } catch (const ftlab::InputError& e) {
     // Bad input (files, scenarios, models, orientations, outputs) is one clear line and exit 2.
     std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder or file the user named cannot be made or read: their input, not our defect.
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "ftlab: out of memory (the input asks for more than this machine has)\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());

@@ -1,5 +1,7 @@
 #include "ik/ik_solver.h"
 
+#include "common/interrupt.h"
+
 #include <ceres/tiny_solver.h>
 #include <ceres/tiny_solver_cost_function_adapter.h>
 
@@ -270,18 +272,23 @@ struct IkSolver::Impl {
   // Stops ceres::Solve as soon as the pose is within tolerance.
   class ToleranceCallback : public ceres::IterationCallback {
    public:
-    ToleranceCallback(Impl* impl, double pos_tol, double ori_tol)
-        : impl_(impl), pos_tol_(pos_tol), ori_tol_(ori_tol) {}
+    ToleranceCallback(Impl* impl, double pos_tol, double ori_tol,
+                      std::chrono::steady_clock::time_point deadline)
+        : impl_(impl), pos_tol_(pos_tol), ori_tol_(ori_tol), deadline_(deadline) {}
     ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
       double pe, oe;
       impl_->Errors(*impl_->target, impl_->q_param, &pe, &oe);
-      return pe <= pos_tol_ && oe <= ori_tol_ ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                              : ceres::SOLVER_CONTINUE;
+      if (pe <= pos_tol_ && oe <= ori_tol_) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      // The time budget and an interrupt end the solve between iterations (best pose kept).
+      return std::chrono::steady_clock::now() > deadline_ || InterruptRequested()
+                 ? ceres::SOLVER_ABORT
+                 : ceres::SOLVER_CONTINUE;
     }
 
    private:
     Impl* impl_;
     double pos_tol_, ori_tol_;
+    std::chrono::steady_clock::time_point deadline_;
   };
 
   // One bounded Ceres problem and one TinySolver per (form, mode), built on first use.
@@ -322,6 +329,9 @@ struct IkSolver::Impl {
   bool WrapIntoLimits(Vec6* q) const {
     for (int i = 0; i < kArmDof; ++i) {
       double& x = (*q)[i];
+      // An unbounded solve toward a target far out of reach can leave angles of 1e12 rad: not
+      // wrapped turn by turn (that loop would run for minutes); the bounded solve takes over.
+      if (!(std::abs(x) < 1e3)) return false;
       while (x > arm.q_max()[i] && x - 2 * M_PI >= arm.q_min()[i]) x -= 2 * M_PI;
       while (x < arm.q_min()[i] && x + 2 * M_PI <= arm.q_max()[i]) x += 2 * M_PI;
       if (x < arm.q_min()[i] || x > arm.q_max()[i]) return false;
@@ -357,6 +367,9 @@ Vec6 IkSolver::NominalPose() const {
 IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("IkOptions: " + why);
+  if (!target.p_BT.allFinite() || !target.R_BT.allFinite()) {
+    throw InputError("IK target has a non-finite position or orientation");
+  }
   const auto start = Clock::now();
   Impl& im = *impl_;
   const PreparedTarget t(target);
@@ -380,8 +393,12 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   so.logging_type = ceres::SILENT;
   so.num_threads = 1;
   so.update_state_every_iteration = true;
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(
+                  std::chrono::duration<double>(options.time_budget_s));
+  so.max_solver_time_in_seconds = options.time_budget_s;
   Impl::ToleranceCallback callback(&im, options.position_tolerance_m,
-                                   options.orientation_tolerance_rad);
+                                   options.orientation_tolerance_rad, deadline);
   so.callbacks.push_back(&callback);
 
   auto& tiny = *pr.tiny;
@@ -410,6 +427,10 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   auto clamp = [&](Vec6 q) { return Vec6(q.cwiseMax(arm_.q_min()).cwiseMin(arm_.q_max())); };
 
   IkResult best;
+  // No pose is "reached" until one is: a solve that only ever gives non-finite angles (a
+  // target at 1e300 m) reports infinite errors, never a pose with zero error.
+  best.position_error_m = INFINITY;
+  best.orientation_error_rad = INFINITY;
   double best_score = INFINITY;
   for (int attempt = 0;; ++attempt) {
     Vec6 q0;
@@ -430,6 +451,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
       inside = q.allFinite() && im.WrapIntoLimits(&q);
     }
     if (!inside) {
+      so.max_solver_time_in_seconds = std::max(1e-6, options.time_budget_s - Seconds(start));
       for (int i = 0; i < kArmDof; ++i) im.q_param[i] = q0[i];
       ceres::Solver::Summary summary;
       ceres::Solve(so, pr.problem.get(), &summary);
@@ -439,7 +461,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
     double pe, oe;
     im.Errors(t, q.data(), &pe, &oe);
     const double score = pe + options.orientation_scale_m * oe;
-    if (score < best_score) {
+    if (q.allFinite() && score < best_score) {
       best_score = score;
       best.q = q;
       best.position_error_m = pe;
@@ -449,11 +471,12 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
                      best.orientation_error_rad <= options.orientation_tolerance_rad;
     best.restarts = attempt;
     if (best.converged || attempt >= options.max_restarts + (seed ? 1 : 0) ||
-        Seconds(start) > options.time_budget_s) {
+        Seconds(start) > options.time_budget_s || InterruptRequested()) {
       break;
     }
   }
   im.target = nullptr;
+  if (InterruptRequested()) throw Interrupted("interrupted while solving the inverse kinematics");
   for (int i = 0; i < kArmDof; ++i) {
     best.at_lower[i] = best.q[i] <= arm_.q_min()[i] + 1e-9;
     best.at_upper[i] = best.q[i] >= arm_.q_max()[i] - 1e-9;

@@ -44,8 +44,7 @@ std::string NowUtc() {
 std::string ReadSmall(int fd) {
   std::string s;
   char buf[512];
-  lseek(fd, 0, SEEK_SET);
-  const ssize_t n = read(fd, buf, sizeof(buf));
+  const ssize_t n = pread(fd, buf, sizeof(buf), 0);
   if (n > 0) s.assign(buf, static_cast<size_t>(n));
   for (char& c : s) {
     if (c == '\n') c = ' ';
@@ -68,7 +67,11 @@ FolderLock::FolderLock(const std::string& dir, const std::string& what) {
   if (fd_ < 0) throw IoError(path + ": cannot create the output folder's lock: " + std::strerror(errno));
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
-    const std::string holder = err == EWOULDBLOCK ? ReadSmall(fd_) : "";
+    std::string holder;
+    // The holder writes its line just after locking: wait for it a little.
+    for (int i = 0; err == EWOULDBLOCK && i < 50 && (holder = ReadSmall(fd_)).empty(); ++i) {
+      usleep(1000);
+    }
     close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK) {
@@ -79,9 +82,9 @@ FolderLock::FolderLock(const std::string& dir, const std::string& what) {
     throw IoError(path + ": cannot lock: " + std::strerror(err));
   }
   const std::string info = "pid " + std::to_string(getpid()) + ": " + what + ", since " + NowUtc() + "\n";
-  if (ftruncate(fd_, 0) == 0) {
-    lseek(fd_, 0, SEEK_SET);
-    (void)!write(fd_, info.data(), info.size());
+  // Written over the last holder's line, then cut to length: never an empty file between.
+  if (pwrite(fd_, info.data(), info.size(), 0) == static_cast<ssize_t>(info.size())) {
+    (void)!ftruncate(fd_, static_cast<off_t>(info.size()));
   }
 }
 

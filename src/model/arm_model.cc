@@ -1,5 +1,7 @@
 #include "model/arm_model.h"
 
+#include "io/input_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -44,6 +46,7 @@ ArmModel ArmModel::Load(const ArmNames& names) {
     // Compiled models are kept per file (keyed by path, size and modification time) and each
     // caller gets a copy (0.1 ms instead of 3-6 ms for compiling), so the variants of a sweep do
     // not queue behind one another at the compiler.
+    CheckInputFile(names.mjcf, 64 * kMiB, "MJCF model");  // MuJoCo would read a device forever
     static std::mutex load_mutex;
     static std::map<std::string, std::pair<std::string, std::shared_ptr<mjModel>>> cache;
     std::lock_guard<std::mutex> lock(load_mutex);
@@ -63,7 +66,8 @@ ArmModel ArmModel::Load(const ArmNames& names) {
     }
   }
   if (!m) {
-    throw ModelError(names.mjcf + ": cannot load MJCF: " + (error[0] ? error : "unknown error"));
+    throw ModelError(names.mjcf + ": cannot load MJCF: " +
+                     (error[0] ? FoldLines(error) : std::string("unknown error")));
   }
   return FromModel(MjModelPtr(m), names, names.mjcf);
 }

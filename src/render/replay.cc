@@ -1,5 +1,7 @@
 #include "render/replay.h"
 
+#include "io/input_file.h"
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -114,6 +116,7 @@ int RunSeries::Col(const std::string& name) const {
 }
 
 RunSeries ReadRunSeries(const std::string& csv_path) {
+  CheckInputFile(csv_path, 8192 * kMiB, "run's timeseries.csv (is this a finished run folder?)");
   std::ifstream in(csv_path);
   if (!in) throw IoError(csv_path + ": cannot open (is this a finished run folder?)");
   RunSeries s;
@@ -122,6 +125,9 @@ RunSeries ReadRunSeries(const std::string& csv_path) {
   std::stringstream hs(line);
   for (std::string c; std::getline(hs, c, ',');) s.names.push_back(c);
   while (std::getline(in, line)) {
+    if (s.rows.size() % 512 == 0 && InterruptRequested()) {
+      throw Interrupted("interrupted while reading " + csv_path);
+    }
     std::vector<double> row;
     row.reserve(s.names.size());
     const char* p = line.c_str();
@@ -143,6 +149,7 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
   const auto start = Clock::now();
   KeepLargeAllocationsInHeap();  // llvmpipe's per-frame blocks: no page faults each frame
   Replayer rp(run_dir, spec);
+  if (InterruptRequested()) throw Interrupted("rendering interrupted before the first frame");
   std::unique_ptr<FfmpegWriter> video, frames;
   if (!outputs.video_path.empty()) {
     video = std::make_unique<FfmpegWriter>(FfmpegWriter::Kind::kMp4, outputs.video_path,

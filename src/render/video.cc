@@ -55,6 +55,7 @@ FfmpegWriter::~FfmpegWriter() {
     {
       std::lock_guard<std::mutex> lock(mu_);
       closing_ = true;
+      queue_.clear();  // abandoned (an error or an interrupt): the frames not yet sent are dropped
     }
     cv_.notify_all();
     if (worker_.joinable()) worker_.join();

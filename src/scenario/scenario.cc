@@ -1,6 +1,9 @@
 #include "scenario/scenario.h"
 
+#include "io/input_file.h"
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -381,11 +384,7 @@ namespace {
 // Reads and parses a YAML file (`what` names it in errors: "scenario", "overrides"): text only,
 // within the size/nesting guard, syntax errors as file:line:col.
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open " + what + " file");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
+  const std::string s = ReadInputFile(path, 16 * kMiB, what);
   if (s.find('\0') != std::string::npos) {
     throw ScenarioError(path + ": not a text file (contains NUL bytes)");
   }
@@ -481,6 +480,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
 
   s.duration = top.Number("duration", std::nullopt, Range{0.0, 1e6, true});
+  // Bounded work: the physics steps must be countable (and a day's worth at most), never an
+  // overflowed count that runs zero steps and "passes".
+  constexpr double kMaxSteps = 1e9;
+  if (s.duration / s.timestep > kMaxSteps) {
+    char what[160];
+    std::snprintf(what, sizeof(what),
+                  "%.6g s at physics.timestep %.6g s is %.3g physics steps; at most %.0e (a "
+                  "longer timestep or a shorter run)",
+                  s.duration, s.timestep, s.duration / s.timestep, kMaxSteps);
+    top.Fail("duration", what);
+  }
+  if (std::lround(s.duration / s.timestep) < 1) {
+    top.Fail("duration", "is shorter than one physics step (" + std::to_string(s.timestep) + " s)");
+  }
 
   {
     MapReader i = top.Map("initial");

@@ -1,5 +1,7 @@
 #include "sim/batch.h"
 
+#include "io/input_file.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -176,8 +178,7 @@ constexpr const char* kPartFormat = "ftlab-sweep-part/1";
 // FNV-1a over the scenario file's bytes, the axes and the overrides: parts of one sweep agree.
 std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
                              const std::vector<std::string>& sets) {
-  std::ifstream in(file, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string text = ReadInputFile(file, 16 * kMiB, "scenario");
   for (const auto& a : axes) {
     text += '\0' + a.key;
     for (const auto& v : a.values) text += '\1' + v;
@@ -240,8 +241,7 @@ SweepTable MergeSweepParts(const std::string& dir) {
   for (const std::string& f : files) {
     nlohmann::json doc;
     try {
-      std::ifstream in(f, std::ios::binary);
-      doc = nlohmann::json::parse(in);
+      doc = nlohmann::json::parse(ReadInputFile(f, 1024 * kMiB, "sweep part"));
       if (doc.value("format", "") != kPartFormat) throw std::runtime_error("not a sweep part");
       const int k = doc.at("shard").at(0).get<int>(), nn = doc.at("shard").at(1).get<int>();
       if (fingerprint.empty()) {

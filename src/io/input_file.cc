@@ -1,0 +1,82 @@
+#include "io/input_file.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "common/interrupt.h"
+
+namespace ftlab {
+namespace {
+
+std::string Size(size_t bytes) {
+  return bytes >= kMiB ? std::to_string(bytes / kMiB) + " MiB" : std::to_string(bytes) + " bytes";
+}
+
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) close(fd);
+  }
+};
+
+}  // namespace
+
+std::string ReadInputFile(const std::string& path, size_t max_bytes, const std::string& what) {
+  // Non-blocking open: a FIFO without a writer does not hang here.
+  Fd f{open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (f.fd < 0) throw IoError(path + ": cannot open " + what + " file: " + std::strerror(errno));
+  struct stat st {};
+  if (fstat(f.fd, &st) != 0) throw IoError(path + ": cannot stat: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw IoError(path + ": is a folder, expected a " + what + " file");
+  if (S_ISREG(st.st_mode) && static_cast<size_t>(st.st_size) > max_bytes) {
+    throw IoError(path + ": " + what + " file is " + Size(st.st_size) + ", more than the " +
+                  Size(max_bytes) + " a " + what + " may have");
+  }
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = read(f.fd, buf, sizeof(buf));
+    if (n > 0) {
+      out.append(buf, static_cast<size_t>(n));
+      if (out.size() > max_bytes) {
+        throw IoError(path + ": " + what + " input is more than the " + Size(max_bytes) +
+                      " a " + what + " may have (a device or a pipe that does not end?)");
+      }
+      continue;
+    }
+    if (n == 0) break;
+    if (errno == EINTR) {
+      if (InterruptRequested()) throw Interrupted("interrupted while reading " + path);
+      continue;
+    }
+    if (errno == EAGAIN || errno == EWOULDBLOCK) {  // a pipe with nothing yet
+      pollfd p{f.fd, POLLIN, 0};
+      poll(&p, 1, 100);
+      if (InterruptRequested()) throw Interrupted("interrupted while reading " + path);
+      continue;
+    }
+    throw IoError(path + ": cannot read " + what + " file: " + std::strerror(errno));
+  }
+  return out;
+}
+
+void CheckInputFile(const std::string& path, size_t max_bytes, const std::string& what) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) {
+    throw IoError(path + ": cannot open " + what + " file: " + std::strerror(errno));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw IoError(path + ": is no regular file, expected a " + what + " file");
+  }
+  if (static_cast<size_t>(st.st_size) > max_bytes) {
+    throw IoError(path + ": " + what + " file is " + Size(st.st_size) + ", more than the " +
+                  Size(max_bytes) + " a " + what + " may have");
+  }
+}
+
+}  // namespace ftlab
