@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace ftlab {
@@ -73,6 +74,44 @@ void CheckDrivesAgainstModel(const Scenario& s, const ArmModel& arm) {
 
 }  // namespace
 
+namespace {
+
+// A start pose whose arm is inside the floor or the workpiece would "diverge" at the first step
+// with a 30 kN sensor overload and no hint about the start: refused here, naming the geoms.
+// (Contacts of a fixture's weld, engaged at the start, are left to it.)
+void CheckInitialPenetration(const Scenario& s, const ArmModel& arm, const Vec6& q0) {
+  constexpr double kMaxPenetration = 0.002;  // m: deeper than any resting contact's
+  const mjModel* m = arm.model();
+  MjDataPtr d = arm.MakeData();
+  for (int i = 0; i < kArmDof; ++i) d->qpos[arm.qpos_adr(i)] = q0[i];
+  mj_kinematics(m, d.get());
+  mj_collision(m, d.get());
+  const int weld = s.fixture.empty() ? -1 : mj_name2id(m, mjOBJ_EQUALITY, s.fixture.c_str());
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    if (con.dist > -kMaxPenetration) continue;
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    if (weld >= 0) {
+      const int w1 = m->eq_obj1id[weld], w2 = m->eq_obj2id[weld];
+      if (b1 == w1 || b1 == w2 || b2 == w1 || b2 == w2) continue;
+    }
+    auto name = [&](int g) {
+      const char* n = mj_id2name(m, mjOBJ_GEOM, g);
+      const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+      return std::string(n ? n : "geom " + std::to_string(g)) + " (body " + (b ? b : "?") + ")";
+    };
+    char depth[32];
+    std::snprintf(depth, sizeof(depth), "%.1f mm", -con.dist * 1e3);
+    throw ScenarioError((s.initial_pose ? s.initial_pose->where + ": initial.pose"
+                                        : s.file + ": initial.q") +
+                        ": the start pose puts " + name(con.geom1) + " " + depth + " inside " +
+                        name(con.geom2) + "; expected the arm clear of the floor and the "
+                        "workpiece at the start (back the pose off along the tool axis)");
+  }
+}
+
+}  // namespace
+
 RunPlan PlanScenario(const Scenario& s) {
   RunPlan plan(ArmModel::Load(s.model));
   const ArmModel& arm = plan.arm;
@@ -135,6 +174,7 @@ RunPlan PlanScenario(const Scenario& s) {
     }
   };
   check_limits(plan.q0, "initial.q");
+  CheckInitialPenetration(s, arm, plan.q0);
   for (size_t k = 0; k < s.phases.size(); ++k) {
     if (plan.phases[k].target_q) {
       check_limits(*plan.phases[k].target_q, "phases." + std::to_string(k) + ".target_q");

@@ -384,7 +384,7 @@ namespace {
 // Reads and parses a YAML file (`what` names it in errors: "scenario", "overrides"): text only,
 // within the size/nesting guard, syntax errors as file:line:col.
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
-  const std::string s = ReadInputFile(path, 16 * kMiB, what);
+  const std::string s = ReadInputFile(path, kMiB, what);
   if (s.find('\0') != std::string::npos) {
     throw ScenarioError(path + ": not a text file (contains NUL bytes)");
   }

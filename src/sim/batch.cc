@@ -31,6 +31,14 @@ int RunVariant(const std::string& file, const std::vector<std::string>& sets, Ru
     return out->ExitCode();
   } catch (const InputError& e) {
     *message = e.what();
+  } catch (const Interrupted& e) {
+    // On a worker thread: ends this variant (the batch stops at the next one), never the
+    // process through std::terminate.
+    *message = e.what();
+    return 128 + (InterruptSignal() ? InterruptSignal() : 2);
+  } catch (const std::exception& e) {
+    *message = std::string("internal error: ") + e.what();
+    return 3;
   }
   return 2;
 }
@@ -178,7 +186,7 @@ constexpr const char* kPartFormat = "ftlab-sweep-part/1";
 // FNV-1a over the scenario file's bytes, the axes and the overrides: parts of one sweep agree.
 std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
                              const std::vector<std::string>& sets) {
-  std::string text = ReadInputFile(file, 16 * kMiB, "scenario");
+  std::string text = ReadInputFile(file, kMiB, "scenario");
   for (const auto& a : axes) {
     text += '\0' + a.key;
     for (const auto& v : a.values) text += '\1' + v;

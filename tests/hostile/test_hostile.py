@@ -328,3 +328,41 @@ def test_every_command_honours_its_budget():
     p = ftlab("validate", HOLD, "--set", "initial={pose: {position: [1e6, 0, 0], orientation: "
               "{form: rpy, values: [0, 0, 0]}}}")
     assert p.returncode == 2 and time.monotonic() - t0 < 10
+
+
+def test_a_start_pose_inside_the_workpiece_or_the_floor_is_refused_before_simulating():
+    fig4 = os.path.join(SRC, "scenarios", "fig4_force.yaml")
+    cases = [(fig4, "initial.pose.position=[0.56, 0.0, 0.30]", "inside workpiece"),
+             (fig4, "initial.pose.position=[0.555, 0.0, 0.30]", "inside workpiece"),
+             (HOLD, "initial.q_deg=[0, 30, 0, 0, 0, 0]", "floor"),
+             (HOLD, "initial.q_deg=[0, 0, 150, 0, 0, 0]", "inside")]
+    for scenario, override, expect in cases:
+        for cmd in ("validate", "run"):
+            t0 = time.monotonic()
+            err = one_clear_line(ftlab(cmd, scenario, "--set", override, "--out", "/tmp/ftlab_never"
+                                       ) if cmd == "run" else ftlab(cmd, scenario, "--set", override))
+            assert expect in err and "start pose" in err, err
+            assert time.monotonic() - t0 < 5
+    assert not os.path.exists("/tmp/ftlab_never")
+
+
+@pytest.mark.parametrize("args", [
+    ["check", "--jobs", "2"],
+    ["sweep", FIG3, "--vary", "duration=5,6,7,8", "--jobs", "2", "--out", "{tmp}/sw"],
+    ["tune", os.path.join(SRC, "scenarios", "fig4_force.yaml"), "--loop", "force", "--out",
+     "{tmp}/g.yaml"],
+    ["render", "{tmp}/run"],
+], ids=["check", "sweep", "tune", "render"])
+def test_every_long_command_stops_within_half_a_second_of_sigterm(args, tmp_path):
+    assert ftlab("run", HOLD, "--out", str(tmp_path / "run"), "--set", "duration=1.0").returncode == 0
+    for delay in (0.1, 0.3, 0.6):
+        p = subprocess.Popen([FTLAB, *[a.replace("{tmp}", str(tmp_path)) for a in args]], cwd=SRC,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        t0 = time.monotonic()
+        p.send_signal(signal.SIGTERM)
+        rc = p.wait(timeout=10)
+        assert time.monotonic() - t0 < 0.5 or rc in (0, 1), (args[0], delay, rc)
+        assert rc in (143, 0, 1), (args[0], delay, rc, p.stderr.read())
+    assert not (tmp_path / "g.yaml").exists() or (tmp_path / "g.yaml").stat().st_size > 0
+    verify(str(tmp_path / "run"))
