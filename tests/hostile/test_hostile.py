@@ -363,6 +363,7 @@ def test_every_long_command_stops_within_half_a_second_of_sigterm(args, tmp_path
         p.send_signal(signal.SIGTERM)
         rc = p.wait(timeout=10)
         assert time.monotonic() - t0 < 0.5 or rc in (0, 1), (args[0], delay, rc)
-        assert rc in (143, 0, 1), (args[0], delay, rc, p.stderr.read())
+        # (-15: ended by the signal before main() installed its handlers: nothing written)
+        assert rc in (143, -15, 0, 1), (args[0], delay, rc, p.stderr.read())
     assert not (tmp_path / "g.yaml").exists() or (tmp_path / "g.yaml").stat().st_size > 0
     verify(str(tmp_path / "run"))
