@@ -59,7 +59,7 @@ def save(fig, out_dir, name):
     return path
 
 
-def plot_run(run_dir):
+def plot_run(run_dir, out=None):
     cols = read_csv(os.path.join(run_dir, "timeseries.csv"))
     metrics = {}
     mpath = os.path.join(run_dir, "metrics.json")
@@ -67,7 +67,7 @@ def plot_run(run_dir):
         with open(mpath) as f:
             metrics = json.load(f).get("metrics", {})
     t_loads = [p["t_load_s"] for p in metrics.get("force_phases", []) if p.get("t_load_s") is not None]
-    out = os.path.join(run_dir, "plots")
+    out = out or os.path.join(run_dir, "plots")
     os.makedirs(out, exist_ok=True)
     t = cols["t"]
     written = []
@@ -128,7 +128,7 @@ def plot_run(run_dir):
     return written
 
 
-def plot_sweep(sweep_dir):
+def plot_sweep(sweep_dir, out=None):
     with open(os.path.join(sweep_dir, "sweep.csv"), newline="") as f:
         reader = csv.DictReader(f)
         rows = list(reader)
@@ -139,7 +139,7 @@ def plot_sweep(sweep_dir):
                                               "settling_time_s", "disturbance_peak_N",
                                               "disturbance_peak_Nm"))]
     wanted = [c for c in wanted if any(r[c] for r in rows)]
-    out = os.path.join(sweep_dir, "plots")
+    out = out or os.path.join(sweep_dir, "plots")
     os.makedirs(out, exist_ok=True)
     n = max(1, len(wanted))
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.8 * n + 1), sharex=True, squeeze=False)
@@ -153,6 +153,56 @@ def plot_sweep(sweep_dir):
     return [save(fig, out, "sweep.png")]
 
 
+def replace_plots(d, plot):
+    """Plots into a published run folder as ftlab render does (README "Outputs"): under the
+    folder's lock, into a temporary folder beside plots/, swapped in whole, and the manifest's
+    entries for plots/ recomputed."""
+    import ctypes
+    import fcntl
+    import hashlib
+    import shutil
+    import time
+
+    d = os.path.normpath(d)
+    lock_path = os.path.join(os.path.dirname(d) or ".", "." + os.path.basename(d) + ".lock")
+    lock = os.open(lock_path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(lock, 512, 0).decode(errors="replace").strip()
+        raise OSError("output folder '%s' is in use by another ftlab (%s)" % (d, holder))
+    fresh = os.path.join(d, ".plots.%d.partial" % os.getpid())
+    final = os.path.join(d, "plots")
+    try:
+        written = [p.replace(fresh, final) for p in plot(d, fresh)]
+        libc = ctypes.CDLL(None, use_errno=True)
+        at_fdcwd, rename_exchange = -100, 2
+        if os.path.isdir(final) and libc.renameat2(at_fdcwd, fresh.encode(), at_fdcwd,
+                                                   final.encode(), rename_exchange) == 0:
+            shutil.rmtree(fresh)  # now the old plots
+        else:
+            shutil.rmtree(final, ignore_errors=True)
+            os.rename(fresh, final)
+    finally:
+        shutil.rmtree(fresh, ignore_errors=True)
+    with open(os.path.join(d, "manifest.json")) as f:
+        manifest = json.load(f)
+    files = [e for e in manifest["files"] if not e["path"].startswith("plots/")]
+    for name in sorted(os.listdir(final)):
+        with open(os.path.join(final, name), "rb") as f:
+            data = f.read()
+        files.append({"path": "plots/" + name, "sha256": hashlib.sha256(data).hexdigest(),
+                      "size": len(data)})
+    manifest["files"] = sorted(files, key=lambda e: e["path"])
+    manifest["updated"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    tmp = os.path.join(d, "manifest.json.%d.partial" % os.getpid())
+    with open(tmp, "w") as f:
+        f.write(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    os.rename(tmp, os.path.join(d, "manifest.json"))
+    os.close(lock)
+    return written
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
@@ -162,10 +212,11 @@ def main():
         print(__doc__.strip())
         return 0
     try:
-        if os.path.exists(os.path.join(d, "sweep.csv")):
-            written = plot_sweep(d)
+        plot = plot_sweep if os.path.exists(os.path.join(d, "sweep.csv")) else plot_run
+        if os.path.exists(os.path.join(d, "manifest.json")):
+            written = replace_plots(d, plot)  # a published folder: under its lock
         else:
-            written = plot_run(d)
+            written = plot(d)  # a staging folder (ftlab run --plots) or an older folder
     except (OSError, KeyError, ValueError) as e:
         print("plot_run.py: %s: %s" % (d, e), file=sys.stderr)
         return 2

@@ -110,7 +110,7 @@ def test_render_and_sweep_wait_for_no_one_but_never_mix(tmp_path):
     assert ftlab("run", HOLD, "--out", out, "--set", "duration=0.2", "--set",
                  "loads=[]").returncode == 1
     # A long run holds the folder; a render into it fails at once, naming the holder.
-    p = subprocess.Popen([FTLAB, "run", HOLD, "--out", out, "--set", "duration=30"], cwd=SRC,
+    p = subprocess.Popen([FTLAB, "run", HOLD, "--out", out, "--set", "duration=3000"], cwd=SRC,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         for _ in range(200):
@@ -123,6 +123,9 @@ def test_render_and_sweep_wait_for_no_one_but_never_mix(tmp_path):
         assert "is in use by another ftlab" in one_clear_line(r)
         s = ftlab("sweep", HOLD, "--vary", "duration=0.1,0.2", "--out", out)
         assert "is in use by another ftlab" in one_clear_line(s)
+        pl = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts", "plot_run.py"), out],
+                            capture_output=True, text=True)
+        assert pl.returncode == 2 and "is in use by another ftlab" in pl.stderr, pl.stderr
     finally:
         p.send_signal(signal.SIGTERM)
         p.wait(timeout=5)
@@ -134,6 +137,13 @@ def test_render_and_sweep_wait_for_no_one_but_never_mix(tmp_path):
     after = {e["path"]: e["sha256"] for e in verify(out)["files"]}
     assert {k: v for k, v in after.items() if not k.startswith("frames/")} == before
     assert any(k.startswith("frames/") for k in after)
+    # So does plotting (scripts/plot_run.py on a published folder).
+    pl = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts", "plot_run.py"), out],
+                        capture_output=True, text=True)
+    assert pl.returncode == 0, pl.stderr
+    plotted = {e["path"]: e["sha256"] for e in verify(out)["files"]}
+    assert {k: v for k, v in plotted.items() if not k.startswith("plots/")} == after
+    assert any(k.startswith("plots/") for k in plotted)
 
 
 def test_a_rerun_removes_the_earlier_runs_artifacts_but_keeps_a_users_files(tmp_path):
