@@ -332,6 +332,15 @@ void CheckYamlShape(const std::string& path, const std::string& text) {
     throw ScenarioError(path + ": " + std::to_string(text.size()) +
                         " bytes; expected a scenario of at most 1 MiB");
   }
+  if (const size_t bad = FirstInvalidUtf8(text); bad != std::string::npos) {
+    const size_t line_no = 1 + std::count(text.begin(), text.begin() + bad, '\n');
+    const size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const size_t col = bad - (line_start == std::string::npos || bad == 0 ? 0 : line_start + 1) + 1;
+    char byte[8];
+    std::snprintf(byte, sizeof(byte), "0x%02X", static_cast<unsigned char>(text[bad]));
+    throw ScenarioError(path + ":" + std::to_string(line_no) + ":" + std::to_string(col) +
+                        ": not UTF-8 text (byte " + byte + "); a scenario is UTF-8");
+  }
   int depth = 0, line = 1;
   size_t col = 0;
   bool in_quote = false, leading = true;

@@ -1,5 +1,7 @@
 #include "scenario/yaml_reader.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -385,6 +387,12 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* 
     if (part.empty()) throw ScenarioError("--set " + assignment + ": empty key in '" + path + "'");
     parts.push_back(part);
   }
+  if (const size_t bad = FirstInvalidUtf8(assignment); bad != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof(byte), "0x%02X", static_cast<unsigned char>(assignment[bad]));
+    throw ScenarioError("--set " + path + "=...: not UTF-8 text (byte " + byte + " at " +
+                        std::to_string(bad + 1) + "); scenario values are UTF-8");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
@@ -393,6 +401,36 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* 
   }
   SetAt(root, parts, 0, value, assignment);
   if (path_out) *path_out = path;
+}
+
+size_t FirstInvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    size_t len = 0;
+    unsigned cp = 0, min = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2, cp = c & 0x1F, min = 0x80;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3, cp = c & 0x0F, min = 0x800;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4, cp = c & 0x07, min = 0x10000;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (size_t k = 1; k < len; ++k) {
+      if ((b[i + k] & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+    i += len;
+  }
+  return std::string::npos;
 }
 
 }  // namespace ftlab

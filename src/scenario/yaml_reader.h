@@ -105,6 +105,10 @@ class MapReader {
 /// keys. Throws ScenarioError for a malformed assignment or an index past a list's end.
 void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* path_out);
 
+/// Index of the first byte of `text` that is not well-formed UTF-8 (overlong forms, surrogates
+/// and code points beyond U+10FFFF included), or std::string::npos if it all is.
+size_t FirstInvalidUtf8(const std::string& text);
+
 /// Levenshtein edit distance (for "did you mean" suggestions).
 size_t EditDistance(const std::string& a, const std::string& b);
 

@@ -377,3 +377,29 @@ def test_every_long_command_stops_within_half_a_second_of_sigterm(args, tmp_path
         assert rc in (143, -15, 0, 1), (args[0], delay, rc, p.stderr.read())
     assert not (tmp_path / "g.yaml").exists() or (tmp_path / "g.yaml").stat().st_size > 0
     verify(str(tmp_path / "run"))
+
+
+def test_text_that_is_not_utf8_is_refused_naming_the_place(tmp_path):
+    with open(HOLD, "rb") as f:
+        text = f.read().replace(b"../mjcf/", os.path.join(SRC, "mjcf").encode() + b"/")
+    cases = {
+        "name": text.replace(b"name: hold", b'name: "ab\xffcd"'),
+        "description": text.replace(b"description: ", b"description: \xc0\xaf "),  # overlong
+        "key": text.replace(b"duration: 1.5", b"dur\xe2\x82ation: 1.5"),  # truncated sequence
+        "comment": text.replace(b"# N*m/rad", b"# \xed\xa0\x80"),  # a surrogate
+        "load name": text.replace(b"name: push", b"name: pu\xf8sh"),
+    }
+    tried = 0
+    for what, data in cases.items():
+        path = tmp_path / (what.replace(" ", "_") + ".yaml")
+        path.write_bytes(data)
+        for args in (["validate", str(path)], ["run", str(path), "--out", str(tmp_path / "o")]):
+            err = one_clear_line(ftlab(*args))
+            assert "not UTF-8 text" in err and str(path) in err, (what, err)
+            tried += 1
+    for value in (b"name=ab\xffc", b"description=\xc3", b"loads.0.name=\xf4\x90\x80\x80"):
+        p = subprocess.run([FTLAB.encode(), b"run", HOLD.encode(), b"--set", value], cwd=SRC,
+                           capture_output=True)
+        assert p.returncode == 2 and b"not UTF-8 text" in p.stderr, p.stderr
+        tried += 1
+    assert tried == 13 and not (tmp_path / "o").exists()
