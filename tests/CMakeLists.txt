@@ -93,5 +93,12 @@ endif()
 add_test(NAME hostile_tests
          COMMAND ${FTLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/hostile
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(hostile_tests PROPERTIES TIMEOUT 900 ENVIRONMENT
-  "FTLAB_BINARY=$<TARGET_FILE:ftlab>;FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws")
+# Alone (RUN_SERIAL): its stop-within-0.5-s checks time the program, not a machine that other
+# tests keep busy; under ASan/UBSan (code 2-3x slower) the bound is 1.5 s.
+if(FTLAB_SANITIZE)
+  set(FTLAB_STOP_S 1.5)
+else()
+  set(FTLAB_STOP_S 0.5)
+endif()
+set_tests_properties(hostile_tests PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE ENVIRONMENT
+  "FTLAB_BINARY=$<TARGET_FILE:ftlab>;FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws;FTLAB_STOP_S=${FTLAB_STOP_S}")

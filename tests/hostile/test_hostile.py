@@ -5,7 +5,8 @@ file system, and bounds on work. Each class is checked on more cases than the is
 
 Manifests are verified here with hashlib, sharing no code with ftlab's. Run by ctest
 (hostile_tests) in the Release and the ASan/UBSan builds: FTLAB_BINARY names the binary,
-FTLAB_HOSTILE_REPEAT the repetitions of the concurrency test (default 5; the closing note's 50).
+FTLAB_HOSTILE_REPEAT the repetitions of the concurrency test (default 5; the closing note's 50),
+FTLAB_STOP_S the time a signalled command may take to stop (0.5 s; 1.5 s under ASan/UBSan).
 """
 import hashlib
 import json
@@ -22,6 +23,7 @@ import pytest
 SRC = os.environ.get("FTLAB_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 FTLAB = os.environ.get("FTLAB_BINARY", os.path.join(SRC, "build", "ftlab"))
 REPEAT = int(os.environ.get("FTLAB_HOSTILE_REPEAT", "5"))
+STOP_S = float(os.environ.get("FTLAB_STOP_S", "0.5"))  # 1.5 under ASan/UBSan
 HOLD = os.path.join(SRC, "scenarios", "hold.yaml")
 FIG3 = os.path.join(SRC, "scenarios", "fig3_positioning.yaml")
 ARTIFACTS = {"timeseries.csv", "metrics.json", "scenario.yaml", "manifest.json", "video.mp4",
@@ -217,7 +219,7 @@ def test_signals_during_every_phase_stop_within_half_a_second(sig, tmp_path):
             p.kill()
             raise AssertionError(f"ignored signal {sig} at {delay} s")
         stopped = time.monotonic() - t0
-        assert stopped < 0.5 or rc in (0, 1), (delay, stopped, rc)
+        assert stopped < STOP_S or rc in (0, 1), (delay, stopped, rc)
         # (-sig: killed by the signal before main() installed its handlers, nothing written)
         assert rc in (128 + sig, -sig, 0, 1), (delay, rc, p.stderr.read())
         m = verify(out)
@@ -372,7 +374,7 @@ def test_every_long_command_stops_within_half_a_second_of_sigterm(args, tmp_path
         t0 = time.monotonic()
         p.send_signal(signal.SIGTERM)
         rc = p.wait(timeout=10)
-        assert time.monotonic() - t0 < 0.5 or rc in (0, 1), (args[0], delay, rc)
+        assert time.monotonic() - t0 < STOP_S or rc in (0, 1), (args[0], delay, rc)
         # (-15: ended by the signal before main() installed its handlers: nothing written)
         assert rc in (143, -15, 0, 1), (args[0], delay, rc, p.stderr.read())
     assert not (tmp_path / "g.yaml").exists() or (tmp_path / "g.yaml").stat().st_size > 0
