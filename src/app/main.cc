@@ -60,16 +60,22 @@ std::string FormNames() {
   return s;
 }
 
-double ParseNumber(const std::string& text) {
+// True if all of `text` is one finite number (into *x).
+bool ToFiniteNumber(const std::string& text, double* x) {
   size_t used = 0;
-  double x = 0.0;
   try {
-    x = std::stod(text, &used);
+    *x = std::stod(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return false;
   }
-  if (used != text.size() || !std::isfinite(x)) {
-    throw ftlab::InputError("'" + text + "' is not a finite number");
+  return used == text.size() && std::isfinite(*x);
+}
+
+// An --orient value of `ik` (its values come as strings after the form name).
+double ParseNumber(const std::string& text) {
+  double x = 0.0;
+  if (!ToFiniteNumber(text, &x)) {
+    throw ftlab::InputError("--orient: '" + text + "' is not a finite number");
   }
   return x;
 }
@@ -120,15 +126,8 @@ CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool integer) {
   }
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        size_t used = 0;
         double x = 0.0;
-        try {
-          x = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        const bool ok = used == text.size() && std::isfinite(x) &&
-                        (lo_open ? x > lo : x >= lo) && x <= hi &&
+        const bool ok = ToFiniteNumber(text, &x) && (lo_open ? x > lo : x >= lo) && x <= hi &&
                         (!integer || x == std::floor(x));
         return ok ? std::string() : "expected " + range + ", got '" + text + "'";
       },
