@@ -56,7 +56,15 @@ ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)
 add_dependencies(cli_tests ftlab)
 
 # Regression: every shipped scenario against its expect: bounds, through the CLI.
-add_test(NAME ftlab_check COMMAND ftlab check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# In the Release build also against the stored baselines (tests/baselines: every metric within
+# its tolerance), with a JUnit report; the ASan build (-O2, another rounding) checks bounds only.
+if(FTLAB_SANITIZE)
+  add_test(NAME ftlab_check COMMAND ftlab check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME ftlab_check
+           COMMAND ftlab check --baseline tests/baselines --junit ${CMAKE_BINARY_DIR}/check-junit.xml
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
 
 ftlab_add_test(render_tests render/render_test.cc LIBS ftlab_render)
 add_dependencies(render_tests ftlab)

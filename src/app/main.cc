@@ -23,7 +23,9 @@
 #include "ik/ik_json.h"
 #include "ik/ik_solver.h"
 #include "io/atomic_file.h"
+#include "io/input_file.h"
 #include "io/run_folder.h"
+#include "metrics/baseline.h"
 #include "orientation/orientation_json.h"
 #include "orientation/rotation.h"
 #include "scenario/scenario.h"
@@ -137,6 +139,57 @@ const CLI::Validator kPositive = NumberIn(0, INFINITY, true, false);
 const CLI::Validator kFinite = NumberIn(-INFINITY, INFINITY, false, false);
 const CLI::Validator kJobs = NumberIn(1, 4096, false, true);
 const CLI::Validator kPixels = NumberIn(1, 16384, false, true);
+
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// `ftlab check`'s outcomes as JUnit XML: one test case per scenario, a failure naming every
+// failed bound, failure that is no bound, and baseline difference.
+std::string JunitXml(const std::vector<ftlab::CheckOutcome>& outcomes,
+                     const std::vector<std::vector<ftlab::BaselineDiff>>& diffs,
+                     const std::vector<std::string>& notes) {
+  int failures = 0;
+  for (const auto& o : outcomes) failures += o.exit_code != 0;
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
+  x += "  <testsuite name=\"ftlab check\" tests=\"" + std::to_string(outcomes.size()) +
+       "\" failures=\"" + std::to_string(failures) + "\">\n";
+  for (size_t i = 0; i < outcomes.size(); ++i) {
+    const auto& o = outcomes[i];
+    x += "    <testcase classname=\"ftlab.check\" name=\"" + XmlEscape(o.file) + "\"";
+    if (o.exit_code == 0) {
+      x += "/>\n";
+      continue;
+    }
+    std::string text;
+    for (const auto& c : o.checks) {
+      if (!c.pass) {
+        text += "expect " + c.bound.metric + ": " + (c.value ? Num(*c.value) : "null") + ", bound " +
+                BoundText(c.bound) + "\n";
+      }
+    }
+    if (!o.message.empty()) text += o.message + "\n";
+    if (!notes[i].empty()) text += notes[i] + "\n";
+    for (const auto& d : diffs[i]) {
+      text += "  " + d.metric + ": baseline " + d.baseline + ", now " + d.now + " (" + d.change + ")\n";
+    }
+    const std::string first = text.substr(0, text.find('\n'));
+    x += ">\n      <failure message=\"" + XmlEscape(first) + "\" type=\"exit " +
+         std::to_string(o.exit_code) + "\">" + XmlEscape(text) + "</failure>\n    </testcase>\n";
+  }
+  x += "  </testsuite>\n</testsuites>\n";
+  return x;
+}
 
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
@@ -254,6 +307,13 @@ int Main(int argc, char** argv) {
   check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
+  std::string baseline_dir, junit_path;
+  bool update_baseline = false;
+  check->add_option("--baseline", baseline_dir,
+                    "Also compare every metric with DIR/<scenario>.json (per-metric tolerances)");
+  check->add_flag("--update-baseline", update_baseline,
+                  "Rewrite the --baseline files from this run (keeping their tolerances)");
+  check->add_option("--junit", junit_path, "Write a JUnit XML report to FILE");
 
   std::string sweep_path;
   std::vector<std::string> vary;
@@ -490,8 +550,11 @@ int Main(int argc, char** argv) {
                                    (check_paths.empty() ? default_dir : check_paths[0]) +
                                    ": nothing to check");
       }
+      if (update_baseline && baseline_dir.empty()) {
+        throw ftlab::ScenarioError("check: --update-baseline needs --baseline DIR");
+      }
       ftlab::Progress progress("check", static_cast<long>(files.size()));
-      const auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
+      auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
       progress.Done();
       if (ftlab::InterruptRequested()) throw ftlab::Interrupted("check interrupted");
       int worst = 0;
@@ -504,6 +567,53 @@ int Main(int argc, char** argv) {
         }
         if (!o.message.empty()) std::printf("%-34s %s\n", o.file.c_str(), o.message.c_str());
         worst = std::max(worst, o.exit_code);
+      }
+      // Baselines: every metric against the stored run, within the tolerances stored with it.
+      std::vector<std::vector<ftlab::BaselineDiff>> diffs(outcomes.size());
+      std::vector<std::string> baseline_notes(outcomes.size());
+      for (size_t i = 0; i < outcomes.size() && !baseline_dir.empty(); ++i) {
+        auto& o = outcomes[i];
+        if (o.scenario.empty() || o.metrics.is_null()) continue;  // did not run: already failed
+        const std::string file = baseline_dir + "/" + o.scenario + ".json";
+        nlohmann::json previous;
+        if (std::filesystem::exists(file)) {
+          try {
+            previous = nlohmann::json::parse(ftlab::ReadInputFile(file, 64 * ftlab::kMiB, "baseline"));
+          } catch (const nlohmann::json::exception& e) {
+            throw ftlab::IoError(file + ": not a baseline (JSON): " + e.what());
+          }
+        }
+        if (update_baseline) {
+          ftlab::MakeDirectories(baseline_dir);
+          ftlab::WriteFileAtomic(file, ftlab::MakeBaseline(o.scenario, o.file, o.metrics, previous).dump(2) + "\n");
+          baseline_notes[i] = "baseline written: " + file;
+          continue;
+        }
+        if (previous.is_null()) {
+          baseline_notes[i] = "no baseline " + file + " (write it with --update-baseline)";
+          o.exit_code = std::max(o.exit_code, 1);
+          continue;
+        }
+        diffs[i] = ftlab::CompareWithBaseline(previous, o.metrics);
+        if (!diffs[i].empty()) {
+          o.exit_code = std::max(o.exit_code, 1);
+          baseline_notes[i] = std::to_string(diffs[i].size()) + " metrics differ from " + file;
+        }
+      }
+      for (size_t i = 0; i < outcomes.size(); ++i) {
+        if (baseline_notes[i].empty()) continue;
+        std::printf("%-34s %s\n", outcomes[i].file.c_str(), baseline_notes[i].c_str());
+        if (diffs[i].empty()) continue;
+        std::printf("  %-44s %-14s %-14s %s\n", "metric", "baseline", "now", "change");
+        for (const auto& d : diffs[i]) {
+          std::printf("  %-44s %-14s %-14s %s\n", d.metric.c_str(), d.baseline.c_str(),
+                      d.now.c_str(), d.change.c_str());
+        }
+      }
+      worst = 0;
+      for (const auto& o : outcomes) worst = std::max(worst, o.exit_code);
+      if (!junit_path.empty()) {
+        ftlab::WriteFileAtomic(junit_path, JunitXml(outcomes, diffs, baseline_notes));
       }
       int failed = 0;
       for (const auto& o : outcomes) failed += o.exit_code != 0;

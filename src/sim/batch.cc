@@ -95,6 +95,10 @@ std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
     RunResult r;
     c.exit_code = RunVariant(files[i], sets, &r, &c.message);
     c.checks = r.checks;
+    c.metrics = r.metrics;
+    if (!r.metrics_document.empty()) {
+      c.scenario = nlohmann::json::parse(r.metrics_document).value("scenario", "");
+    }
     if (c.exit_code == 0 && c.checks.empty()) {
       c.exit_code = 1;
       c.message = "no expect: bounds (a shipped scenario must be regression-checked)";

@@ -16,6 +16,8 @@ struct CheckOutcome {
   int exit_code = 0;           ///< 0 pass, 1 bound failed, 2 bad input, 3 diverged
   std::string message;         ///< bad input, divergence, or failures that are no bound
   std::vector<CheckResult> checks;
+  std::string scenario;        ///< its name ("" if it did not load)
+  nlohmann::json metrics;      ///< the run's metrics (null if it did not run)
 };
 
 /// Loads, prepares and runs one scenario variant without writing outputs. Returns its exit code;

@@ -571,3 +571,55 @@ TEST(CliTune, DetunedForceLoopIsTunedBackWithinTheShippedBounds) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// Baselines catch a change the bounds let through: the force feed-forward off moves fig4's
+// overshoot from 0.075% to 0.237% (its bound is 0.5%).
+TEST(CliBaseline, FeedForwardOffPassesTheBoundsButFailsTheBaselineWithATable) {
+  const std::string junit = test::TempDir("junit") + "/check.xml";
+  const auto ok = test::RunFtlab("check scenarios/fig4_force.yaml --baseline tests/baselines");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const auto off = test::RunFtlab("check scenarios/fig4_force.yaml --baseline tests/baselines "
+                                  "--set phases.0.gains.feedforward=false --junit " + junit);
+  EXPECT_EQ(off.exit_code, 1) << off.output;
+  EXPECT_EQ(off.output.find("FAIL"), std::string::npos) << "a bound failed: " << off.output;
+  EXPECT_NE(off.output.find("metrics differ from tests/baselines/fig4_force.json"),
+            std::string::npos) << off.output;
+  EXPECT_TRUE(std::regex_search(off.output, std::regex(
+      R"(force_overshoot_pct\s+0\.0752\d*\s+0\.2367\d*\s+\+215%)"))) << off.output;
+  const std::string xml = test::ReadFile(junit);
+  EXPECT_NE(xml.find("<testsuite name=\"ftlab check\" tests=\"1\" failures=\"1\">"),
+            std::string::npos) << xml;
+  EXPECT_NE(xml.find("force_overshoot_pct: baseline 0.0752236, now 0.236781 (+215%)"),
+            std::string::npos) << xml;
+}
+
+TEST(CliBaseline, UpdateKeepsTheTolerancesAndAMissingBaselineFails) {
+  const std::string dir = test::TempDir("baselines");
+  const auto none = test::RunFtlab("check scenarios/hold.yaml --baseline " + dir);
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("no baseline " + dir + "/hold.json"), std::string::npos);
+  ASSERT_EQ(test::RunFtlab("check scenarios/hold.yaml --baseline " + dir + " --update-baseline")
+                .exit_code, 0);
+  // A widened tolerance survives --update-baseline; a run within it passes.
+  nlohmann::json b = nlohmann::json::parse(test::ReadFile(dir + "/hold.json"));
+  EXPECT_EQ(b["metrics"]["tcp_disturbance_peak_m"]["rel"], 1e-3);
+  b["metrics"]["tcp_disturbance_peak_m"]["rel"] = 0.5;
+  test::WriteFile(dir + "/hold.json", b.dump(2));
+  const auto push = test::RunFtlab("check scenarios/hold.yaml --baseline " + dir +
+                                   " --set 'loads.0.force=[0, 24, 0]'");
+  // 20 N -> 24 N: the peak moves 20% (within 50%), other load metrics beyond 0.1%.
+  EXPECT_EQ(push.output.find("\n  tcp_disturbance_peak_m "), std::string::npos) << push.output;
+  EXPECT_NE(push.output.find("\n  tcp_drift_max_m "), std::string::npos) << push.output;
+  EXPECT_EQ(push.exit_code, 1) << push.output;
+  ASSERT_EQ(test::RunFtlab("check scenarios/hold.yaml --baseline " + dir + " --update-baseline")
+                .exit_code, 0);
+  b = nlohmann::json::parse(test::ReadFile(dir + "/hold.json"));
+  EXPECT_EQ(b["metrics"]["tcp_disturbance_peak_m"]["rel"], 0.5);
+  EXPECT_EQ(test::RunFtlab("check --update-baseline scenarios/hold.yaml").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace ftlab
