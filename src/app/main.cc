@@ -289,7 +289,7 @@ int Main(int argc, char** argv) {
       ->expected(3)->required()
       ->check(kFinite);
   ik->add_option("--orient", ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
-      ->expected(2, 10)->required()->allow_extra_args(false);
+      ->expected(2, 10)->required()->allow_extra_args(false)->type_name("FORM V1 [V2..V9]");
   ik->add_flag("--deg", degrees, "Angles (orientation and --seed) in degrees");
   ik->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
   ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6)->check(kFinite);
@@ -368,8 +368,28 @@ int Main(int argc, char** argv) {
                  commands.c_str());
     return kExitBadInput;
   }
+  // The unit flags of ik and orient may stand anywhere, also between --orient's values
+  // ("--orient rpy --deg 0 85 0"): taken out before CLI11 reads the rest.
+  std::vector<char*> args(argv, argv + argc);
+  bool flag_deg = false, flag_extrinsic = false;
+  if (std::string(argv[1]) == "ik" || std::string(argv[1]) == "orient") {
+    std::vector<char*> kept;
+    for (char* a : args) {
+      const std::string t = a;
+      if (t == "--deg") {
+        flag_deg = true;
+      } else if (t == "--extrinsic") {
+        flag_extrinsic = true;
+      } else {
+        kept.push_back(a);
+      }
+    }
+    args = kept;
+  }
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
+    degrees = degrees || flag_deg;
+    extrinsic = extrinsic || flag_extrinsic;
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line: what is wrong, and where help is.

@@ -623,3 +623,26 @@ TEST(CliBaseline, UpdateKeepsTheTolerancesAndAMissingBaselineFails) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// --deg and --extrinsic may stand anywhere in ik and orient, also between --orient's values.
+TEST(CliIk, UnitFlagsMayStandAnywhere) {
+  std::string q;
+  for (const char* order : {"--orient rpy --deg 0 85 0", "--deg --orient rpy 0 85 0",
+                            "--orient rpy 0 85 0 --deg", "--orient --deg rpy 0 85 0"}) {
+    const auto r = test::RunFtlab(std::string("ik --model mjcf/arm6.xml --site tcp --pos 0.5 0 "
+                                              "0.3 --seed -25 -99 130 -37 64 -88 ") + order);
+    EXPECT_EQ(r.exit_code, 0) << order << ": " << r.output;
+    const nlohmann::json j = nlohmann::json::parse(r.output.substr(0, r.output.rfind('}') + 1));
+    if (q.empty()) q = j["q"].dump();
+    EXPECT_EQ(j["q"].dump(), q) << order;
+  }
+  const auto o = test::RunFtlab("orient --from rpy 90 --deg 0 0 --to matrix");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("\"matrix\""), std::string::npos) << o.output;
+}
+
+}  // namespace
+}  // namespace ftlab
