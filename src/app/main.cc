@@ -260,6 +260,10 @@ int Main(int argc, char** argv) {
   render->add_option("--height", render_h, "Height (pixels)")->check(kPixels);
   render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
   render->add_flag("--frames", frames, "Write PNG frames instead of video.mp4");
+  std::string render_out;
+  render->add_option("--out", render_out,
+                     "Write the video (a .mp4 file) or the frames (a folder) there instead of "
+                     "into the run folder, which is then only read");
 
   std::vector<std::string> validate_paths;
   auto* validate = app.add_subcommand("validate", "Check scenarios (and their models) without running");
@@ -529,6 +533,32 @@ int Main(int argc, char** argv) {
       {
         const ftlab::ArmModel arm = ftlab::ArmModel::Load(s.model);
         ftlab::CheckRenderSpec(arm.model(), spec, !frames);
+      }
+      if (!render_out.empty()) {
+        // Elsewhere: the run folder is only read; the output appears whole under its name.
+        if (std::filesystem::exists(render_out) && frames) {
+          throw ftlab::IoError(render_out + ": exists; --frames --out needs a new folder");
+        }
+        const std::filesystem::path target(render_out);
+        ftlab::MakeDirectories(target.parent_path().empty() ? "." : target.parent_path().string());
+        const std::string fresh = (target.parent_path().empty() ? std::string(".")
+                                                                : target.parent_path().string()) +
+                                  "/." + target.filename().string() + "." +
+                                  std::to_string(getpid()) + ".partial";
+        ftlab::RenderOutputs ro;
+        (frames ? ro.frames_dir : ro.video_path) = frames ? fresh : render_out;
+        ftlab::RenderStats st;
+        try {
+          st = ftlab::RenderRun(render_dir, spec, ro);
+          if (frames) std::filesystem::rename(fresh, render_out);
+        } catch (...) {
+          std::error_code ec;
+          std::filesystem::remove_all(fresh, ec);
+          throw;
+        }
+        std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
+                    render_out.c_str(), st.frames / std::max(st.total_s, 1e-9));
+        return 0;
       }
       // Under the folder's lock: only this artifact is replaced (whole, in one rename), and the
       // manifest is updated for it.

@@ -405,3 +405,17 @@ def test_text_that_is_not_utf8_is_refused_naming_the_place(tmp_path):
         assert p.returncode == 2 and b"not UTF-8 text" in p.stderr, p.stderr
         tried += 1
     assert tried == 13 and not (tmp_path / "o").exists()
+
+
+def test_render_out_writes_elsewhere_and_only_reads_the_run(tmp_path):
+    out = str(tmp_path / "run")
+    assert ftlab("run", HOLD, "--out", out, "--set", "duration=0.3", "--set", "loads=[]",
+                 "--video").returncode == 1
+    before = verify(out)["files"]
+    r = ftlab("render", out, "--out", str(tmp_path / "v.mp4"), "--fps", "10")
+    assert r.returncode == 0 and os.path.getsize(tmp_path / "v.mp4") > 0, r.stderr
+    r = ftlab("render", out, "--frames", "--out", str(tmp_path / "fr"), "--fps", "10")
+    assert r.returncode == 0 and len(os.listdir(tmp_path / "fr")) == 3, r.stderr
+    assert verify(out)["files"] == before
+    assert "needs a new folder" in one_clear_line(
+        ftlab("render", out, "--frames", "--out", str(tmp_path / "fr")))
