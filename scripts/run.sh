@@ -13,7 +13,7 @@ set +e
 code=$?
 set -e
 case $code in
-  0) echo "run.sh: done; results are in the folder printed above (runs/<scenario name>/ by default)" ;;
+  0) echo "run.sh: done; results are in the folder printed above (by default a new runs/<scenario name>/<timestamp>/, linked as runs/<scenario name>/latest)" ;;
   1) echo "run.sh: the run finished but an expect: bound failed (see above)" >&2 ;;
   2) echo "run.sh: bad input or usage (see above)" >&2 ;;
   3) echo "run.sh: the simulation diverged (see above)" >&2 ;;

@@ -240,7 +240,9 @@ int Main(int argc, char** argv) {
   std::vector<std::string> sets;
   auto* run = app.add_subcommand("run", "Simulate a scenario headlessly and write its results");
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
-  run->add_option("--out", out_dir, "Output folder (default: outputs.dir, runs/<name>)");
+  run->add_option("--out", out_dir,
+                  "Output folder, replaced by this run (default: a new OUTPUTS_DIR/<timestamp>/, "
+                  "OUTPUTS_DIR = outputs.dir, runs/<name>, with a 'latest' link)");
   run->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
   bool video = false, frames = false, plots = false;
   run->add_flag("--video", video, "Also write video.mp4 (render: settings of the scenario)");
@@ -441,7 +443,10 @@ int Main(int argc, char** argv) {
         ftlab::CheckRenderSpec(plan.arm.model(), s.render, video);
       }
       ftlab::RunOptions options;
-      options.out_dir = out_dir;
+      // Without --out: a new folder per run, runs/<name>/<timestamp>/, and runs/<name>/latest
+      // pointing at it; a re-run never replaces an earlier result unless --out says so.
+      const bool history = out_dir.empty();
+      options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
       options.what = "ftlab run";
       // Video, frames and plots are artifacts of the same set: made in the staging folder and
       // published with the run's files.
@@ -463,6 +468,7 @@ int Main(int argc, char** argv) {
         };
       }
       const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
+      if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
       PrintSummary(s, r);
       if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
       if (r.status == ftlab::RunResult::Status::kInterrupted) {

@@ -14,7 +14,8 @@ namespace ftlab {
 namespace {
 
 std::string Size(size_t bytes) {
-  return bytes >= kMiB ? std::to_string(bytes / kMiB) + " MiB" : std::to_string(bytes) + " bytes";
+  return bytes >= kMiB && bytes % kMiB == 0 ? std::to_string(bytes / kMiB) + " MiB"
+                                            : std::to_string(bytes) + " bytes";
 }
 
 struct Fd {

@@ -274,6 +274,42 @@ void UpdateManifest(const std::string& dir, const std::vector<std::string>& chan
   WriteFileAtomic(dir + "/manifest.json", m.dump(2) + "\n");
 }
 
+std::string ReserveTimestampedFolder(const std::string& base) {
+  MakeDirectories(base);
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &tm);
+  for (int n = 1; n < 10000; ++n) {
+    const std::string name = n == 1 ? stamp : std::string(stamp) + "-" + std::to_string(n);
+    std::error_code ec;
+    if (fs::exists(fs::path(base) / name, ec)) continue;
+    const std::string lock = base + "/." + name + ".lock";
+    const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      close(fd);
+      return base + "/" + name;
+    }
+    if (errno != EEXIST) throw IoError(lock + ": cannot create: " + std::strerror(errno));
+  }
+  throw IoError(base + ": no free run folder name for " + stamp);
+}
+
+void PointLatest(const std::string& base, const std::string& dir) {
+  const std::string link = base + "/latest";
+  const std::string tmp = base + "/.latest." + std::to_string(getpid());
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  fs::create_directory_symlink(fs::path(dir).filename(), tmp, ec);
+  if (ec) throw IoError(tmp + ": cannot create the latest link: " + ec.message());
+  if (std::rename(tmp.c_str(), link.c_str()) != 0) {
+    const int err = errno;
+    fs::remove(tmp, ec);
+    throw IoError(link + ": cannot replace the latest link: " + std::strerror(err));
+  }
+}
+
 void ReplaceArtifact(const std::string& dir, const std::string& name, const std::string& fresh) {
   const std::string target = dir + "/" + name;
   std::error_code ec;

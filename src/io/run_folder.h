@@ -75,6 +75,14 @@ bool IsFtlabArtifact(const std::string& name);
 void UpdateManifest(const std::string& dir, const std::vector<std::string>& changed,
                     const nlohmann::json& info = nlohmann::json::object());
 
+/// A new folder name under `base` for a run without --out: BASE/YYYYmmdd-HHMMSS (UTC; "-2", "-3"
+/// ... when taken), reserved by creating its lock file exclusively, so two runs started in the
+/// same second get two folders. Returns the path (not yet created: the run publishes it).
+std::string ReserveTimestampedFolder(const std::string& base);
+
+/// Points BASE/latest at `dir` (a folder in BASE), replacing the link in one rename.
+void PointLatest(const std::string& base, const std::string& dir);
+
 /// Replaces DIR/NAME (a file or a folder, e.g. frames/) by `fresh` (beside it, same file
 /// system) in one rename where possible; removes what was there.
 void ReplaceArtifact(const std::string& dir, const std::string& name, const std::string& fresh);

@@ -393,7 +393,12 @@ namespace {
 // Reads and parses a YAML file (`what` names it in errors: "scenario", "overrides"): text only,
 // within the size/nesting guard, syntax errors as file:line:col.
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
-  const std::string s = ReadInputFile(path, kMiB, what);
+  std::string s;
+  try {
+    s = ReadInputFile(path, kMiB, what);
+  } catch (const IoError& e) {
+    throw ScenarioError(e.what());  // (a scenario's errors are ScenarioErrors, as before)
+  }
   if (s.find('\0') != std::string::npos) {
     throw ScenarioError(path + ": not a text file (contains NUL bytes)");
   }

@@ -646,3 +646,37 @@ TEST(CliIk, UnitFlagsMayStandAnywhere) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// Without --out, each run gets a new folder and `latest` follows; an earlier result stays.
+TEST(CliRunHistory, RunsWithoutOutKeepEveryResultAndLinkTheLatest) {
+  const std::string base = test::TempDir("history") + "/runs/hold";
+  const std::string cmd = "run scenarios/hold.yaml --set duration=0.2 --set 'loads=[]' "
+                          "--set outputs.dir=" + base;
+  std::vector<std::string> dirs;
+  for (int i = 0; i < 3; ++i) {
+    const auto r = test::RunFtlab(cmd);
+    EXPECT_EQ(r.exit_code, 1) << r.output;  // (0.2 s without the load: hold's bounds are null)
+    const std::smatch m = [&] {
+      std::smatch x;
+      std::regex_search(r.output, x, std::regex("results: (\\S+)/\\{"));
+      return x;
+    }();
+    ASSERT_EQ(m.size(), 2u) << r.output;
+    dirs.push_back(m[1]);
+  }
+  EXPECT_NE(dirs[0], dirs[1]);
+  EXPECT_NE(dirs[1], dirs[2]);
+  for (const std::string& d : dirs) {
+    EXPECT_EQ(fs::path(d).parent_path(), fs::path(base));
+    EXPECT_TRUE(std::regex_match(fs::path(d).filename().string(),
+                                 std::regex(R"(\d{8}-\d{6}(-\d+)?)"))) << d;
+    EXPECT_EQ(VerifyManifest(d), "") << d;
+  }
+  EXPECT_EQ(fs::read_symlink(base + "/latest"), fs::path(dirs[2]).filename());
+}
+
+}  // namespace
+}  // namespace ftlab
