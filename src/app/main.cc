@@ -448,6 +448,7 @@ int Main(int argc, char** argv) {
       const bool history = out_dir.empty();
       options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
       options.what = "ftlab run";
+      options.progress = true;  // on a terminal, for runs longer than a second
       // Video, frames and plots are artifacts of the same set: made in the staging folder and
       // published with the run's files.
       int plot_code = 0;

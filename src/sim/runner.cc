@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/interrupt.h"
+#include "common/progress.h"
 #include "ik/ik_json.h"
 #include "io/atomic_file.h"
 #include "sim/timeseries_log.h"
@@ -221,8 +222,25 @@ nlohmann::json RunManifestInfo(const std::string& name, const std::string& file,
 
 RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options) {
   ScenarioRun run(s, plan, options);
-  while (run.Step()) {
+  if (!options.progress) {
+    while (run.Step()) {
+    }
+    return run.Finish();
   }
+  // A progress line (on a terminal only) for runs that take more than a second.
+  const auto start = Clock::now();
+  std::unique_ptr<Progress> progress;
+  long steps = 0;
+  while (run.Step()) {
+    if (++steps % 1024 != 0) continue;
+    if (!progress && Seconds(start) > 1.0) {
+      progress = std::make_unique<Progress>("run " + s.name, run.session().scheduled_steps());
+      progress->Tick(steps);
+    } else if (progress) {
+      progress->Tick(1024);
+    }
+  }
+  progress.reset();
   return run.Finish();
 }
 

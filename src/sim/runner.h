@@ -26,6 +26,7 @@ struct RunOptions {
   PhysicsRecord* record = nullptr;  ///< not null: fill it (costs memory; benchmarks only)
   TimeseriesTable* table = nullptr; ///< not null: keep the time series in it (the Python API)
   std::string what = "run";         ///< the command, for the output folder's lock (messages)
+  bool progress = false;            ///< a progress line on a terminal once a run takes > 1 s
   /// Called with the staging folder before a completed run is published: more artifacts of
   /// the same set (video, frames, plots) go there.
   std::function<void(const std::string& staging)> before_publish;
