@@ -4,9 +4,11 @@
     scripts/plot_run.py RUN_DIR        # a run folder (timeseries.csv, metrics.json)
     scripts/plot_run.py SWEEP_DIR      # a sweep folder (sweep.csv): its error table
 
-Writes PNG files to RUN_DIR/plots/: position.png (TCP X/Y/Z with the plan, RPY angles),
-joints.png, force.png and torque.png (components with setpoints, t_L marked) and moduli.png
-(|F|, |T| and their dynamic errors |dF|, |dT|: the seed's Fig. 6). Needs numpy and matplotlib
+Writes PNG files to RUN_DIR/plots/: position.png (TCP X/Y/Z with the plan and an inset of the
+approach in mm; RPY angles, unwrapped), joints.png, force.png and torque.png (components with
+setpoints, t_L marked) and moduli.png (|F|, |T| and their dynamic errors |dF|, |dT|: the seed's
+Fig. 6). Samples where an external load acts are shaded (in force.png and torque.png its
+magnitude on a second axis), and the touch is marked. Needs numpy and matplotlib
 (Debian: python3-numpy python3-matplotlib; run with /usr/bin/python3 where another python3 comes
 first on PATH).
 """
@@ -59,6 +61,55 @@ def save(fig, out_dir, name):
     return path
 
 
+def unwrap(angles):
+    """Angles (rad) without the jumps of 2*pi at +-180 deg (a roll near 180 deg stays readable)."""
+    out, offset, prev = [], 0.0, None
+    for a in angles:
+        if prev is not None and not math.isnan(a) and not math.isnan(prev):
+            if a - prev > math.pi:
+                offset -= 2 * math.pi
+            elif a - prev < -math.pi:
+                offset += 2 * math.pi
+        out.append(a + offset)
+        prev = a
+    return out
+
+
+def touch_time(cols):
+    """The time of the first sample in contact (None without a touch)."""
+    for ti, c in zip(cols["t"], cols.get("in_contact", [])):
+        if c == 1:
+            return ti
+    return None
+
+
+def mark_events(ax, cols, t_touch, magnitude=True):
+    """Shades the samples where an external load acts (with `magnitude`, plots it on a second
+    axis) and marks the touch."""
+    t = cols["t"]
+    if has(cols, "load_F_Wx"):
+        f = [math.sqrt(sum(cols["load_F_W" + a][i] ** 2 for a in "xyz")) for i in range(len(t))]
+        tq = [math.sqrt(sum(cols["load_T_W" + a][i] ** 2 for a in "xyz")) for i in range(len(t))]
+        if max(f + tq, default=0) > 0:
+            active = [fi > 0 or ti > 0 for fi, ti in zip(f, tq)]
+            ax.fill_between(t, 0, 1, where=active, transform=ax.get_xaxis_transform(),
+                            color="0.85", alpha=0.5, linewidth=0, label="load active")
+            if not magnitude:
+                f, tq = [0.0], [0.0]
+            a2 = ax.twinx() if magnitude else None
+            if max(f) > 0:
+                a2.plot(t, f, color="0.4", linewidth=0.8, linestyle=":", label="|F_L| [N]")
+            if max(tq) > 0:
+                a2.plot(t, tq, color="0.6", linewidth=0.8, linestyle="-.", label="|T_L| [N*m]")
+            if a2 is not None:
+                a2.set_ylabel("load", fontsize=8)
+                a2.legend(loc="lower right", fontsize=7)
+    if t_touch is not None:
+        ax.axvline(t_touch, color="k", linestyle=":", linewidth=1)
+        ax.annotate("touch", (t_touch, 1.0), xycoords=("data", "axes fraction"), fontsize=7,
+                    ha="left", va="top")
+
+
 def plot_run(run_dir, out=None):
     cols = read_csv(os.path.join(run_dir, "timeseries.csv"))
     metrics = {}
@@ -80,9 +131,22 @@ def plot_run(run_dir, out=None):
     a1.set_ylabel("TCP position [m]")
     a1.legend(loc="best", fontsize=8)
     a1.set_title("Tool position (dashed: planned) and orientation")
+    t_touch = touch_time(cols)
+    mark_events(a1, cols, t_touch, magnitude=False)
+    if t_touch is not None:
+        # The approach is millimetres on a metre scale: an inset in mm from the start.
+        k = next(i for i, ti in enumerate(t) if ti >= t_touch)
+        end = min(len(t), k + max(5, k // 4))
+        ins = a1.inset_axes([0.07, 0.6, 0.38, 0.3])
+        for axis, color in zip("xyz", ("C0", "C1", "C2")):
+            x0 = cols["tcp_" + axis][0]
+            ins.plot(t[:end], [1e3 * (v - x0) for v in cols["tcp_" + axis][:end]], color=color)
+        ins.axvline(t_touch, color="k", linestyle=":", linewidth=1)
+        ins.set_title("approach [mm from start]", fontsize=7)
+        ins.tick_params(labelsize=6)
     for name in ("roll", "pitch", "yaw"):
-        a2.plot(t, [math.degrees(v) for v in cols["tcp_" + name]], label=name)
-    a2.set_ylabel("RPY [deg]")
+        a2.plot(t, [math.degrees(v) for v in unwrap(cols["tcp_" + name])], label=name)
+    a2.set_ylabel("RPY [deg] (unwrapped)")
     a2.set_xlabel("t [s]")
     a2.legend(loc="best", fontsize=8)
     written.append(save(fig, out, "position.png"))
@@ -110,6 +174,7 @@ def plot_run(run_dir, out=None):
             ax.set_title("%s components (dashed: setpoints)" % name.capitalize())
             ax.legend(loc="best", fontsize=8, ncol=2)
             mark_loads(ax, t_loads)
+            mark_events(ax, cols, t_touch)
             written.append(save(fig, out, name + ".png"))
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
         a1.plot(t, cols["F_mod"], label="|F|")
