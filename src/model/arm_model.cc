@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "model/arm_state.h"
 #include "model/mujoco_errors.h"
 
 namespace ftlab {
@@ -208,6 +209,11 @@ void ArmModel::ResolveJoints(const ArmNames& names, int tcp_body) {
                            : std::numeric_limits<double>::infinity();
   }
   base_body_ = m->jnt_bodyid[joint_[0]] > 0 ? m->body_parentid[m->jnt_bodyid[joint_[0]]] : 0;
+  {
+    MjDataPtr d = MakeData();
+    mj_kinematics(m, d.get());
+    R_WB_ = BodyRotation(d.get(), base_body_);
+  }
 }
 
 }  // namespace ftlab

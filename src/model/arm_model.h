@@ -69,6 +69,8 @@ class ArmModel {
   int ft_site() const { return ft_site_; }
   int ft_body() const { return ft_body_; }      ///< welded body holding ft_site
   int base_body() const { return base_body_; }  ///< parent body of the first arm joint: frame B
+  /// Orientation of the base frame B in the world W (the base does not move).
+  const Mat3& R_WB() const { return R_WB_; }
   int force_adr() const { return force_adr_; }  ///< sensordata index of the force sensor (3)
   int torque_adr() const { return torque_adr_; }  ///< sensordata index of the torque sensor (3)
   /// Mass below the sensor (subtree of ft_body: sensor's tool side + tool), kg.
@@ -90,6 +92,7 @@ class ArmModel {
   Vec6 torque_limit_, q_min_, q_max_;
   std::vector<std::string> joint_names_;
   int tcp_site_ = -1, ft_site_ = -1, ft_body_ = -1, base_body_ = -1;
+  Mat3 R_WB_ = Mat3::Identity();
   int force_adr_ = -1, torque_adr_ = -1;
 };
 

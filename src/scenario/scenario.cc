@@ -168,7 +168,10 @@ SetpointSpec ReadSetpoint(MapReader& r, const std::string& key) {
   sp.magnitude = m.Number("magnitude", 0.0, Range::NonNegative());
   sp.initial = m.Number("initial", 0.0, Range::NonNegative());
   sp.direction = ReadDirection(m, "direction", Vec3::UnitX());
-  sp.tool_frame = m.String("frame", "base", {"base", "tool"}) == "tool";
+  const std::string frame = m.String("frame", "base", {"base", "tool", "world"});
+  sp.frame = frame == "tool"    ? SetpointSpec::Frame::kTool
+             : frame == "world" ? SetpointSpec::Frame::kWorld
+                                : SetpointSpec::Frame::kBase;
   sp.ramp_time = m.Number("ramp_time", 0.0, Range::NonNegative());
   m.Done();
   return sp;
@@ -570,8 +573,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     l.name = r.String("name", "load" + std::to_string(k));
     l.force = ReadVec3(r, "force", Vec3::Zero());
     l.torque = ReadVec3(r, "torque", Vec3::Zero());
-    l.frame = r.String("frame", "world", {"world", "tool"}) == "tool" ? LoadEvent::Frame::kTool
-                                                                       : LoadEvent::Frame::kWorld;
+    const std::string frame = r.String("frame", "world", {"world", "base", "tool"});
+    l.frame = frame == "tool"   ? LoadEvent::Frame::kTool
+              : frame == "base" ? LoadEvent::Frame::kBase
+                                : LoadEvent::Frame::kWorld;
     l.site = r.String("site", s.model.tcp_site);
     l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
     l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";

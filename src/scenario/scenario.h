@@ -59,7 +59,9 @@ struct SetpointSpec {
   double magnitude = 0.0;          ///< N or N*m
   double initial = 0.0;            ///< N or N*m at the start (in contact); at touch: the measured
   Vec3 direction = Vec3::UnitX();  ///< unit, in `frame`
-  bool tool_frame = false;         ///< direction in the TCP frame at the phase start (else base)
+  enum class Frame { kBase, kTool, kWorld };
+  Frame frame = Frame::kBase;      ///< `direction`'s frame: base B, the TCP frame at the phase
+                                   ///< start, or the world W
   double ramp_time = 0.0;          ///< s; 0 = step (a quintic ramp otherwise)
 };
 
@@ -103,11 +105,12 @@ struct DriveSpec {
 
 /// An external wrench on the tool via xfrc_applied: value(t) = shape(t) * (force, torque).
 struct LoadEvent {
-  enum class Frame { kWorld, kTool };
+  enum class Frame { kWorld, kBase, kTool };
   std::string name;
   Vec3 force = Vec3::Zero();   ///< N
   Vec3 torque = Vec3::Zero();  ///< N*m, about the application site
-  Frame frame = Frame::kWorld; ///< kTool: components in the site frame, rotating with it
+  Frame frame = Frame::kWorld; ///< kBase: components in B; kTool: in the site frame, rotating
+                               ///< with it
   std::string site;            ///< application point; "" = the TCP site
   double start = 0.0;          ///< s
   double duration = 0.0;       ///< s; infinity = until the end

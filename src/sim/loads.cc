@@ -51,8 +51,9 @@ bool LoadStage::Wrench(size_t k, const mjData* d, long n, Vec3* f, Vec3* tq) con
   if (shape == 0.0) return false;
   *f = shape * loads_[k].force;
   *tq = shape * loads_[k].torque;
-  if (loads_[k].frame == LoadEvent::Frame::kTool) {
-    const Mat3 R = SiteRotation(d, site_[k]);
+  if (loads_[k].frame != LoadEvent::Frame::kWorld) {
+    const Mat3 R = loads_[k].frame == LoadEvent::Frame::kTool ? SiteRotation(d, site_[k])
+                                                              : arm_.R_WB();
     *f = R * *f;
     *tq = R * *tq;
   }

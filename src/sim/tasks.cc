@@ -67,13 +67,14 @@ class MoveTask : public Task {
 // values (in contact) or from the measured force at first touch (approach from free space).
 class ForceTorqueTask : public Task {
  public:
-  ForceTorqueTask(const ForceTorquePhase& spec, double regulate_after_touch, double dt)
-      : spec_(spec), regulate_after_samples_(std::lround(regulate_after_touch / dt)) {}
+  ForceTorqueTask(const ForceTorquePhase& spec, double regulate_after_touch, double dt,
+                  const Mat3& R_WB)
+      : spec_(spec), regulate_after_samples_(std::lround(regulate_after_touch / dt)), R_WB_(R_WB) {}
   TaskKind kind() const override { return TaskKind::kForceTorque; }
 
   void Start(const ArmState& state, LawInput* in) override {
-    dir_F_ = SetpointDirection(spec_.force, state.R_BT);
-    dir_T_ = SetpointDirection(spec_.torque, state.R_BT);
+    dir_F_ = SetpointDirection(spec_.force, state.R_BT, R_WB_);
+    dir_T_ = SetpointDirection(spec_.torque, state.R_BT, R_WB_);
     R_hold_ = state.R_BT;
     touched_ = !spec_.approach;
     first_sample_ = true;
@@ -133,12 +134,18 @@ class ForceTorqueTask : public Task {
   bool touched_ = false, first_sample_ = true;
   long k_contact_ = 0;
   double F0_ = 0.0;
+  Mat3 R_WB_;
 };
 
 }  // namespace
 
-Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT) {
-  return sp.tool_frame ? Vec3(R_BT * sp.direction) : sp.direction;
+Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
+  switch (sp.frame) {
+    case SetpointSpec::Frame::kTool: return R_BT * sp.direction;
+    case SetpointSpec::Frame::kWorld: return R_WB.transpose() * sp.direction;
+    case SetpointSpec::Frame::kBase: break;
+  }
+  return sp.direction;
 }
 
 double QuinticRamp(double m0, double m1, long n, long N) {
@@ -159,7 +166,8 @@ std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bo
         TaskKind::kHold, after_force ? std::nullopt : std::optional<Vec6>(pp.q_hold));
   }
   return std::make_unique<ForceTorqueTask>(std::get<ForceTorquePhase>(ph.spec),
-                                           pp.regulate_after_touch, s.controller_period);
+                                           pp.regulate_after_touch, s.controller_period,
+                                           plan.arm.R_WB());
 }
 
 std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period) {

@@ -49,7 +49,7 @@ std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period
 bool KeepsLaw(const Phase& prev, const Phase& next);
 
 /// The force-torque task's setpoint direction (unit, B) at the phase start.
-Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT);
+Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB = Mat3::Identity());
 
 /// A quintic ramp m0 -> m1 over N samples, evaluated n samples after its start: exactly m1 from
 /// n >= N on (N <= 0: a step). A ramp time is rounded to whole controller samples.

@@ -99,5 +99,33 @@ TEST(LoadStage, IkineFtEqualsMujocosJointForcesOfTheAppliedWrench) {
   }
 }
 
+// One frame vocabulary: a base-frame load on an arm whose base is turned 90 deg about z acts
+// along the turned axes in W (hand value: Rz(90) (1, 0, 0) = (0, 1, 0)), a world-frame one as
+// given; a world-frame setpoint direction is the same vector seen from B.
+TEST(Frames, BaseFrameLoadsAndWorldFrameSetpointsFollowTheTurnedBase) {
+  std::string xml = test::ReadFile(test::SourcePath("mjcf/arm6.xml"));
+  const std::string from = "<body name=\"base\" pos=\"0 0 0\">";
+  ASSERT_NE(xml.find(from), std::string::npos);
+  xml.replace(xml.find(from), from.size(),
+              "<body name=\"base\" pos=\"0 0 0\" quat=\"0.7071067811865476 0 0 0.7071067811865476\">");
+  const std::string dir = test::TempDir("turned_base");
+  ArmNames names = test::ShippedArm();
+  names.mjcf = test::WriteFile(dir + "/arm6_turned.xml", xml);
+  // (its meshes and includes are none: the file stands alone)
+  const ArmModel arm = ArmModel::Load(names);
+  EXPECT_NEAR((arm.R_WB() * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
+  MjDataPtr d = arm.MakeData();
+  mj_forward(arm.model(), d.get());
+  LoadEvent base = Push(0.0, INFINITY), world = Push(0.0, INFINITY);
+  base.force = world.force = Vec3(1, 0, 0);
+  base.torque = world.torque = Vec3(0, 0, 0);
+  base.frame = LoadEvent::Frame::kBase;
+  Vec3 f, t;
+  LoadStage(std::vector<LoadEvent>{base}, arm, arm.model(), kDt).Apply(arm.model(), d.get(), 0, &f, &t);
+  EXPECT_NEAR((f - Vec3(0, 1, 0)).norm(), 0.0, 1e-12) << f.transpose();
+  LoadStage(std::vector<LoadEvent>{world}, arm, arm.model(), kDt).Apply(arm.model(), d.get(), 0, &f, &t);
+  EXPECT_EQ(f, Vec3(1, 0, 0));
+}
+
 }  // namespace
 }  // namespace ftlab

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "test_util.h"
@@ -61,7 +63,7 @@ TEST(ForceTorqueTask, ApproachTouchRampAndRegulation) {
   ft.touch_threshold = 1.0;
   ft.force.magnitude = 20.0;
   ft.force.direction = Vec3::UnitZ();
-  ft.force.tool_frame = true;  // along the tool's z at the phase start
+  ft.force.frame = SetpointSpec::Frame::kTool;  // along the tool's z at the phase start
   ft.force.ramp_time = 0.010;  // 10 samples
   ph.spec = ft;
   PhasePlan pp;
@@ -202,6 +204,19 @@ TEST(Laws, ConsecutivePositionPhasesWithTheSameGainsKeepTheirLaw) {
   EXPECT_FALSE(KeepsLaw(d, d));
   EXPECT_EQ(MakeLaw(a, kTs)->name(), "joint_pid");
   EXPECT_EQ(MakeLaw(d, kTs)->name(), "ft_pid");
+}
+
+TEST(SetpointDirection, BaseWorldAndToolFramesByHand) {
+  SetpointSpec sp;
+  sp.direction = Vec3(1, 0, 0);
+  const Mat3 R_BT = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();  // a = +x_B
+  const Mat3 R_WB = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  sp.frame = SetpointSpec::Frame::kBase;
+  EXPECT_EQ(SetpointDirection(sp, R_BT, R_WB), Vec3(1, 0, 0));
+  sp.frame = SetpointSpec::Frame::kTool;  // the tool's x = R_BT x = (0, 0, -1) in B
+  EXPECT_NEAR((SetpointDirection(sp, R_BT, R_WB) - Vec3(0, 0, -1)).norm(), 0.0, 1e-15);
+  sp.frame = SetpointSpec::Frame::kWorld;  // W's x seen from a base turned +90 deg: (0, -1, 0)
+  EXPECT_NEAR((SetpointDirection(sp, R_BT, R_WB) - Vec3(0, -1, 0)).norm(), 0.0, 1e-15);
 }
 
 }  // namespace
