@@ -228,137 +228,486 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
 
 }  // namespace
 
-int Main(int argc, char** argv) {
-  ftlab::InstallInterruptHandlers();
-  ftlab::KeepLargeAllocationsInHeap();
-  ftlab::InstallMujocoHandlers();
+// The command line: its options (CLI11 writes into the members) and one function per command.
+struct Cli {
   CLI::App app{"ftlab: robot force-torque testbed on MuJoCo"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "ftlab 0.1.0");
-
   std::string scenario_path, out_dir;
   std::vector<std::string> sets;
-  auto* run = app.add_subcommand("run", "Simulate a scenario headlessly and write its results");
-  run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
-  run->add_option("--out", out_dir,
-                  "Output folder, replaced by this run (default: a new OUTPUTS_DIR/<timestamp>/, "
-                  "OUTPUTS_DIR = outputs.dir, runs/<name>, with a 'latest' link)");
-  run->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
   bool video = false, frames = false, plots = false;
-  run->add_flag("--video", video, "Also write video.mp4 (render: settings of the scenario)");
-  run->add_flag("--frames", frames, "Also write PNG frames to frames/");
-  run->add_flag("--plots", plots, "Also write PNG plots to plots/ (scripts/plot_run.py)");
-
   std::string render_dir, render_camera;
   double render_fps = 0, render_slowmo = 0;
   int render_w = 0, render_h = 0;
   bool no_msaa = false;
-  auto* render = app.add_subcommand("render", "Re-render a finished run from its saved states");
-  render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
-  render->add_option("--camera", render_camera, "MJCF camera name (default: the scenario's)");
-  render->add_option("--fps", render_fps, "Frames per second")->check(kPositive);
-  render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(kPositive);
-  render->add_option("--width", render_w, "Width (pixels)")->check(kPixels);
-  render->add_option("--height", render_h, "Height (pixels)")->check(kPixels);
-  render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
-  render->add_flag("--frames", frames, "Write PNG frames instead of video.mp4");
   std::string render_out;
-  render->add_option("--out", render_out,
-                     "Write the video (a .mp4 file) or the frames (a folder) there instead of "
-                     "into the run folder, which is then only read");
-
   std::vector<std::string> validate_paths;
-  auto* validate = app.add_subcommand("validate", "Check scenarios (and their models) without running");
-  validate->add_option("scenarios", validate_paths, "Scenario YAML files")->required();
-  validate->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
-
   std::string from_form, to_form;
   bool degrees = false, extrinsic = false;
   std::vector<double> orient_values;
-  auto* orient = app.add_subcommand("orient", "Print a rotation in every orientation form (JSON)");
-  orient->add_option("--from", from_form, "Form of VALUES: " + FormNames())->required();
-  orient->add_option("--to", to_form, "Print only this form");
-  orient->add_flag("--deg", degrees, "Angles in degrees (input and output)");
-  orient->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
-  orient->add_option("values", orient_values, "The rotation's values in --from form")
-      ->required()
-      ->check(kFinite);
-
   std::string ik_model, ik_site, ik_mode = "analytic", ik_residual;
   std::vector<double> ik_pos, ik_seed;
   std::vector<std::string> ik_orient;
   double ik_budget_ms = 50.0;
-  auto* ik = app.add_subcommand("ik", "Solve inverse kinematics for a TCP pose (JSON)");
-  ik->add_option("--model", ik_model, "MJCF file")->required();
-  ik->add_option("--site", ik_site, "TCP site name")->required();
-  ik->add_option("--pos", ik_pos, "Target position X Y Z in the base frame (m)")
-      ->expected(3)->required()
-      ->check(kFinite);
-  ik->add_option("--orient", ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
-      ->expected(2, 10)->required()->allow_extra_args(false)->type_name("FORM V1 [V2..V9]");
-  ik->add_flag("--deg", degrees, "Angles (orientation and --seed) in degrees");
-  ik->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
-  ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6)->check(kFinite);
-  ik->add_option("--mode", ik_mode, "jacobian-free | analytic")
-      ->check(CLI::IsMember({"jacobian-free", "analytic"}));
-  ik->add_option("--residual", ik_residual,
-                 "oa | axis-angle | rpy | rotvec (default: follows the --orient form)")
-      ->check(CLI::IsMember({"oa", "axis-angle", "rpy", "rotvec"}));
-  ik->add_option("--budget-ms", ik_budget_ms, "Time budget for restarts (ms)")
-      ->check(kPositive);
-
   std::vector<std::string> check_paths;
-  auto* check = app.add_subcommand("check", "Run scenarios and check their expect: bounds (regression)");
-  check->add_option("scenarios", check_paths, "Scenario files or folders (default: scenarios/)");
-  check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
   std::string baseline_dir, junit_path;
   bool update_baseline = false;
-  check->add_option("--baseline", baseline_dir,
-                    "Also compare every metric with DIR/<scenario>.json (per-metric tolerances)");
-  check->add_flag("--update-baseline", update_baseline,
-                  "Rewrite the --baseline files from this run (keeping their tolerances)");
-  check->add_option("--junit", junit_path, "Write a JUnit XML report to FILE");
-
   std::string sweep_path;
   std::vector<std::string> vary;
-  auto* sweep = app.add_subcommand("sweep", "Run variants of a scenario and tabulate their metrics");
   std::string shard_spec, merge_dir;
-  sweep->add_option("scenario", sweep_path, "Scenario YAML file (not with --merge)");
-  sweep->add_option("--vary", vary, "KEY.PATH=V1,V2,... (repeatable: the Cartesian product)");
-  sweep->add_option("--shard", shard_spec,
-                    "K/N: run only the K-th of N disjoint slices and write DIR/part-K-of-N.json");
-  sweep->add_option("--merge", merge_dir,
-                    "Join DIR/part-*-of-N.json into DIR/sweep.csv (no runs)");
-  sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
-  sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
-  sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
-
   std::string tune_path, tune_loop = "force", tune_out;
   double tune_span = 16.0;
-  auto* tune = app.add_subcommand(
-      "tune", "Search a loop's gain for no overshoot and fastest settling; write a scenario fragment");
-  tune->add_option("scenario", tune_path, "Scenario YAML file")->required();
-  tune->add_option("--loop", tune_loop, "position | force | torque (required: which loop to tune)")
-      ->required()
-      ->check(CLI::IsMember({"position", "force", "torque"}));
-  tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
-  tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
-  tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
-      ->check(NumberIn(1.0, 1e6, false, false));
-  tune->add_option("--out", tune_out, "Fragment file (default: runs/<name>_tune/<loop>_gains.yaml)");
-
   std::vector<std::string> set_files;
-  for (auto* sub : {run, validate, check, sweep, tune}) {
-    sub->add_option("--set-file", set_files,
-                    "Overrides from a scenario fragment (key.path: value per line, as tune writes; "
-                    "--set wins)");
+  CLI::App *run, *render, *validate, *orient, *ik, *check, *sweep, *tune;
+
+  Cli() {
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "ftlab 0.1.0");
+
+    run = app.add_subcommand("run", "Simulate a scenario headlessly and write its results");
+    run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+    run->add_option("--out", out_dir,
+                    "Output folder, replaced by this run (default: a new OUTPUTS_DIR/<timestamp>/, "
+                    "OUTPUTS_DIR = outputs.dir, runs/<name>, with a 'latest' link)");
+    run->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
+    run->add_flag("--video", video, "Also write video.mp4 (render: settings of the scenario)");
+    run->add_flag("--frames", frames, "Also write PNG frames to frames/");
+    run->add_flag("--plots", plots, "Also write PNG plots to plots/ (scripts/plot_run.py)");
+
+    render = app.add_subcommand("render", "Re-render a finished run from its saved states");
+    render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
+    render->add_option("--camera", render_camera, "MJCF camera name (default: the scenario's)");
+    render->add_option("--fps", render_fps, "Frames per second")->check(kPositive);
+    render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(kPositive);
+    render->add_option("--width", render_w, "Width (pixels)")->check(kPixels);
+    render->add_option("--height", render_h, "Height (pixels)")->check(kPixels);
+    render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
+    render->add_flag("--frames", frames, "Write PNG frames instead of video.mp4");
+    render->add_option("--out", render_out,
+                       "Write the video (a .mp4 file) or the frames (a folder) there instead of "
+                       "into the run folder, which is then only read");
+
+    validate = app.add_subcommand("validate", "Check scenarios (and their models) without running");
+    validate->add_option("scenarios", validate_paths, "Scenario YAML files")->required();
+    validate->add_option("--set", sets, "Override a scenario value: key.path=value (repeatable)");
+
+    orient = app.add_subcommand("orient", "Print a rotation in every orientation form (JSON)");
+    orient->add_option("--from", from_form, "Form of VALUES: " + FormNames())->required();
+    orient->add_option("--to", to_form, "Print only this form");
+    orient->add_flag("--deg", degrees, "Angles in degrees (input and output)");
+    orient->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
+    orient->add_option("values", orient_values, "The rotation's values in --from form")
+        ->required()
+        ->check(kFinite);
+
+    ik = app.add_subcommand("ik", "Solve inverse kinematics for a TCP pose (JSON)");
+    ik->add_option("--model", ik_model, "MJCF file")->required();
+    ik->add_option("--site", ik_site, "TCP site name")->required();
+    ik->add_option("--pos", ik_pos, "Target position X Y Z in the base frame (m)")
+        ->expected(3)->required()
+        ->check(kFinite);
+    ik->add_option("--orient", ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
+        ->expected(2, 10)->required()->allow_extra_args(false)->type_name("FORM V1 [V2..V9]");
+    ik->add_flag("--deg", degrees, "Angles (orientation and --seed) in degrees");
+    ik->add_flag("--extrinsic", extrinsic, "euler-/cardan- sequences about fixed axes");
+    ik->add_option("--seed", ik_seed, "Initial joint positions q1..q6")->expected(6)->check(kFinite);
+    ik->add_option("--mode", ik_mode, "jacobian-free | analytic")
+        ->check(CLI::IsMember({"jacobian-free", "analytic"}));
+    ik->add_option("--residual", ik_residual,
+                   "oa | axis-angle | rpy | rotvec (default: follows the --orient form)")
+        ->check(CLI::IsMember({"oa", "axis-angle", "rpy", "rotvec"}));
+    ik->add_option("--budget-ms", ik_budget_ms, "Time budget for restarts (ms)")
+        ->check(kPositive);
+
+    check = app.add_subcommand("check", "Run scenarios and check their expect: bounds (regression)");
+    check->add_option("scenarios", check_paths, "Scenario files or folders (default: scenarios/)");
+    check->add_option("--set", sets, "Override a value in every scenario: key.path=value");
+    check->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
+    check->add_option("--baseline", baseline_dir,
+                      "Also compare every metric with DIR/<scenario>.json (per-metric tolerances)");
+    check->add_flag("--update-baseline", update_baseline,
+                    "Rewrite the --baseline files from this run (keeping their tolerances)");
+    check->add_option("--junit", junit_path, "Write a JUnit XML report to FILE");
+
+    sweep = app.add_subcommand("sweep", "Run variants of a scenario and tabulate their metrics");
+    sweep->add_option("scenario", sweep_path, "Scenario YAML file (not with --merge)");
+    sweep->add_option("--vary", vary, "KEY.PATH=V1,V2,... (repeatable: the Cartesian product)");
+    sweep->add_option("--shard", shard_spec,
+                      "K/N: run only the K-th of N disjoint slices and write DIR/part-K-of-N.json");
+    sweep->add_option("--merge", merge_dir,
+                      "Join DIR/part-*-of-N.json into DIR/sweep.csv (no runs)");
+    sweep->add_option("--set", sets, "Override a value in every variant: key.path=value");
+    sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
+    sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
+
+    tune = app.add_subcommand(
+        "tune", "Search a loop's gain for no overshoot and fastest settling; write a scenario fragment");
+    tune->add_option("scenario", tune_path, "Scenario YAML file")->required();
+    tune->add_option("--loop", tune_loop, "position | force | torque (required: which loop to tune)")
+        ->required()
+        ->check(CLI::IsMember({"position", "force", "torque"}));
+    tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
+    tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
+    tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
+        ->check(NumberIn(1.0, 1e6, false, false));
+    tune->add_option("--out", tune_out, "Fragment file (default: runs/<name>_tune/<loop>_gains.yaml)");
+
+    for (auto* sub : {run, validate, check, sweep, tune}) {
+      sub->add_option("--set-file", set_files,
+                      "Overrides from a scenario fragment (key.path: value per line, as tune writes; "
+                      "--set wins)");
+    }
+
   }
 
+  int TuneCommand() {
+    ftlab::TuneOptions o;
+    o.loop = ftlab::ParseTuneLoop(tune_loop);
+    o.sets = sets;
+    o.jobs = jobs;
+    o.span = tune_span;
+    o.progress = isatty(fileno(stderr));
+    const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
+    const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
+    const std::string out = tune_out.empty()
+                                ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
+                                : tune_out;
+    ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
+    const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
+    ftlab::WriteFileAtomic(out, fragment);
+    std::printf("%s", ftlab::TuneSummary(r).c_str());
+    std::printf("%zu runs; keys: ", r.history.size() + 1);
+    for (const auto& k : r.keys) std::printf("%s ", k.c_str());
+    std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
+    return 0;
+  }
+
+  int RunCommand() {
+    ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
+    const ftlab::RunPlan plan = ftlab::PlanScenario(s);
+    if (video || frames) {  // before simulating, not after
+      ftlab::CheckFfmpeg();
+      ftlab::CheckRenderSpec(plan.arm.model(), s.render, video);
+    }
+    ftlab::RunOptions options;
+    // Without --out: a new folder per run, runs/<name>/<timestamp>/, and runs/<name>/latest
+    // pointing at it; a re-run never replaces an earlier result unless --out says so.
+    const bool history = out_dir.empty();
+    options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
+    options.what = "ftlab run";
+    options.progress = true;  // on a terminal, for runs longer than a second
+    // Video, frames and plots are artifacts of the same set: made in the staging folder and
+    // published with the run's files.
+    int plot_code = 0;
+    std::string rendered;
+    if (video || frames || plots) {
+      options.before_publish = [&](const std::string& staging) {
+        if (video || frames) {
+          ftlab::RenderOutputs ro;
+          if (video) ro.video_path = staging + "/video.mp4";
+          if (frames) ro.frames_dir = staging + "/frames";
+          const auto st = ftlab::RenderRun(staging, s.render, ro);
+          rendered = "rendered " + std::to_string(st.frames) + " frames (" +
+                     Num(st.frames / std::max(st.total_s, 1e-9)) + " fps end to end)" +
+                     (video ? ": video.mp4" : "") + (frames ? " frames/" : "");
+        }
+        if (plots) plot_code = RunPlots(staging);
+        if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
+      };
+    }
+    const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
+    if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
+    PrintSummary(s, r);
+    if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
+    if (r.status == ftlab::RunResult::Status::kInterrupted) {
+      std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
+                   r.diagnostic.c_str());
+      return r.ExitCode();
+    }
+    if (r.status == ftlab::RunResult::Status::kDiverged) {
+      std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
+                           "up to the fault, metrics.json with status diverged})\n",
+                   scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
+    } else {
+      std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
+                  r.out_dir.c_str());
+      for (const auto& c : r.checks) {
+        if (!c.pass) {
+          std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
+                       c.bound.where.c_str(), c.bound.metric.c_str(),
+                       c.value ? Num(*c.value).c_str() : "null (does not apply)",
+                       BoundText(c.bound).c_str());
+        }
+      }
+    }
+    return r.ExitCode();
+  }
+
+  int OrientCommand() {
+    const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(from_form, extrinsic);
+    if (!to_form.empty()) ftlab::OrientationForm::Parse(to_form, extrinsic);  // check the name
+    const ftlab::Mat3 R = ftlab::FormToMatrix(f, orient_values, degrees);
+    std::printf("%s\n", ftlab::OrientationReport(R, degrees, extrinsic, to_form).dump(2).c_str());
+    return 0;
+  }
+
+  int IkCommand() {
+    ftlab::ArmNames names;
+    names.mjcf = ik_model;
+    names.tcp_site = ik_site;
+    const ftlab::ArmModel arm = ftlab::ArmModel::Load(names);
+    const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(ik_orient[0], extrinsic);
+    std::vector<double> values;
+    for (size_t i = 1; i < ik_orient.size(); ++i) values.push_back(ParseNumber(ik_orient[i]));
+    ftlab::IkTarget target;
+    target.p_BT = ftlab::Vec3(ik_pos[0], ik_pos[1], ik_pos[2]);
+    target.R_BT = ftlab::FormToMatrix(f, values, degrees);
+    ftlab::IkOptions options;
+    options.derivatives = ftlab::ParseIkDerivatives(ik_mode);
+    options.form = ik_residual.empty() ? ftlab::DefaultIkResidualForm(f)
+                                       : ftlab::ParseIkResidualForm(ik_residual);
+    options.time_budget_s = ik_budget_ms * 1e-3;
+    ftlab::Vec6 seed;
+    for (size_t i = 0; i < ik_seed.size(); ++i) seed[i] = ik_seed[i] * (degrees ? M_PI / 180 : 1);
+    ftlab::IkSolver solver(arm);
+    const ftlab::IkResult r = solver.Solve(target, ik_seed.empty() ? nullptr : &seed, options);
+    std::printf("%s\n", ftlab::IkResultJson(r, arm, options).dump(2).c_str());
+    std::fflush(stdout);
+    if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
+    return r.converged ? 0 : 1;
+  }
+
+  int RenderCommand() {
+    ftlab::Scenario s = ftlab::LoadScenario(render_dir + "/scenario.yaml");
+    ftlab::RenderSpec spec = s.render;
+    if (!render_camera.empty()) spec.camera.name = render_camera;
+    if (render_fps > 0) spec.fps = render_fps;
+    if (render_slowmo > 0) spec.slow_motion = render_slowmo;
+    if (render_w > 0) spec.width = render_w;
+    if (render_h > 0) spec.height = render_h;
+    if (no_msaa) spec.multisample = false;
+    ftlab::CheckFfmpeg();
+    {
+      const ftlab::ArmModel arm = ftlab::ArmModel::Load(s.model);
+      ftlab::CheckRenderSpec(arm.model(), spec, !frames);
+    }
+    if (!render_out.empty()) {
+      // Elsewhere: the run folder is only read; the output appears whole under its name.
+      if (std::filesystem::exists(render_out) && frames) {
+        throw ftlab::IoError(render_out + ": exists; --frames --out needs a new folder");
+      }
+      const std::filesystem::path target(render_out);
+      ftlab::MakeDirectories(target.parent_path().empty() ? "." : target.parent_path().string());
+      const std::string fresh = (target.parent_path().empty() ? std::string(".")
+                                                              : target.parent_path().string()) +
+                                "/." + target.filename().string() + "." +
+                                std::to_string(getpid()) + ".partial";
+      ftlab::RenderOutputs ro;
+      (frames ? ro.frames_dir : ro.video_path) = frames ? fresh : render_out;
+      ftlab::RenderStats st;
+      try {
+        st = ftlab::RenderRun(render_dir, spec, ro);
+        if (frames) std::filesystem::rename(fresh, render_out);
+      } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove_all(fresh, ec);
+        throw;
+      }
+      std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
+                  render_out.c_str(), st.frames / std::max(st.total_s, 1e-9));
+      return 0;
+    }
+    // Under the folder's lock: only this artifact is replaced (whole, in one rename), and the
+    // manifest is updated for it.
+    const ftlab::FolderLock lock(render_dir, "ftlab render");
+    const std::string name = frames ? "frames" : "video.mp4";
+    const std::string fresh = render_dir + "/." + name + "." + std::to_string(getpid()) +
+                              (frames ? ".partial" : ".partial.mp4");
+    ftlab::RenderOutputs ro;
+    (frames ? ro.frames_dir : ro.video_path) = fresh;
+    ftlab::RenderStats st;
+    try {
+      st = ftlab::RenderRun(render_dir, spec, ro);
+      ftlab::ReplaceArtifact(render_dir, name, fresh);
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove_all(fresh, ec);
+      throw;
+    }
+    ftlab::UpdateManifest(render_dir, {name});
+    std::printf("rendered %ld frames to %s/%s (%.0f fps end to end)\n", st.frames,
+                render_dir.c_str(), name.c_str(), st.frames / std::max(st.total_s, 1e-9));
+    return 0;
+  }
+
+  int CheckCommand() {
+    // Without arguments: scenarios/ here, else the shipped scenarios of this build's source.
+    std::string default_dir = "scenarios";
+    if (check_paths.empty() && !std::filesystem::is_directory(default_dir)) {
+      default_dir = std::string(FTLAB_SOURCE_DIR) + "/scenarios";
+      if (!std::filesystem::is_directory(default_dir)) {
+        std::fprintf(stderr, "ftlab: check: no scenarios/ folder here and none at %s; pass "
+                             "scenario files or folders: ftlab check SCENARIO|DIR...\n",
+                     default_dir.c_str());
+        return kExitBadInput;
+      }
+    }
+    const auto files = ftlab::CollectScenarios(check_paths, default_dir);
+    if (files.empty()) {
+      throw ftlab::ScenarioError("check: no scenario files (*.yaml) in " +
+                                 (check_paths.empty() ? default_dir : check_paths[0]) +
+                                 ": nothing to check");
+    }
+    if (update_baseline && baseline_dir.empty()) {
+      throw ftlab::ScenarioError("check: --update-baseline needs --baseline DIR");
+    }
+    ftlab::Progress progress("check", static_cast<long>(files.size()));
+    auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
+    progress.Done();
+    if (ftlab::InterruptRequested()) throw ftlab::Interrupted("check interrupted");
+    int worst = 0;
+    std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
+    for (const auto& o : outcomes) {
+      for (const auto& c : o.checks) {
+        std::printf("%-34s %-34s %-14s %-24s %s\n", o.file.c_str(), c.bound.metric.c_str(),
+                    c.value ? Num(*c.value).c_str() : "null", BoundText(c.bound).c_str(),
+                    c.pass ? "pass" : "FAIL");
+      }
+      if (!o.message.empty()) std::printf("%-34s %s\n", o.file.c_str(), o.message.c_str());
+      worst = std::max(worst, o.exit_code);
+    }
+    // Baselines: every metric against the stored run, within the tolerances stored with it.
+    std::vector<std::vector<ftlab::BaselineDiff>> diffs(outcomes.size());
+    std::vector<std::string> baseline_notes(outcomes.size());
+    for (size_t i = 0; i < outcomes.size() && !baseline_dir.empty(); ++i) {
+      auto& o = outcomes[i];
+      if (o.scenario.empty() || o.metrics.is_null()) continue;  // did not run: already failed
+      const std::string file = baseline_dir + "/" + o.scenario + ".json";
+      nlohmann::json previous;
+      if (std::filesystem::exists(file)) {
+        try {
+          previous = nlohmann::json::parse(ftlab::ReadInputFile(file, 64 * ftlab::kMiB, "baseline"));
+        } catch (const nlohmann::json::exception& e) {
+          throw ftlab::IoError(file + ": not a baseline (JSON): " + e.what());
+        }
+      }
+      if (update_baseline) {
+        ftlab::MakeDirectories(baseline_dir);
+        ftlab::WriteFileAtomic(file, ftlab::MakeBaseline(o.scenario, o.file, o.metrics, previous).dump(2) + "\n");
+        baseline_notes[i] = "baseline written: " + file;
+        continue;
+      }
+      if (previous.is_null()) {
+        baseline_notes[i] = "no baseline " + file + " (write it with --update-baseline)";
+        o.exit_code = std::max(o.exit_code, 1);
+        continue;
+      }
+      diffs[i] = ftlab::CompareWithBaseline(previous, o.metrics);
+      if (!diffs[i].empty()) {
+        o.exit_code = std::max(o.exit_code, 1);
+        baseline_notes[i] = std::to_string(diffs[i].size()) + " metrics differ from " + file;
+      }
+    }
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      if (baseline_notes[i].empty()) continue;
+      std::printf("%-34s %s\n", outcomes[i].file.c_str(), baseline_notes[i].c_str());
+      if (diffs[i].empty()) continue;
+      std::printf("  %-44s %-14s %-14s %s\n", "metric", "baseline", "now", "change");
+      for (const auto& d : diffs[i]) {
+        std::printf("  %-44s %-14s %-14s %s\n", d.metric.c_str(), d.baseline.c_str(),
+                    d.now.c_str(), d.change.c_str());
+      }
+    }
+    worst = 0;
+    for (const auto& o : outcomes) worst = std::max(worst, o.exit_code);
+    if (!junit_path.empty()) {
+      ftlab::WriteFileAtomic(junit_path, JunitXml(outcomes, diffs, baseline_notes));
+    }
+    int failed = 0;
+    for (const auto& o : outcomes) failed += o.exit_code != 0;
+    std::printf("%zu scenarios: %zu passed, %d failed\n", outcomes.size(),
+                outcomes.size() - failed, failed);
+    return worst;
+  }
+
+  int SweepCommand() {
+    auto print_rows = [](const std::vector<ftlab::SweepAxis>& axes,
+                         const std::vector<ftlab::SweepRow>& rows) {
+      int worst = 0;
+      for (const auto& r : rows) {
+        std::string label;
+        for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
+        std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
+        worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
+      }
+      return worst;
+    };
+    if (!merge_dir.empty()) {
+      if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
+        throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
+      }
+      const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
+      const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
+      ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
+      ftlab::UpdateManifest(merge_dir, {"sweep.csv"},
+                            {{"kind", "sweep"}, {"status", "merged"}, {"scenario", t.scenario}});
+      const int worst = print_rows(t.axes, t.rows);
+      std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
+      return worst;
+    }
+    if (sweep_path.empty()) throw ftlab::ScenarioError("sweep: a scenario file is required (or --merge DIR)");
+    if (vary.empty()) throw ftlab::ScenarioError("sweep: at least one --vary KEY=V1,V2,... is required");
+    std::vector<ftlab::SweepAxis> axes;
+    for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
+    const ftlab::Shard shard = shard_spec.empty() ? ftlab::Shard{} : ftlab::ParseShard(shard_spec);
+    const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
+    const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
+    const size_t total = ftlab::SweepSize(axes);
+    const long mine = static_cast<long>(
+        total > static_cast<size_t>(shard.k - 1) ? (total - shard.k + shard.n) / shard.n : 0);
+    // An unsharded sweep holds its folder; the shards of one sweep share theirs (each writes
+    // its own part).
+    std::unique_ptr<ftlab::FolderLock> lock;
+    if (shard_spec.empty()) lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
+    ftlab::Progress progress("sweep", mine);
+    const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
+    progress.Done();
+    if (ftlab::InterruptRequested()) throw ftlab::Interrupted("sweep interrupted (no table written)");
+    ftlab::MakeDirectories(dir);
+    const int worst = print_rows(axes, rows);
+    if (shard_spec.empty()) {
+      ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
+      ftlab::UpdateManifest(dir, {"sweep.csv"},
+                            {{"kind", "sweep"}, {"status", "complete"}, {"scenario", base.name},
+                             {"scenario_file", sweep_path}});
+      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
+    } else {
+      const std::string part = dir + "/" + ftlab::SweepPartName(shard);
+      ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
+      std::printf("results: %s (%zu of %zu variants; join the parts with ftlab sweep --merge %s)\n",
+                  part.c_str(), rows.size(), total, dir.c_str());
+    }
+    return worst;
+  }
+
+  int ValidateCommand() {
+    for (const auto& p : validate_paths) {
+      ftlab::Scenario s = ftlab::LoadScenario(p, sets);
+      ftlab::PlanScenario(s);
+      std::printf("%s: ok (%s, %zu phases, %zu loads, %zu expect bounds)\n", p.c_str(),
+                  s.name.c_str(), s.phases.size(), s.loads.size(), s.expect.size());
+    }
+    return 0;
+  }
+};
+
+int Main(int argc, char** argv) {
+  ftlab::InstallInterruptHandlers();
+  ftlab::KeepLargeAllocationsInHeap();
+  ftlab::InstallMujocoHandlers();
+  Cli c;
   // An unknown command is named as such (CLI11 would say only "A subcommand is required").
   std::string commands;
-  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+  for (const CLI::App* sub : c.app.get_subcommands([](const CLI::App*) { return true; })) {
     commands += (commands.empty() ? "" : ", ") + sub->get_name();
   }
   if (argc < 2) {
@@ -366,7 +715,7 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
   bool known = argv[1][0] == '-';
-  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+  for (const CLI::App* sub : c.app.get_subcommands([](const CLI::App*) { return true; })) {
     known = known || sub->get_name() == argv[1];
   }
   if (!known) {
@@ -393,11 +742,11 @@ int Main(int argc, char** argv) {
     args = kept;
   }
   try {
-    app.parse(static_cast<int>(args.size()), args.data());
-    degrees = degrees || flag_deg;
-    extrinsic = extrinsic || flag_extrinsic;
+    c.app.parse(static_cast<int>(args.size()), args.data());
+    c.degrees = c.degrees || flag_deg;
+    c.extrinsic = c.extrinsic || flag_extrinsic;
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    if (e.get_exit_code() == 0) return c.app.exit(e);  // --help, --version
     // One line: what is wrong, and where help is.
     std::fprintf(stderr, "ftlab: %s (ftlab %s --help)\n", e.what(),
                  argc > 1 && argv[1][0] != '-' ? argv[1] : "");
@@ -405,347 +754,23 @@ int Main(int argc, char** argv) {
   }
 
   try {
-    if (!set_files.empty()) {
+    if (!c.set_files.empty()) {
       std::vector<std::string> all;
-      for (const auto& f : set_files) {
+      for (const auto& f : c.set_files) {
         const auto o = ftlab::ReadOverridesFile(f);
         all.insert(all.end(), o.begin(), o.end());
       }
-      all.insert(all.end(), sets.begin(), sets.end());
-      sets = all;
+      all.insert(all.end(), c.sets.begin(), c.sets.end());
+      c.sets = all;
     }
-    if (*tune) {
-      ftlab::TuneOptions o;
-      o.loop = ftlab::ParseTuneLoop(tune_loop);
-      o.sets = sets;
-      o.jobs = jobs;
-      o.span = tune_span;
-      o.progress = isatty(fileno(stderr));
-      const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
-      const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
-      const std::string out = tune_out.empty()
-                                  ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
-                                  : tune_out;
-      ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
-      const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
-      ftlab::WriteFileAtomic(out, fragment);
-      std::printf("%s", ftlab::TuneSummary(r).c_str());
-      std::printf("%zu runs; keys: ", r.history.size() + 1);
-      for (const auto& k : r.keys) std::printf("%s ", k.c_str());
-      std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
-      return 0;
-    }
-    if (*run) {
-      ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
-      const ftlab::RunPlan plan = ftlab::PlanScenario(s);
-      if (video || frames) {  // before simulating, not after
-        ftlab::CheckFfmpeg();
-        ftlab::CheckRenderSpec(plan.arm.model(), s.render, video);
-      }
-      ftlab::RunOptions options;
-      // Without --out: a new folder per run, runs/<name>/<timestamp>/, and runs/<name>/latest
-      // pointing at it; a re-run never replaces an earlier result unless --out says so.
-      const bool history = out_dir.empty();
-      options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
-      options.what = "ftlab run";
-      options.progress = true;  // on a terminal, for runs longer than a second
-      // Video, frames and plots are artifacts of the same set: made in the staging folder and
-      // published with the run's files.
-      int plot_code = 0;
-      std::string rendered;
-      if (video || frames || plots) {
-        options.before_publish = [&](const std::string& staging) {
-          if (video || frames) {
-            ftlab::RenderOutputs ro;
-            if (video) ro.video_path = staging + "/video.mp4";
-            if (frames) ro.frames_dir = staging + "/frames";
-            const auto st = ftlab::RenderRun(staging, s.render, ro);
-            rendered = "rendered " + std::to_string(st.frames) + " frames (" +
-                       Num(st.frames / std::max(st.total_s, 1e-9)) + " fps end to end)" +
-                       (video ? ": video.mp4" : "") + (frames ? " frames/" : "");
-          }
-          if (plots) plot_code = RunPlots(staging);
-          if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
-        };
-      }
-      const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
-      if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
-      PrintSummary(s, r);
-      if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
-      if (r.status == ftlab::RunResult::Status::kInterrupted) {
-        std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
-                     r.diagnostic.c_str());
-        return r.ExitCode();
-      }
-      if (r.status == ftlab::RunResult::Status::kDiverged) {
-        std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
-                             "up to the fault, metrics.json with status diverged})\n",
-                     scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
-      } else {
-        std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
-                    r.out_dir.c_str());
-        for (const auto& c : r.checks) {
-          if (!c.pass) {
-            std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
-                         c.bound.where.c_str(), c.bound.metric.c_str(),
-                         c.value ? Num(*c.value).c_str() : "null (does not apply)",
-                         BoundText(c.bound).c_str());
-          }
-        }
-      }
-      return r.ExitCode();
-    }
-    if (*orient) {
-      const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(from_form, extrinsic);
-      if (!to_form.empty()) ftlab::OrientationForm::Parse(to_form, extrinsic);  // check the name
-      const ftlab::Mat3 R = ftlab::FormToMatrix(f, orient_values, degrees);
-      std::printf("%s\n", ftlab::OrientationReport(R, degrees, extrinsic, to_form).dump(2).c_str());
-      return 0;
-    }
-    if (*ik) {
-      ftlab::ArmNames names;
-      names.mjcf = ik_model;
-      names.tcp_site = ik_site;
-      const ftlab::ArmModel arm = ftlab::ArmModel::Load(names);
-      const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(ik_orient[0], extrinsic);
-      std::vector<double> values;
-      for (size_t i = 1; i < ik_orient.size(); ++i) values.push_back(ParseNumber(ik_orient[i]));
-      ftlab::IkTarget target;
-      target.p_BT = ftlab::Vec3(ik_pos[0], ik_pos[1], ik_pos[2]);
-      target.R_BT = ftlab::FormToMatrix(f, values, degrees);
-      ftlab::IkOptions options;
-      options.derivatives = ftlab::ParseIkDerivatives(ik_mode);
-      options.form = ik_residual.empty() ? ftlab::DefaultIkResidualForm(f)
-                                         : ftlab::ParseIkResidualForm(ik_residual);
-      options.time_budget_s = ik_budget_ms * 1e-3;
-      ftlab::Vec6 seed;
-      for (size_t i = 0; i < ik_seed.size(); ++i) seed[i] = ik_seed[i] * (degrees ? M_PI / 180 : 1);
-      ftlab::IkSolver solver(arm);
-      const ftlab::IkResult r = solver.Solve(target, ik_seed.empty() ? nullptr : &seed, options);
-      std::printf("%s\n", ftlab::IkResultJson(r, arm, options).dump(2).c_str());
-      std::fflush(stdout);
-      if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
-      return r.converged ? 0 : 1;
-    }
-    if (*render) {
-      ftlab::Scenario s = ftlab::LoadScenario(render_dir + "/scenario.yaml");
-      ftlab::RenderSpec spec = s.render;
-      if (!render_camera.empty()) spec.camera.name = render_camera;
-      if (render_fps > 0) spec.fps = render_fps;
-      if (render_slowmo > 0) spec.slow_motion = render_slowmo;
-      if (render_w > 0) spec.width = render_w;
-      if (render_h > 0) spec.height = render_h;
-      if (no_msaa) spec.multisample = false;
-      ftlab::CheckFfmpeg();
-      {
-        const ftlab::ArmModel arm = ftlab::ArmModel::Load(s.model);
-        ftlab::CheckRenderSpec(arm.model(), spec, !frames);
-      }
-      if (!render_out.empty()) {
-        // Elsewhere: the run folder is only read; the output appears whole under its name.
-        if (std::filesystem::exists(render_out) && frames) {
-          throw ftlab::IoError(render_out + ": exists; --frames --out needs a new folder");
-        }
-        const std::filesystem::path target(render_out);
-        ftlab::MakeDirectories(target.parent_path().empty() ? "." : target.parent_path().string());
-        const std::string fresh = (target.parent_path().empty() ? std::string(".")
-                                                                : target.parent_path().string()) +
-                                  "/." + target.filename().string() + "." +
-                                  std::to_string(getpid()) + ".partial";
-        ftlab::RenderOutputs ro;
-        (frames ? ro.frames_dir : ro.video_path) = frames ? fresh : render_out;
-        ftlab::RenderStats st;
-        try {
-          st = ftlab::RenderRun(render_dir, spec, ro);
-          if (frames) std::filesystem::rename(fresh, render_out);
-        } catch (...) {
-          std::error_code ec;
-          std::filesystem::remove_all(fresh, ec);
-          throw;
-        }
-        std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
-                    render_out.c_str(), st.frames / std::max(st.total_s, 1e-9));
-        return 0;
-      }
-      // Under the folder's lock: only this artifact is replaced (whole, in one rename), and the
-      // manifest is updated for it.
-      const ftlab::FolderLock lock(render_dir, "ftlab render");
-      const std::string name = frames ? "frames" : "video.mp4";
-      const std::string fresh = render_dir + "/." + name + "." + std::to_string(getpid()) +
-                                (frames ? ".partial" : ".partial.mp4");
-      ftlab::RenderOutputs ro;
-      (frames ? ro.frames_dir : ro.video_path) = fresh;
-      ftlab::RenderStats st;
-      try {
-        st = ftlab::RenderRun(render_dir, spec, ro);
-        ftlab::ReplaceArtifact(render_dir, name, fresh);
-      } catch (...) {
-        std::error_code ec;
-        std::filesystem::remove_all(fresh, ec);
-        throw;
-      }
-      ftlab::UpdateManifest(render_dir, {name});
-      std::printf("rendered %ld frames to %s/%s (%.0f fps end to end)\n", st.frames,
-                  render_dir.c_str(), name.c_str(), st.frames / std::max(st.total_s, 1e-9));
-      return 0;
-    }
-    if (*check) {
-      // Without arguments: scenarios/ here, else the shipped scenarios of this build's source.
-      std::string default_dir = "scenarios";
-      if (check_paths.empty() && !std::filesystem::is_directory(default_dir)) {
-        default_dir = std::string(FTLAB_SOURCE_DIR) + "/scenarios";
-        if (!std::filesystem::is_directory(default_dir)) {
-          std::fprintf(stderr, "ftlab: check: no scenarios/ folder here and none at %s; pass "
-                               "scenario files or folders: ftlab check SCENARIO|DIR...\n",
-                       default_dir.c_str());
-          return kExitBadInput;
-        }
-      }
-      const auto files = ftlab::CollectScenarios(check_paths, default_dir);
-      if (files.empty()) {
-        throw ftlab::ScenarioError("check: no scenario files (*.yaml) in " +
-                                   (check_paths.empty() ? default_dir : check_paths[0]) +
-                                   ": nothing to check");
-      }
-      if (update_baseline && baseline_dir.empty()) {
-        throw ftlab::ScenarioError("check: --update-baseline needs --baseline DIR");
-      }
-      ftlab::Progress progress("check", static_cast<long>(files.size()));
-      auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
-      progress.Done();
-      if (ftlab::InterruptRequested()) throw ftlab::Interrupted("check interrupted");
-      int worst = 0;
-      std::printf("%-34s %-34s %-14s %-24s %s\n", "scenario", "metric", "value", "bound", "result");
-      for (const auto& o : outcomes) {
-        for (const auto& c : o.checks) {
-          std::printf("%-34s %-34s %-14s %-24s %s\n", o.file.c_str(), c.bound.metric.c_str(),
-                      c.value ? Num(*c.value).c_str() : "null", BoundText(c.bound).c_str(),
-                      c.pass ? "pass" : "FAIL");
-        }
-        if (!o.message.empty()) std::printf("%-34s %s\n", o.file.c_str(), o.message.c_str());
-        worst = std::max(worst, o.exit_code);
-      }
-      // Baselines: every metric against the stored run, within the tolerances stored with it.
-      std::vector<std::vector<ftlab::BaselineDiff>> diffs(outcomes.size());
-      std::vector<std::string> baseline_notes(outcomes.size());
-      for (size_t i = 0; i < outcomes.size() && !baseline_dir.empty(); ++i) {
-        auto& o = outcomes[i];
-        if (o.scenario.empty() || o.metrics.is_null()) continue;  // did not run: already failed
-        const std::string file = baseline_dir + "/" + o.scenario + ".json";
-        nlohmann::json previous;
-        if (std::filesystem::exists(file)) {
-          try {
-            previous = nlohmann::json::parse(ftlab::ReadInputFile(file, 64 * ftlab::kMiB, "baseline"));
-          } catch (const nlohmann::json::exception& e) {
-            throw ftlab::IoError(file + ": not a baseline (JSON): " + e.what());
-          }
-        }
-        if (update_baseline) {
-          ftlab::MakeDirectories(baseline_dir);
-          ftlab::WriteFileAtomic(file, ftlab::MakeBaseline(o.scenario, o.file, o.metrics, previous).dump(2) + "\n");
-          baseline_notes[i] = "baseline written: " + file;
-          continue;
-        }
-        if (previous.is_null()) {
-          baseline_notes[i] = "no baseline " + file + " (write it with --update-baseline)";
-          o.exit_code = std::max(o.exit_code, 1);
-          continue;
-        }
-        diffs[i] = ftlab::CompareWithBaseline(previous, o.metrics);
-        if (!diffs[i].empty()) {
-          o.exit_code = std::max(o.exit_code, 1);
-          baseline_notes[i] = std::to_string(diffs[i].size()) + " metrics differ from " + file;
-        }
-      }
-      for (size_t i = 0; i < outcomes.size(); ++i) {
-        if (baseline_notes[i].empty()) continue;
-        std::printf("%-34s %s\n", outcomes[i].file.c_str(), baseline_notes[i].c_str());
-        if (diffs[i].empty()) continue;
-        std::printf("  %-44s %-14s %-14s %s\n", "metric", "baseline", "now", "change");
-        for (const auto& d : diffs[i]) {
-          std::printf("  %-44s %-14s %-14s %s\n", d.metric.c_str(), d.baseline.c_str(),
-                      d.now.c_str(), d.change.c_str());
-        }
-      }
-      worst = 0;
-      for (const auto& o : outcomes) worst = std::max(worst, o.exit_code);
-      if (!junit_path.empty()) {
-        ftlab::WriteFileAtomic(junit_path, JunitXml(outcomes, diffs, baseline_notes));
-      }
-      int failed = 0;
-      for (const auto& o : outcomes) failed += o.exit_code != 0;
-      std::printf("%zu scenarios: %zu passed, %d failed\n", outcomes.size(),
-                  outcomes.size() - failed, failed);
-      return worst;
-    }
-    if (*sweep) {
-      auto print_rows = [](const std::vector<ftlab::SweepAxis>& axes,
-                           const std::vector<ftlab::SweepRow>& rows) {
-        int worst = 0;
-        for (const auto& r : rows) {
-          std::string label;
-          for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
-          std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
-          worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
-        }
-        return worst;
-      };
-      if (!merge_dir.empty()) {
-        if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
-          throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
-        }
-        const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
-        const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
-        ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
-        ftlab::UpdateManifest(merge_dir, {"sweep.csv"},
-                              {{"kind", "sweep"}, {"status", "merged"}, {"scenario", t.scenario}});
-        const int worst = print_rows(t.axes, t.rows);
-        std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
-        return worst;
-      }
-      if (sweep_path.empty()) throw ftlab::ScenarioError("sweep: a scenario file is required (or --merge DIR)");
-      if (vary.empty()) throw ftlab::ScenarioError("sweep: at least one --vary KEY=V1,V2,... is required");
-      std::vector<ftlab::SweepAxis> axes;
-      for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
-      const ftlab::Shard shard = shard_spec.empty() ? ftlab::Shard{} : ftlab::ParseShard(shard_spec);
-      const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
-      const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
-      const size_t total = ftlab::SweepSize(axes);
-      const long mine = static_cast<long>(
-          total > static_cast<size_t>(shard.k - 1) ? (total - shard.k + shard.n) / shard.n : 0);
-      // An unsharded sweep holds its folder; the shards of one sweep share theirs (each writes
-      // its own part).
-      std::unique_ptr<ftlab::FolderLock> lock;
-      if (shard_spec.empty()) lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
-      ftlab::Progress progress("sweep", mine);
-      const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
-      progress.Done();
-      if (ftlab::InterruptRequested()) throw ftlab::Interrupted("sweep interrupted (no table written)");
-      ftlab::MakeDirectories(dir);
-      const int worst = print_rows(axes, rows);
-      if (shard_spec.empty()) {
-        ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
-        ftlab::UpdateManifest(dir, {"sweep.csv"},
-                              {{"kind", "sweep"}, {"status", "complete"}, {"scenario", base.name},
-                               {"scenario_file", sweep_path}});
-        std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
-      } else {
-        const std::string part = dir + "/" + ftlab::SweepPartName(shard);
-        ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
-        std::printf("results: %s (%zu of %zu variants; join the parts with ftlab sweep --merge %s)\n",
-                    part.c_str(), rows.size(), total, dir.c_str());
-      }
-      return worst;
-    }
-    if (*validate) {
-      for (const auto& p : validate_paths) {
-        ftlab::Scenario s = ftlab::LoadScenario(p, sets);
-        ftlab::PlanScenario(s);
-        std::printf("%s: ok (%s, %zu phases, %zu loads, %zu expect bounds)\n", p.c_str(),
-                    s.name.c_str(), s.phases.size(), s.loads.size(), s.expect.size());
-      }
-      return 0;
-    }
+    if (*c.tune) return c.TuneCommand();
+    if (*c.run) return c.RunCommand();
+    if (*c.orient) return c.OrientCommand();
+    if (*c.ik) return c.IkCommand();
+    if (*c.render) return c.RenderCommand();
+    if (*c.check) return c.CheckCommand();
+    if (*c.sweep) return c.SweepCommand();
+    if (*c.validate) return c.ValidateCommand();
   } catch (const ftlab::Interrupted& e) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());
     return 128 + ftlab::InterruptSignal();
