@@ -3,7 +3,7 @@
 The same runs, metrics and files as the ``ftlab`` command line (README: "Python")::
 
     import ftlab
-    r = ftlab.run("scenarios/fig4_force.yaml", set={"duration": 0.6})
+    r = ftlab.run("scenarios/fig4_force.yaml", set={"phases.0.force.magnitude": 15})
     r.status, r.metrics["force_overshoot_pct"], r.timeseries["F_rx"], r.timeseries.units["F_rx"]
     r.save("runs/fig4_py")
 
