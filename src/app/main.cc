@@ -477,65 +477,17 @@ struct Cli {
   }
 
   int RenderCommand() {
-    ftlab::Scenario s = ftlab::LoadScenario(render_dir + "/scenario.yaml");
-    ftlab::RenderSpec spec = s.render;
-    if (!render_camera.empty()) spec.camera.name = render_camera;
-    if (render_fps > 0) spec.fps = render_fps;
-    if (render_slowmo > 0) spec.slow_motion = render_slowmo;
-    if (render_w > 0) spec.width = render_w;
-    if (render_h > 0) spec.height = render_h;
-    if (no_msaa) spec.multisample = false;
-    ftlab::CheckFfmpeg();
-    {
-      const ftlab::ArmModel arm = ftlab::ArmModel::Load(s.model);
-      ftlab::CheckRenderSpec(arm.model(), spec, !frames);
-    }
-    if (!render_out.empty()) {
-      // Elsewhere: the run folder is only read; the output appears whole under its name.
-      if (std::filesystem::exists(render_out) && frames) {
-        throw ftlab::IoError(render_out + ": exists; --frames --out needs a new folder");
-      }
-      const std::filesystem::path target(render_out);
-      ftlab::MakeDirectories(target.parent_path().empty() ? "." : target.parent_path().string());
-      const std::string fresh = (target.parent_path().empty() ? std::string(".")
-                                                              : target.parent_path().string()) +
-                                "/." + target.filename().string() + "." +
-                                std::to_string(getpid()) + ".partial";
-      ftlab::RenderOutputs ro;
-      (frames ? ro.frames_dir : ro.video_path) = frames ? fresh : render_out;
-      ftlab::RenderStats st;
-      try {
-        st = ftlab::RenderRun(render_dir, spec, ro);
-        if (frames) std::filesystem::rename(fresh, render_out);
-      } catch (...) {
-        std::error_code ec;
-        std::filesystem::remove_all(fresh, ec);
-        throw;
-      }
-      std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames,
-                  render_out.c_str(), st.frames / std::max(st.total_s, 1e-9));
-      return 0;
-    }
-    // Under the folder's lock: only this artifact is replaced (whole, in one rename), and the
-    // manifest is updated for it.
-    const ftlab::FolderLock lock(render_dir, "ftlab render");
-    const std::string name = frames ? "frames" : "video.mp4";
-    const std::string fresh = render_dir + "/." + name + "." + std::to_string(getpid()) +
-                              (frames ? ".partial" : ".partial.mp4");
-    ftlab::RenderOutputs ro;
-    (frames ? ro.frames_dir : ro.video_path) = fresh;
-    ftlab::RenderStats st;
-    try {
-      st = ftlab::RenderRun(render_dir, spec, ro);
-      ftlab::ReplaceArtifact(render_dir, name, fresh);
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(fresh, ec);
-      throw;
-    }
-    ftlab::UpdateManifest(render_dir, {name});
-    std::printf("rendered %ld frames to %s/%s (%.0f fps end to end)\n", st.frames,
-                render_dir.c_str(), name.c_str(), st.frames / std::max(st.total_s, 1e-9));
+    ftlab::RenderOverrides o;
+    o.camera = render_camera;
+    o.fps = render_fps;
+    o.slow_motion = render_slowmo;
+    o.width = render_w;
+    o.height = render_h;
+    o.no_msaa = no_msaa;
+    std::string written;
+    const auto st = ftlab::RenderRunFolder(render_dir, o, frames, render_out, &written);
+    std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames, written.c_str(),
+                st.frames / std::max(st.total_s, 1e-9));
     return 0;
   }
 

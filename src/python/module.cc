@@ -333,28 +333,22 @@ py::object Ik(const std::string& model, const std::string& site, const std::vect
 
 py::dict Render(const std::string& run_dir, const std::string& camera, double fps, double slowmo,
                 int width, int height, bool msaa, bool frames, const std::string& out) {
-  const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
-  RenderSpec spec = s.render;
-  if (!camera.empty()) spec.camera.name = camera;
-  if (fps > 0) spec.fps = fps;
-  if (slowmo > 0) spec.slow_motion = slowmo;
-  if (width > 0) spec.width = width;
-  if (height > 0) spec.height = height;
-  if (!msaa) spec.multisample = false;
-  RenderOutputs ro;
-  if (frames) {
-    ro.frames_dir = out.empty() ? run_dir + "/frames" : out;
-  } else {
-    ro.video_path = out.empty() ? run_dir + "/video.mp4" : out;
-  }
+  RenderOverrides o;
+  o.camera = camera;
+  o.fps = fps;
+  o.slow_motion = slowmo;
+  o.width = width;
+  o.height = height;
+  o.no_msaa = !msaa;
+  std::string written;
   RenderStats st;
   {
     py::gil_scoped_release release;
-    st = RenderRun(run_dir, spec, ro);
+    st = RenderRunFolder(run_dir, o, frames, out, &written);  // as ftlab render: lock, manifest
   }
   py::dict d;
   d["frames"] = st.frames;
-  d["path"] = frames ? ro.frames_dir : ro.video_path;
+  d["path"] = written;
   d["render_s"] = st.render_s;
   d["total_s"] = st.total_s;
   return d;

@@ -1,9 +1,10 @@
 #include "render/replay.h"
 
-#include "io/input_file.h"
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -11,6 +12,8 @@
 #include "common/allocator.h"
 #include "common/progress.h"
 #include "io/atomic_file.h"
+#include "io/input_file.h"
+#include "io/run_folder.h"
 #include "render/renderer.h"
 #include "common/interrupt.h"
 #include "render/video.h"
@@ -186,6 +189,48 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
 std::vector<unsigned char> RenderFinalFrame(const std::string& run_dir, const RenderSpec& spec) {
   Replayer rp(run_dir, spec);
   return rp.Render(rp.series().rows.size() - 1);
+}
+
+RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o, bool frames,
+                            const std::string& out, std::string* written) {
+  const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
+  RenderSpec spec = s.render;
+  if (!o.camera.empty()) spec.camera.name = o.camera;
+  if (o.fps > 0) spec.fps = o.fps;
+  if (o.slow_motion > 0) spec.slow_motion = o.slow_motion;
+  if (o.width > 0) spec.width = o.width;
+  if (o.height > 0) spec.height = o.height;
+  if (o.no_msaa) spec.multisample = false;
+  CheckFfmpeg();
+  CheckRenderSpec(ArmModel::Load(s.model).model(), spec, !frames);
+  // The output is made under a temporary name beside its place and appears whole.
+  std::unique_ptr<FolderLock> lock;
+  std::string target = out, fresh;
+  if (out.empty()) {
+    lock = std::make_unique<FolderLock>(run_dir, "ftlab render");
+    target = run_dir + "/" + (frames ? "frames" : "video.mp4");
+  } else if (frames && std::filesystem::exists(out)) {
+    throw IoError(out + ": exists; frames written with --out need a new folder");
+  }
+  const std::filesystem::path t(target);
+  const std::string dir = t.parent_path().empty() ? "." : t.parent_path().string();
+  MakeDirectories(dir);
+  fresh = dir + "/." + t.filename().string() + "." + std::to_string(getpid()) +
+          (frames ? ".partial" : ".partial.mp4");
+  RenderOutputs ro;
+  (frames ? ro.frames_dir : ro.video_path) = fresh;
+  RenderStats st;
+  try {
+    st = RenderRun(run_dir, spec, ro);
+    ReplaceArtifact(dir, t.filename().string(), fresh);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(fresh, ec);
+    throw;
+  }
+  if (lock) UpdateManifest(run_dir, {t.filename().string()});
+  *written = target;
+  return st;
 }
 
 }  // namespace ftlab

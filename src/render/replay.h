@@ -38,4 +38,20 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
 /// The run's last logged state rendered to an RGB image (for tests and the README figure).
 std::vector<unsigned char> RenderFinalFrame(const std::string& run_dir, const RenderSpec& spec);
 
+/// What a re-render may change of the scenario's `render:` settings ("" / 0 / false: keep).
+struct RenderOverrides {
+  std::string camera;
+  double fps = 0.0, slow_motion = 0.0;
+  int width = 0, height = 0;
+  bool no_msaa = false;
+};
+
+/// Renders a finished run folder (`ftlab render`, `ftlab.render`): ffmpeg, the camera and the
+/// size are checked before anything is drawn. Without `out` it replaces only RUN_DIR/video.mp4
+/// (or frames/, with `frames`), whole, under the folder's lock (io/run_folder.h), and updates
+/// the manifest for it; with `out` it writes there (an .mp4, or a new folder of frames) and only
+/// reads the run folder. *written: the path written.
+RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& overrides,
+                            bool frames, const std::string& out, std::string* written);
+
 }  // namespace ftlab

@@ -417,5 +417,5 @@ def test_render_out_writes_elsewhere_and_only_reads_the_run(tmp_path):
     r = ftlab("render", out, "--frames", "--out", str(tmp_path / "fr"), "--fps", "10")
     assert r.returncode == 0 and len(os.listdir(tmp_path / "fr")) == 3, r.stderr
     assert verify(out)["files"] == before
-    assert "needs a new folder" in one_clear_line(
+    assert "need a new folder" in one_clear_line(
         ftlab("render", out, "--frames", "--out", str(tmp_path / "fr")))

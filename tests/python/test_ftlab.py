@@ -4,6 +4,7 @@ tests/recompute/recompute_metrics.py (shares no code with src/metrics), and hand
 
 Run by ctest (python_tests) with PYTHONPATH=build/python and FTLAB_BINARY set."""
 import glob
+import hashlib
 import json
 import math
 import os
@@ -280,3 +281,10 @@ def test_render_of_a_python_law_run(tmp_path):
     r.save(tmp_path)
     v = ftlab.render(tmp_path, width=160, height=120, fps=10, slowmo=1)
     assert v["frames"] == round(0.2 * 10) and os.path.getsize(v["path"]) > 0
+    # As `ftlab render`: the video is in the run folder's manifest (size and SHA-256, hashlib).
+    with open(tmp_path / "manifest.json") as f:
+        listed = {e["path"]: e for e in json.load(f)["files"]}
+    with open(tmp_path / "video.mp4", "rb") as f:
+        data = f.read()
+    assert listed["video.mp4"]["size"] == len(data)
+    assert listed["video.mp4"]["sha256"] == hashlib.sha256(data).hexdigest()
