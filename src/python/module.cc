@@ -419,28 +419,8 @@ py::dict Sweep(const std::string& path, const std::vector<std::pair<std::string,
   return SweepDict(axes, rows);
 }
 
-}  // namespace
-}  // namespace ftlab
-
-PYBIND11_MODULE(_ftlab, m) {
-  using namespace ftlab;
-  m.doc() = "ftlab: robot force-torque testbed on MuJoCo (the C++ core; use the ftlab package)";
-  InstallMujocoHandlers();  // (Python keeps its own signal handlers)
-#ifdef FTLAB_BUILD_LAW_DIR
-  AddLawSearchDir(FTLAB_BUILD_LAW_DIR);  // the example law of this build (bare library names)
-#endif
-
-  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      input_error(e.what());
-    } catch (const Interrupted& e) {
-      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
-    }
-  });
-
+// The control-law types and ftlab.register_law.
+void BindLaws(py::module_& m) {
   py::class_<LawInput>(m, "LawInput", "What a control law reads at one controller sample "
                                       "(read-only; frames as in the C++ LawInput)")
       .def_readonly("k", &LawInput::k)
@@ -505,6 +485,10 @@ PYBIND11_MODULE(_ftlab, m) {
   m.def("register_law", &RegisterPythonLaw, py::arg("name"), py::arg("make"), py::arg("tasks"),
         py::arg("params"), py::arg("meaning") = "");
 
+}
+
+// A run's result and the step-wise session.
+void BindRuns(py::module_& m) {
   py::class_<PyResult>(m, "Result")
       .def_property_readonly("status", [](const PyResult& p) { return RunStatusName(p.r.status); })
       .def_property_readonly("exit_code", [](const PyResult& p) { return p.r.ExitCode(); })
@@ -545,6 +529,10 @@ PYBIND11_MODULE(_ftlab, m) {
       .def_property_readonly("duration", &PySession::duration)
       .def_property_readonly("scheduled_steps", &PySession::scheduled_steps);
 
+}
+
+// The mirrors of the CLI's commands.
+void BindCommands(py::module_& m) {
   m.def("run", &RunOne, py::arg("path"), py::arg("sets"), py::arg("out"));
   m.def("sweep", &Sweep, py::arg("path"), py::arg("vary"), py::arg("sets"), py::arg("jobs"),
         py::arg("shard_k"), py::arg("shard_n"));
@@ -562,5 +550,32 @@ PYBIND11_MODULE(_ftlab, m) {
   m.def("render", &Render, py::arg("run_dir"), py::arg("camera"), py::arg("fps"),
         py::arg("slowmo"), py::arg("width"), py::arg("height"), py::arg("msaa"),
         py::arg("frames"), py::arg("out"));
+}
+
+}  // namespace
+}  // namespace ftlab
+
+PYBIND11_MODULE(_ftlab, m) {
+  using namespace ftlab;
+  m.doc() = "ftlab: robot force-torque testbed on MuJoCo (the C++ core; use the ftlab package)";
+  InstallMujocoHandlers();  // (Python keeps its own signal handlers)
+#ifdef FTLAB_BUILD_LAW_DIR
+  AddLawSearchDir(FTLAB_BUILD_LAW_DIR);  // the example law of this build (bare library names)
+#endif
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+  });
+
+  BindLaws(m);
+  BindRuns(m);
+  BindCommands(m);
   m.attr("law_api_version") = kLawApiVersion;
 }

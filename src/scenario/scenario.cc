@@ -416,6 +416,86 @@ YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
   }
 }
 
+// Entry k of `phases:` (`last`: the final one), starting at *t_phase (advanced by its
+// duration); `resolved` is the whole resolved scenario.
+Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, const Scenario& s,
+                double* t_phase, YAML::Node& resolved) {
+  Phase ph;
+  ph.name = r.String("name", "phase" + std::to_string(k));
+  ph.controller =
+      r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
+  // The control law of the task: its built-in law (control/laws.h), or a users' law from a
+  // library with typed parameters (control/law_registry.h).
+  const std::string& law = BuiltInLawFor(ph.controller);
+  if (r.IsMap("law")) {
+    MapReader l = r.Map("law");
+    ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
+    // The resolved copy names the library that was loaded, absolutely (as the model).
+    if (!ph.user_law->library.empty()) {
+      resolved["phases"][k]["law"]["library"] =
+          fs::absolute(ph.user_law->library).lexically_normal().string();
+    }
+  } else {
+    ph.law = r.String("law", law, {law});
+  }
+  ph.start = *t_phase;
+  if (r.Has("duration") || !last) {
+    ph.duration = r.Number("duration", std::nullopt, Range::Positive());
+    *t_phase += *ph.duration;
+    if (*t_phase > s.duration + 1e-12) {
+      r.Fail("duration", "phases end at " + std::to_string(*t_phase) +
+                             " s, after the scenario's duration " + std::to_string(s.duration) +
+                             " s");
+    }
+  }
+  if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
+  if (ph.controller == "move") ph.spec = ReadMove(r);
+  if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
+  if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
+  r.Done({"target_q", "target_q_deg", "target_pose"});
+  return ph;
+}
+
+// One entry of `loads:`.
+LoadEvent ReadLoad(MapReader& r, size_t k, const Scenario& s) {
+  LoadEvent l;
+  l.name = r.String("name", "load" + std::to_string(k));
+  l.force = ReadVec3(r, "force", Vec3::Zero());
+  l.torque = ReadVec3(r, "torque", Vec3::Zero());
+  const std::string frame = r.String("frame", "world", {"world", "base", "tool"});
+  l.frame = frame == "tool"   ? LoadEvent::Frame::kTool
+            : frame == "base" ? LoadEvent::Frame::kBase
+                              : LoadEvent::Frame::kWorld;
+  l.site = r.String("site", s.model.tcp_site);
+  l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
+  l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";
+  l.duration = r.Number("duration", kInf, Range{0.0, kInf, true});
+  l.rise_time = r.Number("rise_time", 0.0, Range::NonNegative());
+  if (2 * l.rise_time > l.duration) {
+    r.Fail("rise_time", "expected at most half the load's duration (" +
+                            std::to_string(l.duration) + " s)");
+  }
+  r.Done();
+  return l;
+}
+
+// Bounded work: the physics steps must be countable (and a day's worth at most), never an
+// overflowed count that runs zero steps and "passes".
+void CheckStepCount(MapReader& top, const Scenario& s) {
+  constexpr double kMaxSteps = 1e9;
+  if (s.duration / s.timestep > kMaxSteps) {
+    char what[160];
+    std::snprintf(what, sizeof(what),
+                  "%.6g s at physics.timestep %.6g s is %.3g physics steps; at most %.0e (a "
+                  "longer timestep or a shorter run)",
+                  s.duration, s.timestep, s.duration / s.timestep, kMaxSteps);
+    top.Fail("duration", what);
+  }
+  if (std::lround(s.duration / s.timestep) < 1) {
+    top.Fail("duration", "is shorter than one physics step (" + std::to_string(s.timestep) + " s)");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> ReadOverridesFile(const std::string& path) {
@@ -497,20 +577,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
 
   s.duration = top.Number("duration", std::nullopt, Range{0.0, 1e6, true});
-  // Bounded work: the physics steps must be countable (and a day's worth at most), never an
-  // overflowed count that runs zero steps and "passes".
-  constexpr double kMaxSteps = 1e9;
-  if (s.duration / s.timestep > kMaxSteps) {
-    char what[160];
-    std::snprintf(what, sizeof(what),
-                  "%.6g s at physics.timestep %.6g s is %.3g physics steps; at most %.0e (a "
-                  "longer timestep or a shorter run)",
-                  s.duration, s.timestep, s.duration / s.timestep, kMaxSteps);
-    top.Fail("duration", what);
-  }
-  if (std::lround(s.duration / s.timestep) < 1) {
-    top.Fail("duration", "is shorter than one physics step (" + std::to_string(s.timestep) + " s)");
-  }
+  CheckStepCount(top, s);
 
   {
     MapReader i = top.Map("initial");
@@ -528,67 +595,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   double t_phase = 0.0;
   auto phases = top.MapList("phases", true);
   for (size_t k = 0; k < phases.size(); ++k) {
-    MapReader& r = phases[k];
-    Phase ph;
-    ph.name = r.String("name", "phase" + std::to_string(k));
-    ph.controller =
-        r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
-    // The control law of the task: its built-in law (control/laws.h), or a users' law from a
-    // library with typed parameters (control/law_registry.h).
-    const std::string& law = BuiltInLawFor(ph.controller);
-    if (r.IsMap("law")) {
-      MapReader l = r.Map("law");
-      ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
-      // The resolved copy names the library that was loaded, absolutely (as the model).
-      if (!ph.user_law->library.empty()) {
-        resolved["phases"][k]["law"]["library"] =
-            fs::absolute(ph.user_law->library).lexically_normal().string();
-      }
-    } else {
-      ph.law = r.String("law", law, {law});
-    }
-    ph.start = t_phase;
-    const bool last = k + 1 == phases.size();
-    if (r.Has("duration") || !last) {
-      ph.duration = r.Number("duration", std::nullopt, Range::Positive());
-      t_phase += *ph.duration;
-      if (t_phase > s.duration + 1e-12) {
-        r.Fail("duration", "phases end at " + std::to_string(t_phase) +
-                               " s, after the scenario's duration " + std::to_string(s.duration) +
-                               " s");
-      }
-    }
-    if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
-    if (ph.controller == "move") ph.spec = ReadMove(r);
-    if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
-    if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
-    r.Done({"target_q", "target_q_deg", "target_pose"});
-    s.phases.push_back(std::move(ph));
+    s.phases.push_back(ReadPhase(phases[k], k, k + 1 == phases.size(), path, s, &t_phase,
+                                 resolved));
   }
 
   auto loads = top.MapList("loads", false);
-  for (size_t k = 0; k < loads.size(); ++k) {
-    MapReader& r = loads[k];
-    LoadEvent l;
-    l.name = r.String("name", "load" + std::to_string(k));
-    l.force = ReadVec3(r, "force", Vec3::Zero());
-    l.torque = ReadVec3(r, "torque", Vec3::Zero());
-    const std::string frame = r.String("frame", "world", {"world", "base", "tool"});
-    l.frame = frame == "tool"   ? LoadEvent::Frame::kTool
-              : frame == "base" ? LoadEvent::Frame::kBase
-                                : LoadEvent::Frame::kWorld;
-    l.site = r.String("site", s.model.tcp_site);
-    l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
-    l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";
-    l.duration = r.Number("duration", kInf, Range{0.0, kInf, true});
-    l.rise_time = r.Number("rise_time", 0.0, Range::NonNegative());
-    if (2 * l.rise_time > l.duration) {
-      r.Fail("rise_time", "expected at most half the load's duration (" +
-                              std::to_string(l.duration) + " s)");
-    }
-    r.Done();
-    s.loads.push_back(std::move(l));
-  }
+  for (size_t k = 0; k < loads.size(); ++k) s.loads.push_back(ReadLoad(loads[k], k, s));
 
   {
     MapReader d = top.Map("drives", true);
