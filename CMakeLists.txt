@@ -74,6 +74,7 @@ add_library(ftlab_lib STATIC
   src/model/arm_model.cc
   src/model/arm_state.cc
   src/sim/session.cc
+  src/sim/contact_stage.cc
   src/sim/physics_recorder.cc
   src/sim/feedback.cc
   src/sim/loads.cc
@@ -96,7 +97,8 @@ target_compile_definitions(ftlab_lib PRIVATE FTLAB_VERSION="${PROJECT_VERSION}")
 target_compile_options(ftlab_lib PRIVATE -Wall -Wextra)
 
 # Offscreen rendering (OSMesa only: MuJoCo's GL loader tries EGL first and fails with both).
-add_library(ftlab_render STATIC src/render/renderer.cc src/render/video.cc src/render/replay.cc)
+add_library(ftlab_render STATIC src/render/renderer.cc src/render/video.cc src/render/replay.cc
+            src/render/overlays.cc src/render/framing.cc)
 target_include_directories(ftlab_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_render PUBLIC ftlab_lib PkgConfig::OSMESA Threads::Threads)
 target_compile_options(ftlab_render PRIVATE -Wall -Wextra)

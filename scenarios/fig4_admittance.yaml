@@ -45,7 +45,6 @@ loads:
     start: 0.05
     duration: 0.3
 render:
-  camera: {lookat: [0.45, 0.0, 0.32], distance: 0.9, azimuth: 90, elevation: -12}
   fps: 30
   slow_motion: 2
 expect:

@@ -47,7 +47,6 @@ loads:
     start: 0.05
     duration: 0.15
 render:
-  camera: {lookat: [0.55, 0.0, 0.5], distance: 0.9, azimuth: 60, elevation: -20}
   fps: 30
   slow_motion: 4
 expect:

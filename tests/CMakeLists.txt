@@ -47,6 +47,7 @@ ftlab_add_test(lib_tests
   sim/drive_stage_test.cc
   sim/faults_test.cc
   sim/timeseries_log_test.cc
+  sim/contact_stage_test.cc
   model/mujoco_errors_test.cc
   ik/ik_solver_test.cc
   plan/program_test.cc

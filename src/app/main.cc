@@ -275,7 +275,7 @@ struct Cli {
 
     render = app.add_subcommand("render", "Re-render a finished run from its saved states");
     render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
-    render->add_option("--camera", render_camera, "MJCF camera name (default: the scenario's)");
+    render->add_option("--camera", render_camera, "A camera preset (side, oblique, path, cell, free, track) or an MJCF camera (default: the scenario's)");
     render->add_option("--fps", render_fps, "Frames per second")->check(kPositive);
     render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(kPositive);
     render->add_option("--width", render_w, "Width (pixels)")->check(kPixels);

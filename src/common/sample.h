@@ -7,6 +7,16 @@
 
 namespace ftlab {
 
+/// The tool's contacts at one instant, in B (the robot base; NaN point and normal without contact).
+struct ContactReading {
+  int count = 0;                 ///< contacts between the tool side of the sensor and the rest
+  Vec3 point_B = Vec3::Zero();   ///< m: the normal-force-weighted mean of the contact points
+  Vec3 normal_B = Vec3::Zero();  ///< unit: the environment's outward normal (weighted mean)
+  Vec3 force_B = Vec3::Zero();   ///< N: the force the tool exerts on the environment (sum)
+  double normal_force = 0;      ///< N: sum of the normal components (>= 0)
+  double tangential_force = 0;  ///< N: |force_B - (force_B . normal_B) normal_B| (friction)
+};
+
 /// The task kind of a phase (the scenario's `controller:`).
 enum class TaskKind { kJointPd, kMove, kHold, kForceTorque };
 
@@ -47,6 +57,9 @@ struct Sample {
   Vec6 tau_ikine = Vec6::Zero();  ///< N*m: ikine-FT J^T W_L of the active loads (NaN: no loads)
   Vec6 tau_load = Vec6::Zero();   ///< N*m: static estimate bias - tau_act (NaN: no loads)
   bool loads_settled = false;     ///< a load is fully on and 100 ms old (ikine-FT comparison)
+  // Ground truth of the tool's contacts (the last physics step's, like `truth`).
+  ContactReading contact;
+  double t_touch = 0.0;  ///< s: the run's first touch of a force phase (NaN before it)
 };
 
 }  // namespace ftlab

@@ -42,8 +42,11 @@ void CheckRenderSpec(const mjModel* m, const RenderSpec& spec, bool video) {
       const char* n = mj_id2name(m, mjOBJ_CAMERA, i);
       if (n) names += (names.empty() ? "'" : ", '") + std::string(n) + "'";
     }
+    std::string presets;
+    for (const char* p : kPresetNames) presets += (presets.empty() ? "" : ", ") + std::string(p);
     throw RenderError("camera '" + spec.camera.name + "' not found in the model (it has " +
-                      (names.empty() ? std::string("none") : names) + ")");
+                      (names.empty() ? std::string("none") : names) + "; presets: " + presets +
+                      ")");
   }
 }
 
@@ -100,18 +103,40 @@ OffscreenRenderer::~OffscreenRenderer() {
 
 namespace {
 
-void AddArrow(mjvScene* scn, const Vec3& from, const Vec3& vec, const float rgba[4], double width) {
-  if (scn->ngeom >= scn->maxgeom || vec.norm() < 1e-6) return;
+// The rotation taking z to the unit vector `dir` (row-major, as mjvGeom::mat).
+Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor> ZTo(const Vec3& dir) {
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), dir).toRotationMatrix();
+}
+
+void AddArrow(mjvScene* scn, const Overlay::Arrow& a) {
+  const double length = a.vec.norm();
+  if (scn->ngeom >= scn->maxgeom || !(length > 1e-6) || !a.from.allFinite()) return;
+  // Placed directly: MuJoCo 2.2's mjv_makeConnector draws an arrow half the way to its end point
+  // (measured by Renderer.ArrowAppearsBetweenTheProjectionsOfItsEnds).
   mjvGeom* g = scn->geoms + scn->ngeom++;
-  const mjtNum size[3] = {width, width, vec.norm()};
-  mjv_initGeom(g, mjGEOM_ARROW, size, nullptr, nullptr, rgba);
-  const Vec3 to = from + vec;
-  mjv_makeConnector(g, mjGEOM_ARROW, width, from.x(), from.y(), from.z(), to.x(), to.y(), to.z());
+  const mjtNum size[3] = {a.width, a.width, 2 * length};  // drawn length: size[2] / 2
+  const auto R = ZTo(a.vec / length);
+  mjv_initGeom(g, mjGEOM_ARROW, size, a.from.data(), R.data(), a.rgba);
+  g->emission = 0.3f;  // the colour reads the same on the shaded side (legend, pixel tests)
+}
+
+void AddMarker(mjvScene* scn, const Overlay::Marker& k) {
+  if (scn->ngeom >= scn->maxgeom || !k.center.allFinite()) return;
+  mjvGeom* g = scn->geoms + scn->ngeom++;
+  if (k.thickness <= 0 || !k.axis.allFinite()) {
+    const mjtNum size[3] = {k.radius, k.radius, k.radius};
+    mjv_initGeom(g, mjGEOM_SPHERE, size, k.center.data(), nullptr, k.rgba);
+    return;
+  }
+  const auto R = ZTo(k.axis.normalized());  // a cylinder's axis is its local z
+  const mjtNum size[3] = {k.radius, 0.5 * k.thickness, 0};  // as a model cylinder: radius, half-height
+  mjv_initGeom(g, mjGEOM_CYLINDER, size, k.center.data(), R.data(), k.rgba);
+  g->emission = 0.3f;
 }
 
 }  // namespace
 
-const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, const CameraSpec& c,
+const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, const ViewSpec& v,
                                                             const Overlay& ov, int tcp_site) {
   Impl& im = *impl_;
   const mjModel* m = im.model.get();
@@ -121,33 +146,23 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
     }
     mjr_setBuffer(im.window ? mjFB_WINDOW : mjFB_OFFSCREEN, &im.con);
   }
-  if (!c.name.empty()) {
-    const int id = mj_name2id(m, mjOBJ_CAMERA, c.name.c_str());
-    if (id < 0) throw RenderError("camera '" + c.name + "' not found in the model");
+  if (v.fixed_id >= 0) {
+    if (v.fixed_id >= m->ncam) throw RenderError("camera id out of range");
     im.cam.type = mjCAMERA_FIXED;
-    im.cam.fixedcamid = id;
+    im.cam.fixedcamid = v.fixed_id;
   } else {
     im.cam.type = mjCAMERA_FREE;
-    const Vec3 look = c.track_tool ? Vec3(d->site_xpos + 3 * tcp_site) : c.lookat;
+    const Vec3 look = v.free.track_tcp ? Vec3(d->site_xpos + 3 * tcp_site) : v.free.lookat;
     for (int i = 0; i < 3; ++i) im.cam.lookat[i] = look[i];
-    im.cam.distance = c.distance;
-    im.cam.azimuth = c.azimuth;
-    im.cam.elevation = c.elevation;
+    im.cam.distance = v.free.distance;
+    im.cam.azimuth = v.free.azimuth;
+    im.cam.elevation = v.free.elevation;
   }
   mjv_updateScene(m, const_cast<mjData*>(d), &im.opt, nullptr, &im.cam, mjCAT_ALL, &im.scn);
   im.scn.flags[mjRND_SHADOW] = shadows_;
   im.scn.flags[mjRND_REFLECTION] = reflections_;
-  if (ov.has_force) {
-    const Vec3 p(d->site_xpos + 3 * tcp_site);
-    const float red[4] = {0.95f, 0.55f, 0.0f, 1}, green[4] = {0.1f, 0.9f, 0.2f, 0.35f};
-    const float blue[4] = {0.1f, 0.3f, 0.95f, 1}, cyan[4] = {0.2f, 0.8f, 0.9f, 0.6f};
-    // Force arrows end at the TCP (the push on the surface stays visible outside it) and are wider
-    // than the tool, which they often run along: commanded translucent green, measured orange.
-    AddArrow(&im.scn, p - ov.F_commanded * ov.force_scale, ov.F_commanded * ov.force_scale, green, 0.03);
-    AddArrow(&im.scn, p - ov.F_measured * ov.force_scale, ov.F_measured * ov.force_scale, red, 0.023);
-    AddArrow(&im.scn, p, ov.T_commanded * ov.torque_scale, cyan, 0.006);
-    AddArrow(&im.scn, p, ov.T_measured * ov.torque_scale, blue, 0.004);
-  }
+  for (const Overlay::Marker& k : ov.markers) AddMarker(&im.scn, k);
+  for (const Overlay::Arrow& a : ov.arrows) AddArrow(&im.scn, a);
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &im.scn, &im.con);
   if (!ov.hud_left.empty()) {
@@ -155,6 +170,23 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
   }
   if (!ov.hud_right.empty()) {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, viewport, ov.hud_right.c_str(), nullptr, &im.con);
+  }
+  // The legend: one box per line, in its arrow's colour, stacked up from the bottom left.
+  const int line = static_cast<int>(im.con.charHeight) + 6, pad = 8;
+  int y = pad + line * static_cast<int>(ov.legend.size());
+  for (const Overlay::Label& l : ov.legend) {
+    y -= line;
+    int w = 0;
+    for (const char* c = l.text.c_str(); *c; ++c) {
+      const unsigned char u = static_cast<unsigned char>(*c);
+      w += im.con.charWidth[u < 127 ? u : '?'];
+    }
+    w = w * 9 / 8 + 12;  // mjr_label centres the text: room for the glyphs' spacing
+    const mjrRect box = {pad, y, w, line - 2};
+    const float lum = 0.3f * l.rgb[0] + 0.59f * l.rgb[1] + 0.11f * l.rgb[2];
+    const float ink = lum > 0.5f ? 0.0f : 1.0f;  // black on light boxes, white on dark
+    mjr_label(box, mjFONT_NORMAL, l.text.c_str(), l.rgb[0], l.rgb[1], l.rgb[2], 0.85f, ink, ink,
+              ink, &im.con);
   }
   const size_t row = static_cast<size_t>(width_) * 3;
   if (im.window) {

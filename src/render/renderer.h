@@ -22,14 +22,48 @@ class RenderError : public InputError {
   using InputError::InputError;
 };
 
-/// Arrows at the TCP (base frame quantities, drawn in the world) and HUD lines.
+/// What is drawn over the scene, in the world frame (the overlay composers fill it).
 struct Overlay {
-  bool has_force = false;
-  Vec3 F_measured = Vec3::Zero(), F_commanded = Vec3::Zero();  ///< N
-  Vec3 T_measured = Vec3::Zero(), T_commanded = Vec3::Zero();  ///< N*m
-  double force_scale = 0.01;   ///< m per N
-  double torque_scale = 0.1;   ///< m per N*m
+  struct Arrow {
+    Vec3 from, vec;  ///< m: tail and tail-to-head
+    float rgba[4];
+    double width;    ///< m
+  };
+  /// A flat disc (a short cylinder) or, with thickness 0, a sphere of the radius.
+  struct Marker {
+    Vec3 center, axis;  ///< m; unit axis of the disc
+    double radius, thickness;
+    float rgba[4];
+  };
+  /// A legend line: a box of the colour with the text in it.
+  struct Label {
+    float rgb[3];
+    std::string text;
+  };
+  std::vector<Arrow> arrows;
+  std::vector<Marker> markers;
+  std::vector<Label> legend;        ///< bottom left, first on top
   std::string hud_left, hud_right;  ///< text, lines separated by '\n'
+  void Clear() {
+    arrows.clear();
+    markers.clear();
+    legend.clear();
+    hud_left.clear();
+    hud_right.clear();
+  }
+};
+
+/// The free camera's pose (MuJoCo's mjvCamera conventions: degrees, elevation < 0 looks down).
+struct FreeCamera {
+  Vec3 lookat = Vec3::Zero();
+  double distance = 1.0, azimuth = 0.0, elevation = 0.0;
+  bool track_tcp = false;  ///< look at the TCP each frame instead of `lookat`
+};
+
+/// A camera to render from: an MJCF camera (fixed_id >= 0) or the free camera.
+struct ViewSpec {
+  int fixed_id = -1;
+  FreeCamera free;
 };
 
 /// One OSMesa context + MuJoCo render context for a model, at a fixed size. Not thread-safe: use
@@ -55,7 +89,7 @@ class OffscreenRenderer {
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
   /// Renders d (kinematics must be current) and returns RGB rows top-down (width*height*3).
-  const std::vector<unsigned char>& Render(const mjData* d, const CameraSpec& camera,
+  const std::vector<unsigned char>& Render(const mjData* d, const ViewSpec& view,
                                            const Overlay& overlay, int tcp_site);
   int width() const { return width_; }
   int height() const { return height_; }

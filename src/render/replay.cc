@@ -14,6 +14,8 @@
 #include "io/atomic_file.h"
 #include "io/input_file.h"
 #include "io/run_folder.h"
+#include "render/framing.h"
+#include "render/overlays.h"
 #include "render/renderer.h"
 #include "common/interrupt.h"
 #include "render/video.h"
@@ -32,80 +34,54 @@ class Replayer {
       : scenario_(LoadScenario(run_dir + "/scenario.yaml")),
         arm_(ArmModel::Load(scenario_.model)),
         series_(ReadRunSeries(run_dir + "/timeseries.csv")),
+        cols_(series_),
         data_(arm_.MakeData()),
         renderer_(arm_.model(), spec.width, spec.height, spec.multisample, spec.shadows,
                   spec.reflections, spec.smooth_textures),
+        overlays_(scenario_, arm_, arm_.model(), series_, spec.overlays, spec.force_scale,
+                  spec.torque_scale),
         spec_(spec) {
-    for (int i = 0; i < kArmDof; ++i) {
-      q_[i] = series_.Col("q" + std::to_string(i + 1));
-      qd_[i] = series_.Col("qd" + std::to_string(i + 1));
-      if (q_[i] < 0 || qd_[i] < 0) throw IoError(run_dir + "/timeseries.csv: missing joint columns");
-    }
-    for (int a = 0; a < 3; ++a) {
-      const char* ax[3] = {"x", "y", "z"};
-      F_r_[a] = series_.Col(std::string("F_r") + ax[a]);
-      F_p_[a] = series_.Col(std::string("F_p") + ax[a]);
-      T_r_[a] = series_.Col(std::string("T_r") + ax[a]);
-      T_p_[a] = series_.Col(std::string("T_p") + ax[a]);
-    }
-    t_ = series_.Col("t");
-    phase_ = series_.Col("phase");
     if (series_.rows.empty()) throw IoError(run_dir + "/timeseries.csv: no samples");
+    scenario_.render.slow_motion = spec.slow_motion;  // the HUD states the video's
+    view_ = ResolveView(spec, arm_.model(), data_.get(), arm_, series_, overlays_);
   }
 
   double duration() const { return scenario_.duration; }
   const RunSeries& series() const { return series_; }
+  const ViewSpec& view() const { return view_; }
+  const OverlayComposer& overlays() const { return overlays_; }
+  const mjData* data() const { return data_.get(); }
+  const ArmModel& arm() const { return arm_; }
 
   const std::vector<unsigned char>& Render(size_t row) {
     const std::vector<double>& r = series_.rows[row];
     mjData* d = data_.get();
-    for (int i = 0; i < kArmDof; ++i) {
-      d->qpos[arm_.qpos_adr(i)] = r[q_[i]];
-      d->qvel[arm_.dof_adr(i)] = r[qd_[i]];
-    }
-    d->time = r[t_];
-    // Poses of bodies, cameras and lights are all a picture needs (not collision or constraints).
-    mj_kinematics(arm_.model(), d);
-    mj_comPos(arm_.model(), d);
-    mj_camlight(arm_.model(), d);
-    Overlay ov;
-    if (spec_.overlays && F_r_[0] >= 0 && std::isfinite(r[F_r_[0]])) {
-      const Mat3 R_WB = BodyRotation(d, arm_.base_body());
-      auto v = [&](const int* c) { return Vec3(R_WB * Vec3(r[c[0]], r[c[1]], r[c[2]])); };
-      ov.has_force = true;
-      ov.F_measured = v(F_r_);
-      ov.F_commanded = v(F_p_);
-      ov.T_measured = v(T_r_);
-      ov.T_commanded = v(T_p_);
-      const Vec3 dF = ov.F_commanded - ov.F_measured, dT = ov.T_commanded - ov.T_measured;
-      char buf[256];
-      std::snprintf(buf, sizeof(buf), "|F| %.3f N\n|dF| %.3f N\n|T| %.4f N*m\n|dT| %.4f N*m",
-                    ov.F_measured.norm(), dF.norm(), ov.T_measured.norm(), dT.norm());
-      ov.hud_right = buf;
-    }
-    if (spec_.overlays) {
-      const int k = static_cast<int>(r[phase_]);
-      const std::string name = k >= 0 && k < static_cast<int>(scenario_.phases.size())
-                                   ? scenario_.phases[k].name : "";
-      char buf[256];
-      std::snprintf(buf, sizeof(buf), "t = %.4f s  (x%g slower)\nphase: %s", r[t_],
-                    spec_.slow_motion, name.c_str());
-      ov.hud_left = buf;
-    }
-    return renderer_.Render(d, spec_.camera, ov, arm_.tcp_site());
+    ReplayRow(arm_, cols_, r, d);
+    overlays_.Compose(r, d, ViewForward(d), &overlay_);
+    return renderer_.Render(d, view_, overlay_, arm_.tcp_site());
   }
 
-  int width() const { return spec_.width; }
-  int height() const { return spec_.height; }
+  /// The camera's viewing direction in W at d's kinematics.
+  Vec3 ViewForward(const mjData* d) const {
+    if (view_.fixed_id >= 0) return -Vec3(d->cam_xmat[9 * view_.fixed_id + 2],
+                                          d->cam_xmat[9 * view_.fixed_id + 5],
+                                          d->cam_xmat[9 * view_.fixed_id + 8]);
+    Vec3 f, u, r;
+    FreeCameraAxes(view_.free, &f, &u, &r);
+    return f;
+  }
 
  private:
   Scenario scenario_;
   ArmModel arm_;
   RunSeries series_;
+  JointColumns cols_;
   MjDataPtr data_;
   OffscreenRenderer renderer_;
+  OverlayComposer overlays_;
   RenderSpec spec_;
-  int q_[6], qd_[6], F_r_[3], F_p_[3], T_r_[3], T_p_[3], t_ = 0, phase_ = 1;
+  ViewSpec view_;
+  Overlay overlay_;
 };
 
 }  // namespace
@@ -116,6 +92,29 @@ int RunSeries::Col(const std::string& name) const {
     if (n == name || n.rfind(name + "[", 0) == 0) return static_cast<int>(i);
   }
   return -1;
+}
+
+JointColumns::JointColumns(const RunSeries& s) {
+  for (int i = 0; i < kArmDof; ++i) {
+    q[i] = s.Col("q" + std::to_string(i + 1));
+    qd[i] = s.Col("qd" + std::to_string(i + 1));
+    if (q[i] < 0 || qd[i] < 0) throw IoError("timeseries.csv: missing joint columns q/qd" + std::to_string(i + 1));
+  }
+  t = s.Col("t");
+  if (t < 0) throw IoError("timeseries.csv: missing the column t");
+}
+
+void ReplayRow(const ArmModel& arm, const JointColumns& c, const std::vector<double>& r,
+               mjData* d) {
+  const mjModel* m = arm.model();
+  for (int i = 0; i < kArmDof; ++i) {
+    d->qpos[arm.qpos_adr(i)] = r[c.q[i]];
+    d->qvel[arm.dof_adr(i)] = r[c.qd[i]];
+  }
+  d->time = r[c.t];
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_camlight(m, d);
 }
 
 RunSeries ReadRunSeries(const std::string& csv_path) {
@@ -186,16 +185,37 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
   return st;
 }
 
-std::vector<unsigned char> RenderFinalFrame(const std::string& run_dir, const RenderSpec& spec) {
+RenderedFrame RenderFrameAt(const std::string& run_dir, const RenderSpec& spec, double t) {
   Replayer rp(run_dir, spec);
-  return rp.Render(rp.series().rows.size() - 1);
+  const int tcol = rp.series().Col("t");
+  RenderedFrame f;
+  while (f.row + 1 < rp.series().rows.size() && rp.series().rows[f.row + 1][tcol] <= t + 1e-12) ++f.row;
+  f.rgb = rp.Render(f.row);
+  f.view = rp.view();
+  return f;
+}
+
+void SelectCamera(const mjModel* m, const std::string& name, CameraSpec* camera) {
+  CameraPreset preset;
+  const bool is_preset = PresetFromName(name, &preset);
+  const bool is_camera = mj_name2id(m, mjOBJ_CAMERA, name.c_str()) >= 0;
+  if (is_preset && is_camera) {
+    throw RenderError("camera '" + name + "' is both a preset and a camera of the model; set " +
+                      "render.camera.preset or render.camera.name in the scenario instead");
+  }
+  if (is_preset) {
+    camera->name.clear();
+    camera->preset = preset;
+  } else {
+    camera->name = name;  // checked (naming the model's cameras and the presets) with the spec
+  }
 }
 
 RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o, bool frames,
                             const std::string& out, std::string* written) {
   const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
   RenderSpec spec = s.render;
-  if (!o.camera.empty()) spec.camera.name = o.camera;
+  if (!o.camera.empty()) SelectCamera(ArmModel::Load(s.model).model(), o.camera, &spec.camera);
   if (o.fps > 0) spec.fps = o.fps;
   if (o.slow_motion > 0) spec.slow_motion = o.slow_motion;
   if (o.width > 0) spec.width = o.width;

@@ -1,9 +1,13 @@
 // Renders a finished run from its saved states (scenario.yaml + timeseries.csv) to video/frames.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <string>
 #include <vector>
 
+#include "model/arm_model.h"
+#include "render/renderer.h"
 #include "scenario/render_spec.h"
 
 namespace ftlab {
@@ -17,6 +21,17 @@ struct RunSeries {
 };
 /// Reads DIR/timeseries.csv; throws IoError naming the file.
 RunSeries ReadRunSeries(const std::string& csv_path);
+
+/// The columns a replay needs (joint positions and velocities, time); throws IoError naming
+/// the first one missing.
+struct JointColumns {
+  explicit JointColumns(const RunSeries& series);
+  int q[6], qd[6], t;
+};
+/// Sets d's joints to `row`'s and computes what a picture needs: body, camera and light poses
+/// (not collision or constraints).
+void ReplayRow(const ArmModel& arm, const JointColumns& c, const std::vector<double>& row,
+               mjData* d);
 
 struct RenderOutputs {
   std::string video_path;  ///< "" = no MP4
@@ -35,8 +50,17 @@ struct RenderStats {
 RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
                       const RenderOutputs& outputs);
 
-/// The run's last logged state rendered to an RGB image (for tests and the README figure).
-std::vector<unsigned char> RenderFinalFrame(const std::string& run_dir, const RenderSpec& spec);
+/// One picture of a run: the logged sample at or before t (s; the last one if t is past the end).
+struct RenderedFrame {
+  std::vector<unsigned char> rgb;  ///< width*height*3, rows top-down
+  ViewSpec view;                   ///< the camera it was drawn from (presets resolved)
+  size_t row = 0;                  ///< the sample's row in timeseries.csv (0 = the first)
+};
+RenderedFrame RenderFrameAt(const std::string& run_dir, const RenderSpec& spec, double t);
+
+/// Points `camera` at `name`: a preset (side, oblique, path, cell, free, track) or an MJCF
+/// camera of m. Throws RenderError if it is both.
+void SelectCamera(const mjModel* m, const std::string& name, CameraSpec* camera);
 
 /// What a re-render may change of the scenario's `render:` settings ("" / 0 / false: keep).
 struct RenderOverrides {

@@ -638,11 +638,16 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     {
       MapReader c = r.Map("camera", true);
       rs.camera.name = c.String("name", std::string());
+      // A free camera placed by its keys unless a preset is named.
+      const bool placed = c.Has("lookat") || c.Has("distance") || c.Has("azimuth") ||
+                          c.Has("elevation");
+      const std::string preset = c.String("preset", std::string(placed ? "free" : "side"),
+                                          {std::begin(kPresetNames), std::end(kPresetNames)});
+      PresetFromName(preset, &rs.camera.preset);
       rs.camera.lookat = ReadVec3(c, "lookat", rs.camera.lookat);
       rs.camera.distance = c.Number("distance", rs.camera.distance, Range::Positive());
       rs.camera.azimuth = c.Number("azimuth", rs.camera.azimuth, Range::Any());
       rs.camera.elevation = c.Number("elevation", rs.camera.elevation, Range::Closed(-90, 90));
-      rs.camera.track_tool = c.Bool("track_tool", false);
       c.Done();
     }
     rs.width = r.Integer("width", rs.width, Range::Count(16, 8192));
@@ -650,7 +655,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     rs.fps = r.Number("fps", rs.fps, Range{0.0, 1000.0, true});
     rs.slow_motion = r.Number("slow_motion", rs.slow_motion, Range{0.0, 1e4, true});
     rs.multisample = r.Bool("multisample", rs.multisample);
-    rs.overlays = r.Bool("overlays", rs.overlays);
+    const std::string ov = r.String("overlays", std::string("contact"), {"contact", "tcp", "none"});
+    rs.overlays = ov == "contact" ? OverlayStyle::kContact
+                  : ov == "tcp"   ? OverlayStyle::kTcp
+                                  : OverlayStyle::kNone;
+    rs.force_scale = r.Number("force_scale", 0.0, Range::NonNegative());
+    rs.torque_scale = r.Number("torque_scale", 0.0, Range::NonNegative());
     rs.shadows = r.Bool("shadows", rs.shadows);
     rs.reflections = r.Bool("reflections", rs.reflections);
     rs.smooth_textures = r.Bool("smooth_textures", rs.smooth_textures);

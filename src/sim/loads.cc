@@ -60,6 +60,14 @@ bool LoadStage::Wrench(size_t k, const mjData* d, long n, Vec3* f, Vec3* tq) con
   return true;
 }
 
+bool LoadStage::Active(size_t k, const mjData* d, long n, Vec3* point_W, Vec3* f_W, Vec3* t_W,
+                       double* shape) const {
+  if (!Wrench(k, d, n, f_W, t_W)) return false;
+  *point_W = Eigen::Map<const Vec3>(d->site_xpos + 3 * site_[k]);
+  *shape = Shape(k, n);
+  return true;
+}
+
 void LoadStage::Apply(const mjModel* m, mjData* d, long n, Vec3* f_total, Vec3* t_total) const {
   mju_zero(d->xfrc_applied, 6 * m->nbody);
   f_total->setZero();

@@ -30,6 +30,11 @@ class LoadStage {
   /// A load is fully on (shape 1) and 100 ms old at step n: the static estimate has settled.
   bool Settled(long n) const;
   bool empty() const { return loads_.empty(); }
+  size_t size() const { return loads_.size(); }
+  /// Load k at physics step n: false if it is off; else its application point, force and
+  /// torque in W (as Apply writes them) and its shape factor in (0, 1].
+  bool Active(size_t k, const mjData* d, long n, Vec3* point_W, Vec3* f_W, Vec3* t_W,
+              double* shape) const;
 
  private:
   double Shape(size_t k, long n) const;  // in [0, 1]

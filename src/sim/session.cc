@@ -116,6 +116,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
       drives_(s.drives, plan.arm),
       loads_(s.loads, plan.arm, model_.get(), s.timestep),
       feedback_(plan.arm, s.sensor, !s.fixture.empty()),
+      contacts_(plan.arm, model_.get()),
       metrics_(MakeMetricsSetup(s, plan)) {
   InstallMujocoHandlers();
   AddObserver(&metrics_);
@@ -138,6 +139,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   tau_cmd_ = drives_.torque();
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
   if (StopOnMujocoError(error, 0.0)) return;
+  contacts_.Measure(m_, d_, &contact_);
   n_steps_ = std::lround(s.duration / s.timestep);
   faults_ = std::make_unique<FaultMonitor>(s, arm_, d_);
   in_.dt = s.controller_period;
@@ -183,6 +185,8 @@ bool RunSession::Step() {
   if (StopOnMujocoError(GuardedMjCall(mj_step2, m_, d_), t)) return false;
   if (StopOnFault(faults_->CheckWarnings(d_), t)) return false;
   steps_ = ++step_;
+  // The contacts and their forces are of one step only now (mj_step1 renews the contact list).
+  if (step_ % s_.substeps == 0) contacts_.Measure(m_, d_, &contact_);
   if (InterruptRequested()) {
     Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
          d_->time);
@@ -252,6 +256,7 @@ void RunSession::Regulate() {
   task_->Program(state_, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
+    if (std::isnan(t_touch_)) t_touch_ = in_.t;
     LawInput restart = in_;
     restart.F_p = task_status_.reset.f;
     restart.T_p = task_status_.reset.t;
@@ -315,6 +320,8 @@ void RunSession::Observe(double t) {
     x.tau_load.setConstant(kNaN);
     x.loads_settled = false;
   }
+  x.contact = contact_;
+  x.t_touch = t_touch_;
   for (SampleObserver* o : observers_) o->OnSample(x);
 }
 

@@ -7,6 +7,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "model/arm_state.h"
 #include "scenario/run_plan.h"
 #include "scenario/scenario.h"
+#include "sim/contact_stage.h"
 #include "sim/drive_stage.h"
 #include "sim/faults.h"
 #include "sim/feedback.h"
@@ -86,6 +88,7 @@ class RunSession {
   DriveStage drives_;
   LoadStage loads_;
   FeedbackStage feedback_;
+  ContactStage contacts_;
   std::unique_ptr<FaultMonitor> faults_;
   std::unique_ptr<Task> task_;
   std::unique_ptr<ControlLaw> law_;
@@ -102,6 +105,8 @@ class RunSession {
   double sim_time_ = 0.0;
   ArmState state_;
   FtFeedback fb_;
+  ContactReading contact_;  // of the last physics step (read after it, before the next mj_step1)
+  double t_touch_ = std::numeric_limits<double>::quiet_NaN();
   LawInput in_;
   TaskStatus task_status_;
   Vec6 tau_cmd_ = Vec6::Zero();

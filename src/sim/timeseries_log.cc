@@ -77,6 +77,16 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
          Put<3>(s.has_goal ? s.rpy_goal : Vec3::Constant(kNaN), o);
        }},
       {{"loads_settled"}, "", [](const Sample& s, double* o) { o[0] = s.loads_settled ? 1.0 : 0.0; }},
+      // Ground truth of the tool's contacts (MuJoCo's contact list; NaN point/normal without one).
+      {{"contact_x", "contact_y", "contact_z"}, "m",
+       [](const Sample& s, double* o) { Put<3>(s.contact.point_B, o); }},
+      {{"contact_nx", "contact_ny", "contact_nz"}, "",
+       [](const Sample& s, double* o) { Put<3>(s.contact.normal_B, o); }},
+      {Axes("F_contact"), "N", [](const Sample& s, double* o) { Put<3>(s.contact.force_B, o); }},
+      {{"F_contact_n"}, "N", [](const Sample& s, double* o) { o[0] = s.contact.normal_force; }},
+      {{"F_contact_t"}, "N", [](const Sample& s, double* o) { o[0] = s.contact.tangential_force; }},
+      {{"n_contacts"}, "", [](const Sample& s, double* o) { o[0] = s.contact.count; }},
+      {{"t_touch"}, "s", [](const Sample& s, double* o) { o[0] = s.t_touch; }},
   };
   return kGroups;
 }

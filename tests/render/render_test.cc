@@ -2,17 +2,24 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "render/framing.h"
+#include "render/overlays.h"
 #include "render/renderer.h"
 #include "render/replay.h"
 #include "render/video.h"
+#include "scenario/scenario.h"
 #include "test_util.h"
 
 namespace ftlab {
 namespace {
 
 namespace fs = std::filesystem;
+using Vec2 = Eigen::Vector2d;
 
 ArmModel Arm() { return ArmModel::Load(test::ShippedArm(false)); }
 
@@ -55,11 +62,11 @@ TEST(Renderer, ToolIsWhereTheCameraLooksAndImagesRepeat) {
   const ArmModel arm = Arm();
   MjDataPtr d = Posed(arm, (Vec6() << 0, -1.57, 1.57, -1.57, -1.57, 0).finished());
   OffscreenRenderer r(arm.model(), 160, 120, false);
-  CameraSpec cam;
-  cam.track_tool = true;  // look at the TCP: it projects to the image centre
-  cam.distance = 0.25;
-  cam.azimuth = 90;  // from the side (-y): the workpiece is not between camera and tool
-  cam.elevation = -10;
+  ViewSpec cam;
+  cam.free.track_tcp = true;  // look at the TCP: it projects to the image centre
+  cam.free.distance = 0.25;
+  cam.free.azimuth = 90;  // from the side (-y): the workpiece is not between camera and tool
+  cam.free.elevation = -10;
   const std::vector<unsigned char> img = r.Render(d.get(), cam, Overlay{}, arm.tcp_site());
   ASSERT_EQ(img.size(), 160u * 120u * 3u);
   // Not uniform.
@@ -87,11 +94,11 @@ TEST(Renderer, ToolIsWhereTheCameraLooksAndImagesRepeat) {
 TEST(Renderer, DirectBufferMatchesMujocosReadBack) {
   const ArmModel arm = Arm();
   MjDataPtr d = Posed(arm, (Vec6() << 0.3, -1.2, 1.5, -1.8, -1.57, 0).finished());
-  CameraSpec cam;
-  cam.lookat = Vec3(0.3, 0.0, 0.3);
-  cam.distance = 1.5;
-  cam.azimuth = 120;
-  cam.elevation = -25;
+  ViewSpec cam;
+  cam.free.lookat = Vec3(0.3, 0.0, 0.3);
+  cam.free.distance = 1.5;
+  cam.free.azimuth = 120;
+  cam.free.elevation = -25;
   const int w = 320, h = 240;
   OffscreenRenderer direct(arm.model(), w, h, /*multisample=*/false, false, false, /*smooth=*/false);
   OffscreenRenderer msaa(arm.model(), w, h, /*multisample=*/true, false, false, /*smooth=*/true);
@@ -113,6 +120,59 @@ TEST(Renderer, DirectBufferMatchesMujocosReadBack) {
   std::vector<unsigned char> flipped(a.size());
   for (int y = 0; y < h; ++y) std::copy_n(a.begin() + (h - 1 - y) * w * 3, w * 3, flipped.begin() + y * w * 3);
   EXPECT_GT(MeanAbsDiff(flipped, b), 10.0);
+}
+
+// Pixels of `img` (w x h) close to colour rgb (0..1) in hue: each channel within tol of the
+// colour scaled to the pixel's brightness.
+struct Blob {
+  int n = 0;
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+};
+Blob FindColour(const std::vector<unsigned char>& img, int w, int h, const float rgb[3],
+                double tol = 0.12) {
+  Blob b;
+  const double cmax = std::max({rgb[0], rgb[1], rgb[2]});
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const unsigned char* p = &img[(static_cast<size_t>(y) * w + x) * 3];
+      const double pmax = std::max({p[0], p[1], p[2]}) / 255.0;
+      if (pmax < 0.25) continue;
+      bool ok = true;
+      for (int c = 0; c < 3 && ok; ++c) ok = std::abs(p[c] / 255.0 / pmax - rgb[c] / cmax) < tol;
+      if (!ok) continue;
+      ++b.n;
+      b.x0 = std::min<double>(b.x0, x);
+      b.y0 = std::min<double>(b.y0, y);
+      b.x1 = std::max<double>(b.x1, x);
+      b.y1 = std::max<double>(b.y1, y);
+    }
+  }
+  return b;
+}
+
+// An overlay arrow appears where the free camera projects its tail and head (the projection
+// written from MuJoCo's camera conventions, checked here against MuJoCo's renderer).
+TEST(Renderer, ArrowAppearsBetweenTheProjectionsOfItsEnds) {
+  const ArmModel arm = Arm();
+  MjDataPtr d = Posed(arm, (Vec6() << 0, -1.57, 1.57, -1.57, -1.57, 0).finished());
+  const int w = 320, h = 240;
+  OffscreenRenderer r(arm.model(), w, h, false);
+  ViewSpec cam;
+  cam.free = {Vec3(0.9, -0.4, 0.6), 0.6, 30.0, -25.0, false};  // over empty floor
+  Overlay ov;
+  const Vec3 tail(0.85, -0.45, 0.55), vec(0.1, 0.05, 0.08);
+  ov.arrows.push_back({tail, vec, {1.0f, 0.5f, 0.0f, 1.0f}, 0.006});
+  const auto img = r.Render(d.get(), cam, ov, arm.tcp_site());
+  const float orange[3] = {1.0f, 0.5f, 0.0f};
+  const Blob b = FindColour(img, w, h, orange);
+  ASSERT_GT(b.n, 30);
+  double xt, yt, xh, yh;
+  ASSERT_TRUE(ProjectToImage(cam.free, arm.model()->vis.global.fovy, w, h, tail, &xt, &yt));
+  ASSERT_TRUE(ProjectToImage(cam.free, arm.model()->vis.global.fovy, w, h, tail + vec, &xh, &yh));
+  EXPECT_NEAR(b.x0, std::min(xt, xh), 6);
+  EXPECT_NEAR(b.x1, std::max(xt, xh), 6);
+  EXPECT_NEAR(b.y0, std::min(yt, yh), 6);
+  EXPECT_NEAR(b.y1, std::max(yt, yh), 6);
 }
 
 class VideoTest : public ::testing::Test {
@@ -174,6 +234,148 @@ TEST_F(VideoTest, PlotsScriptWritesItsFiles) {
   for (const char* f : {"position.png", "joints.png", "force.png", "torque.png", "moduli.png"}) {
     EXPECT_GT(fs::file_size(out_ + "_plots/plots/" + f), 1000u) << f;
   }
+}
+
+// A press on the top face with a side load (examples/scenarios/press_top.yaml), rendered with
+// the shipped defaults: the side camera and the contact overlays.
+class ContactOverlayTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(test::TempDir("press_top"));
+    const auto r = test::RunFtlab("run examples/scenarios/press_top.yaml --out " + *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The logged rows, read here on their own (no ftlab code).
+    std::ifstream in(*dir_ + "/timeseries.csv");
+    std::string line;
+    std::getline(in, line);
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) names_.push_back(c.substr(0, c.find('[')));
+    while (std::getline(in, line)) {
+      std::vector<double> row;
+      std::stringstream ls(line);
+      for (std::string v; std::getline(ls, v, ',');) row.push_back(std::strtod(v.c_str(), nullptr));
+      rows_.push_back(row);
+    }
+  }
+  static double At(size_t row, const std::string& name) {
+    const auto it = std::find(names_.begin(), names_.end(), name);
+    EXPECT_NE(it, names_.end()) << name;
+    return rows_[row][it - names_.begin()];
+  }
+  static Vec3 At3(size_t row, const std::string& base) {
+    return Vec3(At(row, base + "x"), At(row, base + "y"), At(row, base + "z"));
+  }
+  // The frame at t with the scenario's render settings at 640 x 480 without MSAA.
+  static RenderedFrame Frame(double t) {
+    RenderSpec spec = LoadScenario(*dir_ + "/scenario.yaml").render;
+    spec.width = kW;
+    spec.height = kH;
+    spec.multisample = false;
+    return RenderFrameAt(*dir_, spec, t);
+  }
+  static Vec2 Project(const RenderedFrame& f, const Vec3& p) {
+    double x = 0, y = 0;
+    EXPECT_TRUE(ProjectToImage(f.view.free, ArmModel::Load(test::ShippedArm()).model()->vis.global.fovy,
+                               kW, kH, p, &x, &y));
+    return Vec2(x, y);
+  }
+  // Pixels of colour rgb within `radius` px of `at`, and the nearest one's distance.
+  static std::pair<int, double> Near(const RenderedFrame& f, const float rgb[3], const Vec2& at,
+                                     double radius) {
+    int n = 0;
+    double nearest = 1e9;
+    const double cmax = std::max({rgb[0], rgb[1], rgb[2]});
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const double d = (Vec2(x, y) - at).norm();
+        if (d > radius) continue;
+        const unsigned char* p = &f.rgb[(static_cast<size_t>(y) * kW + x) * 3];
+        const double pmax = std::max({p[0], p[1], p[2]}) / 255.0;
+        if (pmax < 0.25) continue;
+        bool ok = true;
+        for (int c = 0; c < 3 && ok; ++c) ok = std::abs(p[c] / 255.0 / pmax - rgb[c] / cmax) < 0.12;
+        if (!ok) continue;
+        ++n;
+        nearest = std::min(nearest, d);
+      }
+    }
+    return {n, nearest};
+  }
+  static constexpr int kW = 640, kH = 480;
+  static std::string* dir_;
+  static std::vector<std::string> names_;
+  static std::vector<std::vector<double>> rows_;
+};
+std::string* ContactOverlayTest::dir_ = nullptr;
+std::vector<std::string> ContactOverlayTest::names_;
+std::vector<std::vector<double>> ContactOverlayTest::rows_;
+
+TEST_F(ContactOverlayTest, ArrowsMarkerAndLoadAreDrawnWhereTheyAct) {
+  using namespace overlay_colour;
+  const RenderedFrame f = Frame(0.5);  // pressing, the 5 N side push fully on
+  ASSERT_GT(At(f.row, "n_contacts"), 0);
+  ASSERT_NEAR(At3(f.row, "load_F_W").y(), 5.0, 1e-9);
+  const Vec2 c = Project(f, At3(f.row, "contact_"));  // base frame = world in arm6.xml
+  ASSERT_TRUE(c.x() > 0 && c.x() < kW && c.y() > 0 && c.y() < kH);
+  // The contact marker is around the contact point.
+  const auto marker = Near(f, kContact, c, 40);
+  EXPECT_GT(marker.first, 100);
+  EXPECT_LT(marker.second, 15);
+  // The measured and commanded force arrows stand beside the tool (4 and 6.8 cm off it), their
+  // heads at the surface; 15 N at the rule's 1 N per cm (15 N / 12 cm -> 1-2-5) is 15 cm long.
+  const double per_px = (Project(f, At3(f.row, "contact_") + Vec3(0, 0.15, 0)) - c).norm() / 0.15;
+  for (const float* rgb : {kForceMeasured, kForceCommanded}) {
+    const auto near = Near(f, rgb, c, 0.11 * per_px);
+    EXPECT_GT(near.first, 150);
+    EXPECT_GT(near.second, 0.02 * per_px);  // beside the tool, not on it
+    EXPECT_LT(near.second, 0.09 * per_px);
+    const auto tall = Near(f, rgb, c, 0.22 * per_px);
+    EXPECT_GT(tall.first, near.first + 200) << "shorter than 15 cm";
+  }
+  // The load arrow points at the TCP, its head 30 mm short of it (the tool's radius + 10 mm).
+  const Vec2 tcp = Project(f, At3(f.row, "tcp_"));
+  const auto load = Near(f, kLoad, tcp, 0.1 * per_px);
+  EXPECT_GT(load.first, 100);
+  EXPECT_NEAR(load.second, 0.03 * per_px, 0.015 * per_px);
+}
+
+TEST_F(ContactOverlayTest, NothingIsDrawnForWhatDoesNotAct) {
+  using namespace overlay_colour;
+  const Vec2 centre(kW / 2.0, kH / 2.0);
+  // Before the touch: no contact marker (nor its legend line).
+  const RenderedFrame before = Frame(0.1);
+  ASSERT_TRUE(std::isnan(At(before.row, "contact_x")));
+  EXPECT_LT(Near(before, kContact, centre, 1e4).first, 5);
+  // In contact before the load starts: no load arrow (nor its legend line).
+  size_t row = 0;
+  while (row < rows_.size() && !(At(row, "n_contacts") > 0)) ++row;
+  const RenderedFrame touched = Frame(At(row, "t") + 0.02);
+  ASSERT_EQ(At3(touched.row, "load_F_W").norm(), 0.0);
+  EXPECT_LT(Near(touched, kLoad, centre, 1e4).first, 5);
+  EXPECT_GT(Near(touched, kContact, centre, 1e4).first, 100);
+}
+
+TEST_F(ContactOverlayTest, SideCameraFramesTheToolLargeAndWhole) {
+  const RenderedFrame f = Frame(0.5);
+  // The tool from the TCP to the FT site (120 mm along -a, a = R_BT z; R_BT = Rz Ry Rx of the
+  // logged RPY) projects inside the image and is long enough to read (it was ~20 px).
+  const double r = At(f.row, "tcp_roll"), p = At(f.row, "tcp_pitch"), y = At(f.row, "tcp_yaw");
+  const Vec3 a(std::cos(y) * std::sin(p) * std::cos(r) + std::sin(y) * std::sin(r),
+               std::sin(y) * std::sin(p) * std::cos(r) - std::cos(y) * std::sin(r),
+               std::cos(p) * std::cos(r));
+  const Vec3 tcp = At3(f.row, "tcp_");
+  const Vec2 t0 = Project(f, tcp), t1 = Project(f, tcp - 0.12 * a);
+  for (const Vec2& q : {t0, t1}) {
+    EXPECT_GT(q.x(), 0.05 * kW);
+    EXPECT_LT(q.x(), 0.95 * kW);
+    EXPECT_GT(q.y(), 0.05 * kH);
+    EXPECT_LT(q.y(), 0.95 * kH);
+  }
+  EXPECT_GT((t1 - t0).norm(), 120);
+  // From the side: the view is horizontal within the preset's 20 deg and across the force (-z)
+  // and the load (+y): along x.
+  EXPECT_DOUBLE_EQ(f.view.free.elevation, -20.0);
+  EXPECT_NEAR(std::abs(std::cos(f.view.free.azimuth * M_PI / 180)), 1.0, 1e-9);
 }
 
 }  // namespace
