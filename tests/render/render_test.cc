@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -241,7 +243,8 @@ TEST_F(VideoTest, PlotsScriptWritesItsFiles) {
 class ContactOverlayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(test::TempDir("press_top"));
+    // No test is current here: a name of this process's own (ctest runs each test alone).
+    dir_ = new std::string(test::TempDir("press_top_" + std::to_string(getpid())));
     const auto r = test::RunFtlab("run examples/scenarios/press_top.yaml --out " + *dir_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     // The logged rows, read here on their own (no ftlab code).
