@@ -32,6 +32,7 @@ ftlab_add_test(math_tests
   metrics/run_metrics_test.cc
   drives/dc_motor_test.cc
   plan/profile_test.cc
+  plan/path_test.cc
   LIBS ftlab_math)
 
 ftlab_add_test(lib_tests

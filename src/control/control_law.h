@@ -29,7 +29,12 @@ struct LawInput {
   Vec6 q_p = Vec6::Zero(), qd_p = Vec6::Zero(), qdd_p = Vec6::Zero();  ///< joint program
   Vec3 F_p = Vec3::Zero(), T_p = Vec3::Zero();  ///< wrench program (eq. 11), N, N*m
   bool in_contact = false;                      ///< force tasks: the touch was detected
-  Vec3 v_p = Vec3::Zero();                      ///< m/s, TCP velocity before the touch
+  Vec3 v_p = Vec3::Zero();                      ///< m/s, TCP velocity: the approach before the
+                                                ///< touch, the path's with follow_path
+  bool follow_path = false;                     ///< force tasks with motion: in contact, the
+                                                ///< directions normal to force_axis follow p_p
+  Vec3 p_p = Vec3::Zero();                      ///< m, the path program's position
+  Vec3 force_axis = Vec3::UnitX();              ///< unit: the force-controlled direction
   Mat3 R_hold = Mat3::Identity();               ///< orientation held in free directions
   bool regulate = true;                         ///< false: feed-forward only (PIDs paused)
 };

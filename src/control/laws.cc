@@ -35,9 +35,25 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
     U_F = p_.translational_damping * (in.v_p - v);
     U_T = -p_.rotational_damping * omega +
           p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
-  } else {
+  } else if (!in.follow_path) {
     regulator_.Update(in.F_p, in.T_p, in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate);
     U_F -= p_.translational_damping * v;
+    U_T += -p_.rotational_damping * omega +
+           p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
+  } else {
+    const Vec3& n = in.force_axis;
+    const Mat3 P_n = n * n.transpose(), P_t = Mat3::Identity() - P_n;
+    regulator_.Update(in.F_p, in.T_p, P_n * in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate);
+    const Vec3 e = P_t * (in.p_p - in.p_BT);
+    if (in.regulate) path_integral_ += e * in.dt;
+    Vec3 U_t = p_.path_stiffness * (e + p_.path_integral * path_integral_) +
+               p_.translational_damping * (in.v_p - v);
+    if (p_.friction_filter > 0) {
+      const double alpha = in.dt / (p_.friction_filter + in.dt);
+      friction_ += alpha * (P_t * in.feedback.f - friction_);
+      U_t += friction_;
+    }
+    U_F = P_n * (U_F - p_.translational_damping * v) + P_t * U_t;
     U_T += -p_.rotational_damping * omega +
            p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
   }

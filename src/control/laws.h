@@ -46,22 +46,40 @@ struct FtLawParams {
   double translational_damping = 200.0;  ///< N*s/m, D_t: Cartesian damping (0 at rest)
   double rotational_damping = 5.0;       ///< N*m*s/rad, D_r
   double orientation_stiffness = 0.0;    ///< N*m/rad, K_o: holds R_hold where the contact is free
+  // Force-torque control with motion (LawInput::follow_path): the motion directions, normal to
+  // the force axis, follow the path program p_p, v_p.
+  double path_stiffness = 20000.0;       ///< N/m, K_p on the path error in the motion directions
+  double path_integral = 20.0;           ///< 1/s, K_i: U += K_p K_i * integral of the error
+  double friction_filter = 0.0;          ///< s: feed the measured tangential force forward
+                                         ///< through this low-pass (0: not at all)
 };
 
 /// "ft_pid": the seed's force-torque control (eqs. 11-15). TCP wrench, with e_R = log(R_hold R^T):
 ///   before the touch:  U_F = D_t (v_p - v),              U_T = -D_r w + K_o e_R
 ///   in contact:        (U_F, U_T) = ForceTorqueRegulator(F_p, T_p, F_r, T_r) + (-D_t v, -D_r w + K_o e_R)
+///   with motion (follow_path; n the force axis, P_n = n n^T, P_t = I - P_n, e = P_t (p_p - p)):
+///     U_F = P_n [Reg_F(F_p, P_n F_r) - D_t v] + P_t [K_p (e + K_i int e) + D_t (v_p - v)]:
+///     the force is regulated along n by the same 3-D regulator, which sees no tangential
+///     error; the motion directions are position controlled, complementary to it (friction is
+///     a disturbance there: feeding the measured tangential force forward is positive feedback
+///     while the contact sticks, so it is not done).
 /// The run adds Q_p = J^T (U_F; U_T) + bias.
 class ForceTorquePidLaw : public ControlLaw {
  public:
   explicit ForceTorquePidLaw(const FtLawParams& p) : p_(p), regulator_(p.gains) {}
   const std::string& name() const override;
-  void Reset(const LawInput& in) override { regulator_.Reset(in.F_p, in.T_p); }
+  void Reset(const LawInput& in) override {
+    regulator_.Reset(in.F_p, in.T_p);
+    path_integral_.setZero();
+    friction_.setZero();
+  }
   LawOutput Update(const LawInput& in) override;
 
  private:
   FtLawParams p_;
   ForceTorqueRegulator regulator_;
+  Vec3 path_integral_ = Vec3::Zero();  // m*s: the integral of the path error
+  Vec3 friction_ = Vec3::Zero();       // N: the low-passed measured tangential force
 };
 
 /// The built-in law of a task ("joint_pd" -> "joint_pd", "move" / "hold" -> "joint_pid",

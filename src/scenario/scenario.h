@@ -13,6 +13,7 @@
 #include "control/ft_feedback.h"
 #include "control/laws.h"
 #include "control/position_regulator.h"
+#include "plan/path.h"
 #include "drives/dc_motor.h"
 #include "ik/ik_solver.h"
 #include "plan/program.h"
@@ -65,6 +66,19 @@ struct SetpointSpec {
   double ramp_time = 0.0;          ///< s; 0 = step (a quintic ramp otherwise)
 };
 
+/// Force-torque control with motion (the seed's M mode; a force phase's `motion:`): from the
+/// touch (or the phase's start in contact) the TCP holds its position in the directions normal to
+/// the force axis, and `start_after` later follows the path there, while the force is regulated
+/// along the axis. The path is in the force direction's frame, from the TCP at the touch.
+struct MotionSpec {
+  std::vector<PathSegment> path;
+  double speed = 0.02;          ///< m/s, cruise
+  double acceleration = 0.2;    ///< m/s^2
+  double start_after = 0.1;     ///< s after the touch
+  bool turn_with_path = false;  ///< the orientation turns with the path's tangent about the
+                                ///< surface normal (false: held)
+};
+
 /// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
 struct ForceTorquePhase {
   SetpointSpec force, torque;
@@ -76,6 +90,7 @@ struct ForceTorquePhase {
   /// s after first touch before the PIDs start (the feed-forward alone handles the impact);
   /// negative = ramp_time + 4 * response_time_constant.
   double regulate_after_touch = -1.0;
+  std::optional<MotionSpec> motion;  ///< force control with motion (none: the tool holds still)
 };
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
@@ -148,6 +163,7 @@ struct Scenario {
   /// s: solref time constant given to every geom and equality of the model (the environment's
   /// stiffness); nullopt = as in the MJCF.
   std::optional<double> contact_time_constant;
+  std::optional<double> friction;  ///< sliding friction of every geom (`environment.friction`)
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;

@@ -47,6 +47,9 @@ MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) 
     for (int g = 0; g < model->ngeom; ++g) model->geom_solref[2 * g] = *s.contact_time_constant;
     for (int e = 0; e < model->neq; ++e) model->eq_solref[2 * e] = *s.contact_time_constant;
   }
+  if (s.friction) {  // MuJoCo takes the larger of a contact's two geoms: set every geom's
+    for (int g = 0; g < model->ngeom; ++g) model->geom_friction[3 * g] = *s.friction;
+  }
   if (!s.fixture.empty()) {
     // Engage the fixture at the initial pose: the weld's relpose is body2's pose in body1 now.
     MjDataPtr d(mj_makeData(model.get()));
@@ -252,7 +255,10 @@ void RunSession::Regulate() {
   in_.J = fb_.J;
   in_.twist = fb_.twist;
   in_.feedback = ft && ft->computed_feedback ? fb_.computed : fb_.sensor;
-  // Program: the task's setpoints.
+  // Program: the task's setpoints (the motion fields only a force task with motion sets).
+  task_status_.path_sigma = task_status_.path_speed = kNaN;
+  task_status_.path_cruise = false;
+  task_status_.R_ref.setConstant(kNaN);
   task_->Program(state_, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
@@ -295,6 +301,10 @@ void RunSession::Observe(double t) {
     x.q_err.setConstant(kNaN);
   }
   x.p_ref = ts.p_ref;
+  x.path_sigma = ts.path_sigma;
+  x.path_speed = ts.path_speed;
+  x.path_cruise = ts.path_cruise;
+  x.R_ref = ts.R_ref;
   x.F_p = in_.F_p;
   x.T_p = in_.T_p;
   x.dir_F = ts.dir_F;

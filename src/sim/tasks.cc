@@ -76,6 +76,8 @@ class ForceTorqueTask : public Task {
     dir_F_ = SetpointDirection(spec_.force, state.R_BT, R_WB_);
     dir_T_ = SetpointDirection(spec_.torque, state.R_BT, R_WB_);
     R_hold_ = state.R_BT;
+    R_frame_ = FrameRotation(spec_.force, state.R_BT, R_WB_);
+    path_.reset();
     touched_ = !spec_.approach;
     first_sample_ = true;
     k_contact_ = in->k;
@@ -84,10 +86,11 @@ class ForceTorqueTask : public Task {
     in->T_p = spec_.torque.initial * dir_T_;
   }
 
-  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
+  void Program(const ArmState& state, LawInput* in, TaskStatus* st) override {
     st->force = true;
     st->joint_reference = false;
     st->p_ref.setConstant(kNaN);
+    in->follow_path = false;
     st->dir_F = dir_F_;
     st->dir_T = dir_T_;
     st->touched_now = false;
@@ -124,6 +127,7 @@ class ForceTorqueTask : public Task {
                           std::lround(spec_.torque.ramp_time / in->dt)) *
               dir_T_;
     in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
+    if (spec_.motion) Move(state, in, st);
   }
 
  private:
@@ -135,17 +139,53 @@ class ForceTorqueTask : public Task {
   long k_contact_ = 0;
   double F0_ = 0.0;
   Mat3 R_WB_;
+  // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
+  Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B
+  std::unique_ptr<PathProgram> path_;
+
+  // Force control with motion: hold the touch position in the motion directions, then follow
+  // the path `start_after` later; the orientation held or turned with the path's tangent.
+  void Move(const ArmState& state, LawInput* in, TaskStatus* st) {
+    const MotionSpec& mo = *spec_.motion;
+    const Vec3 outward = -dir_F_;
+    if (st->touched_now || !path_) {
+      std::vector<PathSegment> segs = mo.path;
+      for (PathSegment& s : segs) {
+        s.offset = R_frame_ * s.offset;
+        s.center = R_frame_ * s.center;
+      }
+      path_ = std::make_unique<PathProgram>(state.p_BT, outward, segs, mo.speed, mo.acceleration);
+    }
+    const long n = in->k - k_contact_ - std::lround(mo.start_after / in->dt);
+    const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
+    in->follow_path = true;
+    in->force_axis = dir_F_;
+    in->p_p = ps.p;
+    in->v_p = n > 0 ? ps.v : Vec3::Zero();
+    if (mo.turn_with_path) in->R_hold = Eigen::AngleAxisd(ps.turn, outward) * R_hold_;
+    st->p_ref = ps.p;
+    st->path_sigma = ps.sigma;
+    st->path_speed = n > 0 ? ps.speed : 0.0;
+    st->path_cruise = n > 0 && n * in->dt >= path_->cruise_start() - 1e-12 &&
+                      n * in->dt <= path_->cruise_end() + 1e-12 &&
+                      path_->cruise_end() > path_->cruise_start();
+    st->R_ref = in->R_hold;
+  }
 };
 
 }  // namespace
 
-Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
+Mat3 FrameRotation(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
   switch (sp.frame) {
-    case SetpointSpec::Frame::kTool: return R_BT * sp.direction;
-    case SetpointSpec::Frame::kWorld: return R_WB.transpose() * sp.direction;
+    case SetpointSpec::Frame::kTool: return R_BT;
+    case SetpointSpec::Frame::kWorld: return R_WB.transpose();
     case SetpointSpec::Frame::kBase: break;
   }
-  return sp.direction;
+  return Mat3::Identity();
+}
+
+Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
+  return FrameRotation(sp, R_BT, R_WB) * sp.direction;
 }
 
 double QuinticRamp(double m0, double m1, long n, long N) {

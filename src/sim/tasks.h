@@ -23,6 +23,10 @@ struct TaskStatus {
                                  ///< first sample when it starts in contact): Reset the law ...
   Wrench reset;                  ///< ... with these F_p, T_p before its Update
   Vec3 dir_F = Vec3::UnitX(), dir_T = Vec3::UnitX();  ///< unit setpoint directions in B
+  // Force control with motion (NaN without): the path's planned arclength, speed, orientation.
+  double path_sigma = 0, path_speed = 0;  ///< m, m/s
+  bool path_cruise = false;               ///< the path's planned speed is its cruise speed
+  Mat3 R_ref = Mat3::Identity();          ///< planned TCP orientation
 };
 
 class Task {
@@ -48,6 +52,8 @@ std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period
 /// same law and gains.
 bool KeepsLaw(const Phase& prev, const Phase& next);
 
+/// The rotation from a setpoint's frame to B at the phase start (tool: R_BT; world: R_WB^T).
+Mat3 FrameRotation(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB = Mat3::Identity());
 /// The force-torque task's setpoint direction (unit, B) at the phase start.
 Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB = Mat3::Identity());
 

@@ -103,6 +103,56 @@ TEST(ForceTorquePidLaw, ResetStartsTheReferenceModelAtTheGivenWrench) {
   EXPECT_NEAR((out.value.head<3>() - Vec3(3, -4, 12)).norm(), 0.0, 1e-9);
 }
 
+// Force control with motion: along the force axis the force regulator (here its feed-forward
+// and PI on the projected feedback), normal to it the path's PD + I; neither sees the other's
+// error (complementary directions), by hand for n = z.
+TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplementary) {
+  FtLawParams p;
+  p.gains.reference_time_constant = p.gains.response_time_constant = 0.0;
+  p.gains.force.ki = 100;
+  p.gains.force.ts = 1e-3;
+  p.translational_damping = 200;
+  p.rotational_damping = 0;
+  p.path_stiffness = 1e4;
+  p.path_integral = 10;
+  ForceTorquePidLaw law(p);
+  LawInput in;
+  in.dt = 1e-3;
+  in.in_contact = true;
+  in.regulate = true;
+  in.follow_path = true;
+  in.force_axis = Vec3(0, 0, -1);  // pressing down
+  in.F_p = Vec3(0, 0, -20);
+  in.feedback.f = Vec3(6, -3, -18);  // 2 N short along n, and 6.7 N of friction
+  in.p_p = Vec3(0.6, 0.1, 0.45);
+  in.p_BT = Vec3(0.6 - 1e-4, 0.1 + 2e-4, 0.4503);  // 0.1 mm behind, 0.2 mm aside, 0.3 mm up
+  in.v_p = Vec3(0.02, 0, 0);
+  in.twist << 0.019, 0.001, -0.002, 0, 0, 0;
+  law.Reset(in);
+  const Vec3 U = law.Update(in).value.head<3>();
+  // Along n (-z): the feed-forward 20 N plus ki Ts e = 100 * 1e-3 * 2 = 0.2 N more push, and
+  // the damping -200 v_z = +0.4 N (against the tool's downward velocity): U_z = -20.2 + 0.4.
+  EXPECT_NEAR(U.z(), -20.2 - 200 * (-0.002), 1e-9);
+  // Normal to it: K (e + K_i Ts e) + D (v_p - v) per axis; the friction is no input.
+  const double ex = 1e-4, ey = -2e-4;
+  EXPECT_NEAR(U.x(), 1e4 * (ex + 10 * 1e-3 * ex) + 200 * (0.02 - 0.019), 1e-9);
+  EXPECT_NEAR(U.y(), 1e4 * (ey + 10 * 1e-3 * ey) + 200 * (0 - 0.001), 1e-9);
+  // Complementary: a force error changes only U_z, a path error only U_x, U_y.
+  ForceTorquePidLaw a(p), b(p);
+  LawInput f = in, q = in;
+  f.feedback.f.z() = -10;  // 10 N short
+  q.p_p.x() += 1e-3;       // 1 mm further along
+  a.Reset(f);
+  b.Reset(q);
+  const Vec3 Uf = a.Update(f).value.head<3>(), Uq = b.Update(q).value.head<3>();
+  EXPECT_NEAR(Uf.x(), U.x(), 1e-12);
+  EXPECT_NEAR(Uf.y(), U.y(), 1e-12);
+  EXPECT_LT(Uf.z(), U.z() - 0.5);
+  EXPECT_NEAR(Uq.z(), U.z(), 1e-12);
+  EXPECT_NEAR(Uq.y(), U.y(), 1e-12);
+  EXPECT_NEAR(Uq.x() - U.x(), 1e4 * 1e-3 * (1 + 10 * 1e-3), 1e-9);
+}
+
 TEST(Laws, NamesAreTheScenarioKeys) {
   EXPECT_EQ(BuiltInLawFor("joint_pd"), "joint_pd");
   EXPECT_EQ(BuiltInLawFor("move"), "joint_pid");

@@ -109,5 +109,41 @@ TEST(ContactTruth, TopContactSeesTheSideLoadAsFrictionThatTheSensorHardlySees) {
   EXPECT_GT(held, 50);
 }
 
+// Force control with motion on the face at low friction (mu = 0.02; at 0.5 the contact chatters,
+// README): the path program as logged is the scenario's 10 cm line, the TCP stays on it, the
+// force along the axis stays at 20 N and the contact is never lost while it moves.
+TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
+  const Table tab = RunTable("examples/scenarios/follow_line.yaml", {"environment.friction=0.02"});
+  const Vec3 a(std::sin(85 * M_PI / 180), 0, std::cos(85 * M_PI / 180));  // RPY(0, 85, 0)'s a
+  long moving = 0, cruise = 0;
+  Vec3 start = Vec3::Constant(NAN), end = start;
+  double f_err_max = 0, path_err_max = 0;
+  for (size_t i = 0; i < tab.t.rows(); ++i) {
+    const double s = tab.At(i, "path_s");
+    if (std::isnan(s)) continue;
+    const Vec3 ref = tab.At3(i, "tcp_ref_x", "tcp_ref_y", "tcp_ref_z");
+    if (std::isnan(start.x())) start = ref;
+    end = ref;
+    if (tab.At(i, "path_v") > 0) ++moving;
+    EXPECT_GT(tab.At(i, "F_contact_n"), 0.1) << "contact lost at t " << tab.At(i, "t");
+    if (tab.At(i, "path_cruise") != 1.0) continue;
+    ++cruise;
+    EXPECT_NEAR(tab.At(i, "path_v"), 0.02, 1e-12);
+    const Vec3 F = tab.At3(i, "F_rx", "F_ry", "F_rz");
+    f_err_max = std::max(f_err_max, std::abs(F.dot(a) - 20.0));
+    // Distance from the line through the start along y, in the plane normal to a.
+    const Vec3 e = tab.At3(i, "tcp_x", "tcp_y", "tcp_z") - start;
+    const Vec3 in_plane = e - e.dot(a) * a;
+    path_err_max = std::max(path_err_max, (in_plane - in_plane.dot(Vec3::UnitY()) * Vec3::UnitY()).norm());
+  }
+  EXPECT_NEAR((end - start - Vec3(0, 0.10, 0)).norm(), 0, 1e-9);
+  EXPECT_NEAR(moving * 1e-3, 0.10 / 0.02 + 0.1, 2e-3);  // 5.1 s of motion
+  EXPECT_GT(cruise, 4800);
+  EXPECT_LT(f_err_max, 0.05);     // N, of 20 (measured 0.025)
+  EXPECT_LT(path_err_max, 5e-5);  // m (measured 2.4e-5)
+  std::printf("follow_line at mu 0.02: force error max %.4f N, path error max %.2g m\n", f_err_max,
+              path_err_max);
+}
+
 }  // namespace
 }  // namespace ftlab
