@@ -677,6 +677,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       }
     }
     if (e.Has("friction")) s.friction = e.Number("friction", std::nullopt, Range::Closed(0, 10));
+    if (e.Has("impratio")) s.impratio = e.Number("impratio", std::nullopt, Range{0.0, 1e3, true});
     e.Done();
   }
 

@@ -164,6 +164,8 @@ struct Scenario {
   /// stiffness); nullopt = as in the MJCF.
   std::optional<double> contact_time_constant;
   std::optional<double> friction;  ///< sliding friction of every geom (`environment.friction`)
+  std::optional<double> impratio;  ///< MuJoCo's frictional-to-normal impedance ratio (elliptic
+                                   ///< cones; `environment.impratio`)
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;

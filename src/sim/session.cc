@@ -47,6 +47,7 @@ MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) 
     for (int g = 0; g < model->ngeom; ++g) model->geom_solref[2 * g] = *s.contact_time_constant;
     for (int e = 0; e < model->neq; ++e) model->eq_solref[2 * e] = *s.contact_time_constant;
   }
+  if (s.impratio) model->opt.impratio = *s.impratio;
   if (s.friction) {  // MuJoCo takes the larger of a contact's two geoms: set every geom's
     for (int g = 0; g < model->ngeom; ++g) model->geom_friction[3 * g] = *s.friction;
   }

@@ -109,11 +109,11 @@ TEST(ContactTruth, TopContactSeesTheSideLoadAsFrictionThatTheSensorHardlySees) {
   EXPECT_GT(held, 50);
 }
 
-// Force control with motion on the face at low friction (mu = 0.02; at 0.5 the contact chatters,
-// README): the path program as logged is the scenario's 10 cm line, the TCP stays on it, the
-// force along the axis stays at 20 N and the contact is never lost while it moves.
+// Force control with motion on the face as shipped (mu = 0.5, impratio 0.01: README): the path
+// program as logged is the scenario's 10 cm line, the TCP stays on it, the force along the axis
+// stays at 20 N and the contact is never lost while it moves.
 TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
-  const Table tab = RunTable("examples/scenarios/follow_line.yaml", {"environment.friction=0.02"});
+  const Table tab = RunTable("examples/scenarios/follow_line.yaml");
   const Vec3 a(std::sin(85 * M_PI / 180), 0, std::cos(85 * M_PI / 180));  // RPY(0, 85, 0)'s a
   long moving = 0, cruise = 0;
   Vec3 start = Vec3::Constant(NAN), end = start;
@@ -139,9 +139,9 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
   EXPECT_NEAR((end - start - Vec3(0, 0.10, 0)).norm(), 0, 1e-9);
   EXPECT_NEAR(moving * 1e-3, 0.10 / 0.02 + 0.1, 2e-3);  // 5.1 s of motion
   EXPECT_GT(cruise, 4800);
-  EXPECT_LT(f_err_max, 0.05);     // N, of 20 (measured 0.025)
-  EXPECT_LT(path_err_max, 5e-5);  // m (measured 2.4e-5)
-  std::printf("follow_line at mu 0.02: force error max %.4f N, path error max %.2g m\n", f_err_max,
+  EXPECT_LT(f_err_max, 0.05);     // N, of 20 (measured 0.018)
+  EXPECT_LT(path_err_max, 1e-4);  // m: the goal (measured 3.7e-5)
+  std::printf("follow_line: force error max %.4f N, path error max %.2g m\n", f_err_max,
               path_err_max);
 }
 
