@@ -45,7 +45,11 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
     const Mat3 P_n = n * n.transpose(), P_t = Mat3::Identity() - P_n;
     regulator_.Update(in.F_p, in.T_p, P_n * in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate);
     const Vec3 e = P_t * (in.p_p - in.p_BT);
-    if (in.regulate) path_integral_ += e * in.dt;
+    // The integral acts across the path only while it moves: a lag along it is no path error,
+    // and integrating the friction's lag would push the tool past the path's end when it stops.
+    const double speed = in.v_p.norm();
+    const Vec3 e_across = speed > 1e-9 ? Vec3(e - e.dot(in.v_p / speed) * in.v_p / speed) : e;
+    if (in.regulate) path_integral_ += e_across * in.dt;
     Vec3 U_t = p_.path_stiffness * (e + p_.path_integral * path_integral_) +
                p_.translational_damping * (in.v_p - v);
     if (p_.friction_filter > 0) {

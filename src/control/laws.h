@@ -50,6 +50,7 @@ struct FtLawParams {
   // the force axis, follow the path program p_p, v_p.
   double path_stiffness = 20000.0;       ///< N/m, K_p on the path error in the motion directions
   double path_integral = 20.0;           ///< 1/s, K_i: U += K_p K_i * integral of the error
+                                         ///< across the path (all of it at rest)
   double friction_filter = 0.0;          ///< s: feed the measured tangential force forward
                                          ///< through this low-pass (0: not at all)
 };
@@ -58,7 +59,8 @@ struct FtLawParams {
 ///   before the touch:  U_F = D_t (v_p - v),              U_T = -D_r w + K_o e_R
 ///   in contact:        (U_F, U_T) = ForceTorqueRegulator(F_p, T_p, F_r, T_r) + (-D_t v, -D_r w + K_o e_R)
 ///   with motion (follow_path; n the force axis, P_n = n n^T, P_t = I - P_n, e = P_t (p_p - p)):
-///     U_F = P_n [Reg_F(F_p, P_n F_r) - D_t v] + P_t [K_p (e + K_i int e) + D_t (v_p - v)]:
+///     U_F = P_n [Reg_F(F_p, P_n F_r) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
+///     (e_x: e across the path while it moves, all of e at rest):
 ///     the force is regulated along n by the same 3-D regulator, which sees no tangential
 ///     error; the motion directions are position controlled, complementary to it (friction is
 ///     a disturbance there: feeding the measured tangential force forward is positive feedback

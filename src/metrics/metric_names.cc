@@ -90,6 +90,22 @@ const std::vector<MetricInfo>& KnownMetrics() {
        "max |T_true - T_p| after the load at t_L (physics)"},
       {"contact_torque_recovery_time_s", "s",
        "from t_L until |T_true - T_p| stays within the torque recovery band"},
+      {"motion_force_error_rms_pct", "%",
+       "force control with motion: 100 RMS (F_r . n - |F_p|) / |F_p| at the path's cruise speed"},
+      {"motion_force_error_max_pct", "%",
+       "force control with motion: 100 max |F_r . n - |F_p|| / |F_p| at the path's cruise speed"},
+      {"motion_path_error_max_m", "m",
+       "while moving: max distance in the surface from the TCP to the planned path"},
+      {"motion_path_error_rms_m", "m",
+       "while moving: RMS distance in the surface from the TCP to the planned path"},
+      {"motion_orientation_error_max_rad", "rad",
+       "while moving: max rotation angle between the TCP and the planned orientation"},
+      {"motion_contact_lost_s", "s",
+       "while moving: time with the ground-truth normal contact force below 0.1 N"},
+      {"motion_friction_force_mean_N", "N",
+       "mean ground-truth tangential (friction) contact force at the path's cruise speed"},
+      {"motion_friction_ratio", "",
+       "mean friction / mean normal contact force at the path's cruise speed (the realised mu)"},
   };
   static_assert(static_cast<int>(MetricId::kCount) > 0);
   return kMetrics;

@@ -52,6 +52,14 @@ enum class MetricId {
   kContactForceRecoveryTimeS,
   kContactTorqueDisturbancePeakNm,
   kContactTorqueRecoveryTimeS,
+  kMotionForceErrorRmsPct,
+  kMotionForceErrorMaxPct,
+  kMotionPathErrorMaxM,
+  kMotionPathErrorRmsM,
+  kMotionOrientationErrorMaxRad,
+  kMotionContactLostS,
+  kMotionFrictionForceMeanN,
+  kMotionFrictionRatio,
   kCount
 };
 

@@ -95,6 +95,7 @@ void RunMetrics::OnSample(const Sample& s) {
   } else {
     joint_err_final_.reset();
   }
+  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts);
   if (!have_p0_) p0_ = s.p_BT, have_p0_ = true;
   drift_final_ = (s.p_BT - p0_).norm();
   drift_max_ = std::max(drift_max_, drift_final_);
@@ -273,6 +274,15 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kPositionErrorFinalM, OrNull((last_.p_BT - last_.p_goal).norm(), last_.has_goal));
   Set(out, M::kOrientationErrorFinalRad,
       OrNull(RotationDistance(last_.R_BT, last_.R_goal), last_.has_goal));
+  const MotionMetrics mo = motion_.Result();
+  Set(out, M::kMotionForceErrorRmsPct, OrNull(mo.force_error_rms_pct));
+  Set(out, M::kMotionForceErrorMaxPct, OrNull(mo.force_error_max_pct));
+  Set(out, M::kMotionPathErrorMaxM, OrNull(mo.path_error_max_m));
+  Set(out, M::kMotionPathErrorRmsM, OrNull(mo.path_error_rms_m));
+  Set(out, M::kMotionOrientationErrorMaxRad, OrNull(mo.orientation_error_max_rad));
+  Set(out, M::kMotionContactLostS, OrNull(mo.contact_lost_s));
+  Set(out, M::kMotionFrictionForceMeanN, OrNull(mo.friction_force_mean_N));
+  Set(out, M::kMotionFrictionRatio, OrNull(mo.friction_ratio));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

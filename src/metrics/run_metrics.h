@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/sample.h"
+#include "metrics/motion.h"
 #include "metrics/streaming.h"
 
 namespace ftlab {
@@ -113,6 +114,8 @@ class RunMetrics : public SampleObserver {
   long ikine_samples_ = 0;
   Sample last_;
   bool any_sample_ = false;
+  // Force control with motion.
+  MotionAccumulator motion_;
   // Moves.
   std::vector<MoveLog> moves_;
   std::vector<Vec3> planned_path_;

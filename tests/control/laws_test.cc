@@ -133,9 +133,10 @@ TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplemen
   // Along n (-z): the feed-forward 20 N plus ki Ts e = 100 * 1e-3 * 2 = 0.2 N more push, and
   // the damping -200 v_z = +0.4 N (against the tool's downward velocity): U_z = -20.2 + 0.4.
   EXPECT_NEAR(U.z(), -20.2 - 200 * (-0.002), 1e-9);
-  // Normal to it: K (e + K_i Ts e) + D (v_p - v) per axis; the friction is no input.
+  // Normal to it: K (e + K_i Ts e_across) + D (v_p - v) per axis; the integral acts across the
+  // path only (it moves along x), and the friction is no input.
   const double ex = 1e-4, ey = -2e-4;
-  EXPECT_NEAR(U.x(), 1e4 * (ex + 10 * 1e-3 * ex) + 200 * (0.02 - 0.019), 1e-9);
+  EXPECT_NEAR(U.x(), 1e4 * ex + 200 * (0.02 - 0.019), 1e-9);
   EXPECT_NEAR(U.y(), 1e4 * (ey + 10 * 1e-3 * ey) + 200 * (0 - 0.001), 1e-9);
   // Complementary: a force error changes only U_z, a path error only U_x, U_y.
   ForceTorquePidLaw a(p), b(p);
@@ -150,7 +151,14 @@ TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplemen
   EXPECT_LT(Uf.z(), U.z() - 0.5);
   EXPECT_NEAR(Uq.z(), U.z(), 1e-12);
   EXPECT_NEAR(Uq.y(), U.y(), 1e-12);
-  EXPECT_NEAR(Uq.x() - U.x(), 1e4 * 1e-3 * (1 + 10 * 1e-3), 1e-9);
+  EXPECT_NEAR(Uq.x() - U.x(), 1e4 * 1e-3, 1e-9);
+  // At rest (v_p = 0) the integral takes the whole error.
+  ForceTorquePidLaw r(p);
+  LawInput still = in;
+  still.v_p.setZero();
+  r.Reset(still);
+  const Vec3 Ur = r.Update(still).value.head<3>();
+  EXPECT_NEAR(Ur.x(), 1e4 * (ex + 10 * 1e-3 * ex) + 200 * (0 - 0.019), 1e-9);
 }
 
 TEST(Laws, NamesAreTheScenarioKeys) {

@@ -359,6 +359,52 @@ def force_phases(r, scen, out):
         out[n] = worst(keys.get(n, []))
 
 
+def motion(r, out):
+    """Force control with motion (README, Metrics): rows of a force phase with a path program."""
+    c = r.c
+    names = ["motion_force_error_rms_pct", "motion_force_error_max_pct", "motion_path_error_max_m",
+             "motion_path_error_rms_m", "motion_orientation_error_max_rad", "motion_contact_lost_s",
+             "motion_friction_force_mean_N", "motion_friction_ratio"]
+    for n in names:
+        out[n] = None
+    if "path_s" not in c:
+        return
+    Fp = vec(c, "F_p")
+    Fmag = np.linalg.norm(Fp, axis=1)
+    on = np.isfinite(c["path_s"]) & (Fmag > 0)
+    cruise = on & (c["path_cruise"] > 0.5)
+    moving = on & (c["path_v"] > 0)
+    if cruise.any():
+        n_hat = Fp[cruise] / Fmag[cruise, None]
+        e = (vec(c, "F_r")[cruise] * n_hat).sum(axis=1) - Fmag[cruise]
+        rel = e / Fmag[cruise]
+        out["motion_force_error_rms_pct"] = float(100 * math.sqrt((rel ** 2).mean()))
+        out["motion_force_error_max_pct"] = float(100 * np.abs(rel).max())
+        out["motion_friction_force_mean_N"] = float(c["F_contact_t"][cruise].mean())
+        fn = c["F_contact_n"][cruise].sum()
+        out["motion_friction_ratio"] = float(c["F_contact_t"][cruise].sum() / fn) if fn > 0 else None
+    if not moving.any():
+        return
+    # Distances in the plane normal to the force axis, from each TCP sample to the whole polyline
+    # of the planned positions (a global search; ftlab searches a window).
+    axis = Fp[moving][-1] / Fmag[moving][-1]
+    P = np.eye(3) - np.outer(axis, axis)
+    tcp = vec(c, "tcp_")[moving] @ P.T
+    ref = np.stack([c["tcp_ref_x"], c["tcp_ref_y"], c["tcp_ref_z"]], axis=1)[moving] @ P.T
+    d = np.array([polyline_distance(ref, x) for x in tcp])
+    out["motion_path_error_max_m"] = float(d.max())
+    out["motion_path_error_rms_m"] = float(math.sqrt((d ** 2).mean()))
+    ang = 0.0
+    for i in np.nonzero(moving)[0]:
+        if np.isnan(c["tcp_ref_roll"][i]):
+            continue
+        ang = max(ang, rotation_angle(rpy_matrix(c["tcp_roll"][i], c["tcp_pitch"][i], c["tcp_yaw"][i]),
+                                      rpy_matrix(c["tcp_ref_roll"][i], c["tcp_ref_pitch"][i],
+                                                 c["tcp_ref_yaw"][i])))
+    out["motion_orientation_error_max_rad"] = ang
+    out["motion_contact_lost_s"] = float(((c["F_contact_n"] < CONTACT_N) & moving).sum() * r.ts)
+
+
 def recompute(run_dir):
     cols, scen, _ = load(run_dir)
     r = Run(cols, scen)
@@ -366,6 +412,7 @@ def recompute(run_dir):
     run_level(r, out)
     positioning(r, out)
     force_phases(r, scen, out)
+    motion(r, out)
     return out
 
 

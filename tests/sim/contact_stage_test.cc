@@ -113,7 +113,7 @@ TEST(ContactTruth, TopContactSeesTheSideLoadAsFrictionThatTheSensorHardlySees) {
 // program as logged is the scenario's 10 cm line, the TCP stays on it, the force along the axis
 // stays at 20 N and the contact is never lost while it moves.
 TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
-  const Table tab = RunTable("examples/scenarios/follow_line.yaml");
+  const Table tab = RunTable("scenarios/follow_line.yaml");
   const Vec3 a(std::sin(85 * M_PI / 180), 0, std::cos(85 * M_PI / 180));  // RPY(0, 85, 0)'s a
   long moving = 0, cruise = 0;
   Vec3 start = Vec3::Constant(NAN), end = start;

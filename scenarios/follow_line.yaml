@@ -5,7 +5,7 @@
 name: follow_line
 description: Hold 20 N on the face while the tool follows a 10 cm line at 2 cm/s, mu = 0.5
 model:
-  mjcf: ../../mjcf/arm6.xml
+  mjcf: ../mjcf/arm6.xml
   tcp_site: tcp
   ft_site: ft_site
   force_sensor: ft_force
@@ -51,3 +51,9 @@ phases:
       start_after: 0.1
 render:
   fps: 30
+expect:   # issue 12's flat-face goals at 2 cm/s
+  motion_force_error_rms_pct: {max: 1}
+  motion_force_error_max_pct: {max: 3}
+  motion_path_error_max_m: {max: 0.0001}
+  motion_contact_lost_s: {max: 0}
+  motion_orientation_error_max_rad: {max: 0.0175}   # 1 deg

@@ -1,0 +1,39 @@
+// Metrics of force control with motion (a force phase's `motion:`), defined in the README's
+// Metrics section in the style of shared/METRICS.md: the force along its axis at cruise speed,
+// the path error in the surface, the orientation error, time out of contact and the friction.
+// Pure math: it reads the samples' records.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "common/sample.h"
+
+namespace ftlab {
+
+struct MotionMetrics {
+  std::optional<double> force_error_rms_pct, force_error_max_pct;  ///< at cruise speed
+  std::optional<double> path_error_max_m, path_error_rms_m;        ///< while moving
+  std::optional<double> orientation_error_max_rad;                 ///< while moving
+  std::optional<double> contact_lost_s;        ///< while moving
+  std::optional<double> friction_force_mean_N, friction_ratio;  ///< at cruise speed
+};
+
+class MotionAccumulator {
+ public:
+  /// Samples of a force phase with motion (finite path_sigma); ts: the controller period.
+  void Add(const Sample& s, double ts);
+  MotionMetrics Result() const;
+
+ private:
+  double ts_ = 1e-3;
+  long cruise_ = 0;
+  double f_err_sq_ = 0, f_err_max_ = 0, ft_sum_ = 0, fn_sum_ = 0;
+  double orient_max_ = 0;
+  long lost_ = 0;  // moving samples out of contact
+  bool moved_ = false;
+  Vec3 axis_ = Vec3::UnitZ();  // the force axis (unit)
+  std::vector<Vec3> tcp_, ref_;  // moving samples: TCP and planned positions
+};
+
+}  // namespace ftlab
