@@ -133,7 +133,13 @@ TEST(Cli, CommandLinePathsResolveAgainstTheWorkingDirectory) {
   const std::string exe = "'" + std::string(FTLAB_BINARY) + "'";
   const auto from_elsewhere = test::RunShell("cd / && " + exe + " check");
   EXPECT_EQ(from_elsewhere.exit_code, 0) << from_elsewhere.output;
-  EXPECT_NE(from_elsewhere.output.find("scenarios: 6 passed, 0 failed"), std::string::npos)
+  size_t shipped = 0;  // every scenario file of the repository's scenarios/
+  for (const auto& e : std::filesystem::directory_iterator(test::SourcePath("scenarios"))) {
+    shipped += e.path().extension() == ".yaml";
+  }
+  EXPECT_NE(from_elsewhere.output.find(std::to_string(shipped) + " scenarios: " +
+                                       std::to_string(shipped) + " passed, 0 failed"),
+            std::string::npos)
       << from_elsewhere.output;
   const auto mjcf = test::RunFtlab("validate scenarios/hold.yaml --set model.mjcf=mjcf/arm6.xml");
   EXPECT_EQ(mjcf.exit_code, 0) << mjcf.output;
