@@ -50,13 +50,8 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
     const double speed = in.v_p.norm();
     const Vec3 e_across = speed > 1e-9 ? Vec3(e - e.dot(in.v_p / speed) * in.v_p / speed) : e;
     if (in.regulate) path_integral_ += e_across * in.dt;
-    Vec3 U_t = p_.path_stiffness * (e + p_.path_integral * path_integral_) +
-               p_.translational_damping * (in.v_p - v);
-    if (p_.friction_filter > 0) {
-      const double alpha = in.dt / (p_.friction_filter + in.dt);
-      friction_ += alpha * (P_t * in.feedback.f - friction_);
-      U_t += friction_;
-    }
+    const Vec3 U_t = p_.path_stiffness * (e + p_.path_integral * path_integral_) +
+                     p_.translational_damping * (in.v_p - v);
     U_F = P_n * (U_F - p_.translational_damping * v) + P_t * U_t;
     U_T += -p_.rotational_damping * omega +
            p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);

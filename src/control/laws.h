@@ -51,8 +51,6 @@ struct FtLawParams {
   double path_stiffness = 20000.0;       ///< N/m, K_p on the path error in the motion directions
   double path_integral = 20.0;           ///< 1/s, K_i: U += K_p K_i * integral of the error
                                          ///< across the path (all of it at rest)
-  double friction_filter = 0.0;          ///< s: feed the measured tangential force forward
-                                         ///< through this low-pass (0: not at all)
 };
 
 /// "ft_pid": the seed's force-torque control (eqs. 11-15). TCP wrench, with e_R = log(R_hold R^T):
@@ -73,7 +71,6 @@ class ForceTorquePidLaw : public ControlLaw {
   void Reset(const LawInput& in) override {
     regulator_.Reset(in.F_p, in.T_p);
     path_integral_.setZero();
-    friction_.setZero();
   }
   LawOutput Update(const LawInput& in) override;
 
@@ -81,7 +78,6 @@ class ForceTorquePidLaw : public ControlLaw {
   FtLawParams p_;
   ForceTorqueRegulator regulator_;
   Vec3 path_integral_ = Vec3::Zero();  // m*s: the integral of the path error
-  Vec3 friction_ = Vec3::Zero();       // N: the low-passed measured tangential force
 };
 
 /// The built-in law of a task ("joint_pd" -> "joint_pd", "move" / "hold" -> "joint_pid",

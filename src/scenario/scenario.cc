@@ -263,7 +263,6 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
         g.Number("orientation_stiffness", def.orientation_stiffness, Range::NonNegative());
     law.path_stiffness = g.Number("path_stiffness", def.path_stiffness, Range::NonNegative());
     law.path_integral = g.Number("path_integral", def.path_integral, Range::NonNegative());
-    law.friction_filter = g.Number("friction_filter", def.friction_filter, Range::NonNegative());
     g.Done();
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
