@@ -566,6 +566,136 @@ std::vector<std::string> ReadOverridesFile(const std::string& path) {
   return out;
 }
 
+namespace {
+
+// model: the MJCF (a path in the file resolves against the file's folder, one from --set against
+// the working directory) and the names of its sites and sensors.
+void ReadModel(MapReader& top, const std::string& path, bool from_command_line, ArmNames* model,
+               YAML::Node resolved) {
+  MapReader m = top.Map("model");
+  const std::string mjcf = m.String("mjcf", std::nullopt);
+  fs::path p(mjcf);
+  // A path in the file resolves against the file's folder; one given on the command line
+  // (--set model.mjcf=...) against the working directory, as every command-line path.
+  if (p.is_relative() && !from_command_line) p = fs::path(path).parent_path() / p;
+  model->mjcf = p.lexically_normal().string();
+  if (!fs::is_regular_file(model->mjcf)) {
+    m.Fail("mjcf", "model file '" + model->mjcf + "' does not exist (relative paths resolve "
+                   "against the scenario's folder, or with --set against the working "
+                   "directory)");
+  }
+  model->tcp_site = m.String("tcp_site", std::nullopt);
+  model->ft_site = m.String("ft_site", std::nullopt);
+  model->force_sensor = m.String("force_sensor", std::nullopt);
+  model->torque_sensor = m.String("torque_sensor", std::nullopt);
+  model->joints = m.StringList("joints", std::vector<std::string>{});
+  if (!model->joints.empty() && model->joints.size() != kArmDof) {
+    m.Fail("joints", "expected 6 joint names (base to TCP), or none to find them automatically");
+  }
+  m.Done();
+  // The resolved copy is written into the run folder, so it names the model absolutely.
+  resolved["model"]["mjcf"] = fs::absolute(model->mjcf).lexically_normal().string();
+}
+
+// physics: timestep, controller period (a whole multiple of it), joint speed limit.
+void ReadPhysics(MapReader& top, Scenario* s) {
+  MapReader p = top.Map("physics", true);
+  s->timestep = p.Number("timestep", 0.001, Range{0.0, 0.01, true, false});
+  s->controller_period = p.Number("controller_period", 2 * s->timestep, Range{0.0, 1.0, true});
+  const double ratio = s->controller_period / s->timestep;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1) {
+    p.Fail("controller_period", "expected a whole multiple of physics.timestep (" +
+                                    std::to_string(s->timestep) + " s)");
+  }
+  s->substeps = static_cast<int>(std::round(ratio));
+  s->max_joint_speed = p.Number("max_joint_speed", 2 * M_PI, Range::NonNegative());
+  p.Done();
+}
+
+// environment: contact stiffness, friction and MuJoCo's friction impedance per run.
+void ReadEnvironment(MapReader& top, Scenario* s) {
+  MapReader e = top.Map("environment", true);
+  if (e.Has("contact_time_constant")) {
+    s->contact_time_constant =
+        e.Number("contact_time_constant", std::nullopt, Range{0.0, 1.0, true});
+    if (*s->contact_time_constant < 2 * s->timestep) {
+      e.Fail("contact_time_constant", "expected at least 2 physics steps (" +
+                                          std::to_string(2 * s->timestep) +
+                                          " s): MuJoCo's soft contacts need it for stability");
+    }
+  }
+  if (e.Has("friction")) s->friction = e.Number("friction", std::nullopt, Range::Closed(0, 10));
+  if (e.Has("impratio")) s->impratio = e.Number("impratio", std::nullopt, Range{0.0, 1e3, true});
+  e.Done();
+}
+
+// render: camera (an MJCF camera or a preset), size, rate, overlays, GL options.
+RenderSpec ReadRender(MapReader& top) {
+  MapReader r = top.Map("render", true);
+  RenderSpec rs;
+  {
+    MapReader c = r.Map("camera", true);
+    rs.camera.name = c.String("name", std::string());
+    // A free camera placed by its keys unless a preset is named.
+    const bool placed = c.Has("lookat") || c.Has("distance") || c.Has("azimuth") ||
+                        c.Has("elevation");
+    const std::string preset = c.String("preset", std::string(placed ? "free" : "side"),
+                                        {std::begin(kPresetNames), std::end(kPresetNames)});
+    PresetFromName(preset, &rs.camera.preset);
+    rs.camera.lookat = ReadVec3(c, "lookat", rs.camera.lookat);
+    rs.camera.distance = c.Number("distance", rs.camera.distance, Range::Positive());
+    rs.camera.azimuth = c.Number("azimuth", rs.camera.azimuth, Range::Any());
+    rs.camera.elevation = c.Number("elevation", rs.camera.elevation, Range::Closed(-90, 90));
+    c.Done();
+  }
+  rs.width = r.Integer("width", rs.width, Range::Count(16, 8192));
+  rs.height = r.Integer("height", rs.height, Range::Count(16, 8192));
+  rs.fps = r.Number("fps", rs.fps, Range{0.0, 1000.0, true});
+  rs.slow_motion = r.Number("slow_motion", rs.slow_motion, Range{0.0, 1e4, true});
+  rs.multisample = r.Bool("multisample", rs.multisample);
+  const std::string ov = r.String("overlays", std::string("contact"), {"contact", "tcp", "none"});
+  rs.overlays = ov == "contact" ? OverlayStyle::kContact
+                : ov == "tcp"   ? OverlayStyle::kTcp
+                                : OverlayStyle::kNone;
+  rs.force_scale = r.Number("force_scale", 0.0, Range::NonNegative());
+  rs.torque_scale = r.Number("torque_scale", 0.0, Range::NonNegative());
+  rs.shadows = r.Bool("shadows", rs.shadows);
+  rs.reflections = r.Bool("reflections", rs.reflections);
+  rs.smooth_textures = r.Bool("smooth_textures", rs.smooth_textures);
+  r.Done();
+  return rs;
+}
+
+// expect: bounds on known metrics (an unknown one is refused with the nearest name).
+std::vector<Bound> ReadExpect(MapReader& top) {
+  std::vector<Bound> expect;
+  MapReader e = top.Map("expect", true);
+  for (const std::string& metric : e.Keys()) {
+    if (!IsKnownMetric(metric)) {
+      std::string hint;
+      size_t best = 4;
+      for (const auto& m : KnownMetrics()) {
+        if (EditDistance(metric, m.name) < best) best = EditDistance(metric, m.name), hint = m.name;
+      }
+      e.Fail(metric, "unknown metric" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
+                         " (README lists the metrics)");
+    }
+    MapReader b = e.Map(metric);
+    Bound bound;
+    bound.metric = metric;
+    bound.where = e.Where(metric);
+    if (b.Has("min")) bound.min = b.Number("min", std::nullopt, Range::Any());
+    if (b.Has("max")) bound.max = b.Number("max", std::nullopt, Range::Any());
+    if (!bound.min && !bound.max) e.Fail(metric, "expected a map with 'min' and/or 'max'");
+    if (bound.min && bound.max && *bound.min > *bound.max) b.Fail("min", "is above 'max'");
+    b.Done({"min", "max"});
+    expect.push_back(bound);
+  }
+  return expect;
+}
+
+}  // namespace
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;
@@ -589,45 +719,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   s.description = top.String("description", std::string());
 
-  {
-    MapReader m = top.Map("model");
-    const std::string mjcf = m.String("mjcf", std::nullopt);
-    fs::path p(mjcf);
-    // A path in the file resolves against the file's folder; one given on the command line
-    // (--set model.mjcf=...) against the working directory, as every command-line path.
-    if (p.is_relative() && !ctx->overrides.count("model.mjcf")) p = fs::path(path).parent_path() / p;
-    s.model.mjcf = p.lexically_normal().string();
-    if (!fs::is_regular_file(s.model.mjcf)) {
-      m.Fail("mjcf", "model file '" + s.model.mjcf + "' does not exist (relative paths resolve "
-                     "against the scenario's folder, or with --set against the working "
-                     "directory)");
-    }
-    s.model.tcp_site = m.String("tcp_site", std::nullopt);
-    s.model.ft_site = m.String("ft_site", std::nullopt);
-    s.model.force_sensor = m.String("force_sensor", std::nullopt);
-    s.model.torque_sensor = m.String("torque_sensor", std::nullopt);
-    s.model.joints = m.StringList("joints", std::vector<std::string>{});
-    if (!s.model.joints.empty() && s.model.joints.size() != kArmDof) {
-      m.Fail("joints", "expected 6 joint names (base to TCP), or none to find them automatically");
-    }
-    m.Done();
-    // The resolved copy is written into the run folder, so it names the model absolutely.
-    resolved["model"]["mjcf"] = fs::absolute(s.model.mjcf).lexically_normal().string();
-  }
+  ReadModel(top, path, ctx->overrides.count("model.mjcf") > 0, &s.model, resolved);
 
-  {
-    MapReader p = top.Map("physics", true);
-    s.timestep = p.Number("timestep", 0.001, Range{0.0, 0.01, true, false});
-    s.controller_period = p.Number("controller_period", 2 * s.timestep, Range{0.0, 1.0, true});
-    const double ratio = s.controller_period / s.timestep;
-    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1) {
-      p.Fail("controller_period", "expected a whole multiple of physics.timestep (" +
-                                      std::to_string(s.timestep) + " s)");
-    }
-    s.substeps = static_cast<int>(std::round(ratio));
-    s.max_joint_speed = p.Number("max_joint_speed", 2 * M_PI, Range::NonNegative());
-    p.Done();
-  }
+  ReadPhysics(top, &s);
 
   s.duration = top.Number("duration", std::nullopt, Range{0.0, 1e6, true});
   CheckStepCount(top, s);
@@ -664,21 +758,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     s.sensor = ReadSensor(m);
   }
   s.fixture = top.String("fixture", std::string());
-  {
-    MapReader e = top.Map("environment", true);
-    if (e.Has("contact_time_constant")) {
-      s.contact_time_constant =
-          e.Number("contact_time_constant", std::nullopt, Range{0.0, 1.0, true});
-      if (*s.contact_time_constant < 2 * s.timestep) {
-        e.Fail("contact_time_constant", "expected at least 2 physics steps (" +
-                                            std::to_string(2 * s.timestep) +
-                                            " s): MuJoCo's soft contacts need it for stability");
-      }
-    }
-    if (e.Has("friction")) s.friction = e.Number("friction", std::nullopt, Range::Closed(0, 10));
-    if (e.Has("impratio")) s.impratio = e.Number("impratio", std::nullopt, Range{0.0, 1e3, true});
-    e.Done();
-  }
+  ReadEnvironment(top, &s);
 
   {
     MapReader o = top.Map("outputs", true);
@@ -687,65 +767,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     o.Done();
   }
 
-  {
-    MapReader r = top.Map("render", true);
-    RenderSpec& rs = s.render;
-    {
-      MapReader c = r.Map("camera", true);
-      rs.camera.name = c.String("name", std::string());
-      // A free camera placed by its keys unless a preset is named.
-      const bool placed = c.Has("lookat") || c.Has("distance") || c.Has("azimuth") ||
-                          c.Has("elevation");
-      const std::string preset = c.String("preset", std::string(placed ? "free" : "side"),
-                                          {std::begin(kPresetNames), std::end(kPresetNames)});
-      PresetFromName(preset, &rs.camera.preset);
-      rs.camera.lookat = ReadVec3(c, "lookat", rs.camera.lookat);
-      rs.camera.distance = c.Number("distance", rs.camera.distance, Range::Positive());
-      rs.camera.azimuth = c.Number("azimuth", rs.camera.azimuth, Range::Any());
-      rs.camera.elevation = c.Number("elevation", rs.camera.elevation, Range::Closed(-90, 90));
-      c.Done();
-    }
-    rs.width = r.Integer("width", rs.width, Range::Count(16, 8192));
-    rs.height = r.Integer("height", rs.height, Range::Count(16, 8192));
-    rs.fps = r.Number("fps", rs.fps, Range{0.0, 1000.0, true});
-    rs.slow_motion = r.Number("slow_motion", rs.slow_motion, Range{0.0, 1e4, true});
-    rs.multisample = r.Bool("multisample", rs.multisample);
-    const std::string ov = r.String("overlays", std::string("contact"), {"contact", "tcp", "none"});
-    rs.overlays = ov == "contact" ? OverlayStyle::kContact
-                  : ov == "tcp"   ? OverlayStyle::kTcp
-                                  : OverlayStyle::kNone;
-    rs.force_scale = r.Number("force_scale", 0.0, Range::NonNegative());
-    rs.torque_scale = r.Number("torque_scale", 0.0, Range::NonNegative());
-    rs.shadows = r.Bool("shadows", rs.shadows);
-    rs.reflections = r.Bool("reflections", rs.reflections);
-    rs.smooth_textures = r.Bool("smooth_textures", rs.smooth_textures);
-    r.Done();
-  }
+  s.render = ReadRender(top);
 
-  {
-    MapReader e = top.Map("expect", true);
-    for (const std::string& metric : e.Keys()) {
-      if (!IsKnownMetric(metric)) {
-        std::string hint;
-        size_t best = 4;
-        for (const auto& m : KnownMetrics()) {
-          if (EditDistance(metric, m.name) < best) best = EditDistance(metric, m.name), hint = m.name;
-        }
-        e.Fail(metric, "unknown metric" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                           " (README lists the metrics)");
-      }
-      MapReader b = e.Map(metric);
-      Bound bound;
-      bound.metric = metric;
-      bound.where = e.Where(metric);
-      if (b.Has("min")) bound.min = b.Number("min", std::nullopt, Range::Any());
-      if (b.Has("max")) bound.max = b.Number("max", std::nullopt, Range::Any());
-      if (!bound.min && !bound.max) e.Fail(metric, "expected a map with 'min' and/or 'max'");
-      if (bound.min && bound.max && *bound.min > *bound.max) b.Fail("min", "is above 'max'");
-      b.Done({"min", "max"});
-      s.expect.push_back(bound);
-    }
-  }
+  s.expect = ReadExpect(top);
   top.Done();
   s.resolved = resolved;
   return s;
