@@ -45,6 +45,66 @@ struct PreparedTarget {
   }
 };
 
+// The bounded (Ceres trust-region) solve's options: tolerances far below the IK's, one thread.
+ceres::Solver::Options BoundedSolverOptions(const IkOptions& options) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  so.update_state_every_iteration = true;
+  return so;
+}
+
+// The unbounded first try's (TinySolver) options: it stops at a tenth of the IK's tolerance.
+template <typename TinyOptions>
+void SetUnboundedOptions(const IkOptions& options, TinyOptions* tiny) {
+  tiny->max_num_iterations = options.max_iterations;
+  const double tol = std::min(options.position_tolerance_m,
+                              options.orientation_scale_m * options.orientation_tolerance_rad);
+  tiny->cost_threshold = 0.5 * (0.1 * tol) * (0.1 * tol);
+  tiny->gradient_tolerance = 1e-20;
+  // TinySolver's function_tolerance is an absolute change of cost (default 1e-6), far above the
+  // cost at 1e-6 m; rely on cost_threshold and the step size instead.
+  tiny->function_tolerance = 0.0;
+  tiny->parameter_tolerance = 1e-14;
+}
+
+// A restart's seed: uniform within each joint's limits (+-pi where a limit is infinite).
+Vec6 RandomJointPose(const ArmModel& arm, std::mt19937_64* rng) {
+  Vec6 q;
+  for (int i = 0; i < kArmDof; ++i) {
+    const bool finite = std::isfinite(arm.q_min()[i]) && std::isfinite(arm.q_max()[i]);
+    std::uniform_real_distribution<double> u(finite ? arm.q_min()[i] : -M_PI,
+                                             finite ? arm.q_max()[i] : M_PI);
+    q[i] = u(*rng);
+  }
+  return q;
+}
+
+// Why a solve failed: its best errors, seeds and time, and the joints at a limit.
+std::string NotReachedMessage(const IkResult& best, const ArmModel& arm) {
+  std::ostringstream s;
+  s.precision(3);
+  s << "target not reached within the joint limits: best pose has position error "
+    << best.position_error_m << " m and orientation error " << best.orientation_error_rad
+    << " rad after " << best.restarts + 1 << " seeds (" << best.time_s * 1e3 << " ms)";
+  std::string active;
+  for (int i = 0; i < kArmDof; ++i) {
+    if (best.at_lower[i] || best.at_upper[i]) {
+      active += (active.empty() ? "" : ", ") + arm.joint_names()[i] +
+                (best.at_lower[i] ? " at lower limit" : " at upper limit");
+    }
+  }
+  if (!active.empty()) s << "; " << active;
+  return s.str();
+}
+
 }  // namespace
 
 IkResidualForm ParseIkResidualForm(const std::string& name) {
@@ -382,17 +442,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   im.scale = options.orientation_scale_m;
   Impl::Problems& pr = im.Get(im.form, options.derivatives);
 
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  so.update_state_every_iteration = true;
+  ceres::Solver::Options so = BoundedSolverOptions(options);
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(
                   std::chrono::duration<double>(options.time_budget_s));
@@ -402,27 +452,8 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   so.callbacks.push_back(&callback);
 
   auto& tiny = *pr.tiny;
-  tiny.options.max_num_iterations = options.max_iterations;
-  const double tol = std::min(options.position_tolerance_m,
-                              options.orientation_scale_m * options.orientation_tolerance_rad);
-  tiny.options.cost_threshold = 0.5 * (0.1 * tol) * (0.1 * tol);
-  tiny.options.gradient_tolerance = 1e-20;
-  // TinySolver's function_tolerance is an absolute change of cost (default 1e-6), far above the
-  // cost at 1e-6 m; rely on cost_threshold and the step size instead.
-  tiny.options.function_tolerance = 0.0;
-  tiny.options.parameter_tolerance = 1e-14;
-
+  SetUnboundedOptions(options, &tiny.options);
   std::mt19937_64 rng(options.random_seed);
-  auto random_seed = [&] {
-    Vec6 q;
-    for (int i = 0; i < kArmDof; ++i) {
-      const bool finite = std::isfinite(arm_.q_min()[i]) && std::isfinite(arm_.q_max()[i]);
-      std::uniform_real_distribution<double> u(finite ? arm_.q_min()[i] : -M_PI,
-                                               finite ? arm_.q_max()[i] : M_PI);
-      q[i] = u(rng);
-    }
-    return q;
-  };
   const Vec6 nominal = NominalPose();
   auto clamp = [&](Vec6 q) { return Vec6(q.cwiseMax(arm_.q_min()).cwiseMin(arm_.q_max())); };
 
@@ -439,7 +470,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
     } else if (attempt == 1 && seed) {
       q0 = nominal;
     } else {
-      q0 = random_seed();
+      q0 = RandomJointPose(arm_, &rng);
     }
     Vec6 q = q0;
     bool inside = false;
@@ -483,22 +514,7 @@ IkResult IkSolver::Solve(const IkTarget& target, const Vec6* seed, const IkOptio
   }
   best.time_s = Seconds(start);
   if (rpy_at_lock) best.note = "target within 1 deg of the RPY singularity: solved with rotvec";
-  if (!best.converged) {
-    std::ostringstream s;
-    s.precision(3);
-    s << "target not reached within the joint limits: best pose has position error "
-      << best.position_error_m << " m and orientation error " << best.orientation_error_rad
-      << " rad after " << best.restarts + 1 << " seeds (" << best.time_s * 1e3 << " ms)";
-    std::string active;
-    for (int i = 0; i < kArmDof; ++i) {
-      if (best.at_lower[i] || best.at_upper[i]) {
-        active += (active.empty() ? "" : ", ") + arm_.joint_names()[i] +
-                  (best.at_lower[i] ? " at lower limit" : " at upper limit");
-      }
-    }
-    if (!active.empty()) s << "; " << active;
-    best.message = s.str();
-  }
+  if (!best.converged) best.message = NotReachedMessage(best, arm_);
   return best;
 }
 
