@@ -19,7 +19,7 @@ double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-void MotionAccumulator::Add(const Sample& s, double ts) {
+void MotionAccumulator::Add(const Sample& s, double ts, long samples_left) {
   ts_ = ts;
   const double F = s.F_p.norm();
   if (!(F > 0)) return;
@@ -30,8 +30,8 @@ void MotionAccumulator::Add(const Sample& s, double ts) {
     moved_ = true;
     if (out_of_contact) ++lost_;
     const Mat3 P = Mat3::Identity() - axis_ * axis_.transpose();  // onto the surface's plane
-    if (tcp_.capacity() == tcp_.size()) {
-      tcp_.reserve(std::max<size_t>(4096, 2 * tcp_.size()));
+    if (tcp_.empty()) {  // once: no allocation while the run goes on
+      tcp_.reserve(std::max(1L, samples_left));
       ref_.reserve(tcp_.capacity());
     }
     tcp_.push_back(P * s.p_BT);

@@ -21,8 +21,9 @@ struct MotionMetrics {
 
 class MotionAccumulator {
  public:
-  /// Samples of a force phase with motion (finite path_sigma); ts: the controller period.
-  void Add(const Sample& s, double ts);
+  /// Samples of a force phase with motion (finite path_sigma); ts: the controller period;
+  /// samples_left: the run's samples from this one on (the storage is sized once from it).
+  void Add(const Sample& s, double ts, long samples_left);
   MotionMetrics Result() const;
 
  private:

@@ -95,7 +95,7 @@ void RunMetrics::OnSample(const Sample& s) {
   } else {
     joint_err_final_.reset();
   }
-  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts);
+  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts, setup_.n_samples - k);
   if (!have_p0_) p0_ = s.p_BT, have_p0_ = true;
   drift_final_ = (s.p_BT - p0_).norm();
   drift_max_ = std::max(drift_max_, drift_final_);

@@ -121,13 +121,8 @@ void AddArrow(mjvScene* scn, const Overlay::Arrow& a) {
 }
 
 void AddMarker(mjvScene* scn, const Overlay::Marker& k) {
-  if (scn->ngeom >= scn->maxgeom || !k.center.allFinite()) return;
+  if (scn->ngeom >= scn->maxgeom || !k.center.allFinite() || !k.axis.allFinite()) return;
   mjvGeom* g = scn->geoms + scn->ngeom++;
-  if (k.thickness <= 0 || !k.axis.allFinite()) {
-    const mjtNum size[3] = {k.radius, k.radius, k.radius};
-    mjv_initGeom(g, mjGEOM_SPHERE, size, k.center.data(), nullptr, k.rgba);
-    return;
-  }
   const auto R = ZTo(k.axis.normalized());  // a cylinder's axis is its local z
   const mjtNum size[3] = {k.radius, 0.5 * k.thickness, 0};  // as a model cylinder: radius, half-height
   mjv_initGeom(g, mjGEOM_CYLINDER, size, k.center.data(), R.data(), k.rgba);

@@ -29,7 +29,7 @@ struct Overlay {
     float rgba[4];
     double width;    ///< m
   };
-  /// A flat disc (a short cylinder) or, with thickness 0, a sphere of the radius.
+  /// A flat disc: a short cylinder along `axis`.
   struct Marker {
     Vec3 center, axis;  ///< m; unit axis of the disc
     double radius, thickness;

@@ -215,14 +215,15 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
                             const std::string& out, std::string* written) {
   const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
   RenderSpec spec = s.render;
-  if (!o.camera.empty()) SelectCamera(ArmModel::Load(s.model).model(), o.camera, &spec.camera);
+  const ArmModel arm = ArmModel::Load(s.model);  // once, for the camera and the size checks
+  if (!o.camera.empty()) SelectCamera(arm.model(), o.camera, &spec.camera);
   if (o.fps > 0) spec.fps = o.fps;
   if (o.slow_motion > 0) spec.slow_motion = o.slow_motion;
   if (o.width > 0) spec.width = o.width;
   if (o.height > 0) spec.height = o.height;
   if (o.no_msaa) spec.multisample = false;
   CheckFfmpeg();
-  CheckRenderSpec(ArmModel::Load(s.model).model(), spec, !frames);
+  CheckRenderSpec(arm.model(), spec, !frames);
   // The output is made under a temporary name beside its place and appears whole.
   std::unique_ptr<FolderLock> lock;
   std::string target = out, fresh;
