@@ -21,7 +21,7 @@
 
   Contact: the tool tip (a 10 mm sphere, condim 6 for torsional and rolling friction) touches a
   rigid workpiece block whose front face (x = 0.55 m, normal -x) and top (z = 0.45 m) are flat
-  surfaces. solref = (0.005 s, 1): critically damped contact with a 5 ms time constant, >= 5 physics
+  surfaces, with a spherical cap (the "dome", radius 0.15 m) standing out of the face. solref = (0.005 s, 1): critically damped contact with a 5 ms time constant, >= 5 physics
   steps at dt = 1 ms (MuJoCo needs >= 2 for stability); solimp = (0.95, 0.99, 0.001): the impedance
   reaches 0.99 within 1 mm of penetration, so contact is stiff and penetration stays sub-millimetre.
   Newton solver with elliptic friction cones: exact frictional contact, converges in a few
@@ -78,6 +78,12 @@
     <geom name="floor" class="env" type="plane" size="2 2 0.05" material="floor"/>
     <body name="workpiece" pos="0.65 0 0.225">
       <geom name="workpiece" class="env" type="box" size="0.1 0.3 0.225" material="workpiece"/>
+      <!-- A curved workpiece on the face: a sphere of radius 0.15 m centred at (0.65, 0.15, 0.2)
+           in W, 0.1 m behind the face, so its cap stands 50 mm out of it (apex at x = 0.50 m,
+           outward normal -x there) and meets it on a circle of radius 0.112 m. Along the
+           horizontal great circle z = 0.2 the normal turns about z, 1 rad per 0.15 m of path. -->
+      <geom name="dome" class="env" type="sphere" size="0.15" pos="0 0.15 -0.025"
+            material="workpiece"/>
     </body>
     <!-- Socket fixture on the workpiece top for torque operations: the tool tip seats in it and
          the weld "socket_seat" (inactive unless a scenario names it as its fixture) transmits any

@@ -106,6 +106,9 @@ const std::vector<MetricInfo>& KnownMetrics() {
        "mean ground-truth tangential (friction) contact force at the path's cruise speed"},
       {"motion_friction_ratio", "",
        "mean friction / mean normal contact force at the path's cruise speed (the realised mu)"},
+      {"motion_normal_angle_max_rad", "rad",
+       "while moving in contact: max angle between the force axis and the ground-truth inward "
+       "surface normal"},
   };
   static_assert(static_cast<int>(MetricId::kCount) > 0);
   return kMetrics;

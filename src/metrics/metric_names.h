@@ -60,6 +60,7 @@ enum class MetricId {
   kMotionContactLostS,
   kMotionFrictionForceMeanN,
   kMotionFrictionRatio,
+  kMotionNormalAngleMaxRad,
   kCount
 };
 

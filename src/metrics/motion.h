@@ -17,6 +17,7 @@ struct MotionMetrics {
   std::optional<double> orientation_error_max_rad;                 ///< while moving
   std::optional<double> contact_lost_s;        ///< while moving
   std::optional<double> friction_force_mean_N, friction_ratio;  ///< at cruise speed
+  std::optional<double> normal_angle_max_rad;  ///< while moving in contact
 };
 
 class MotionAccumulator {
@@ -32,9 +33,11 @@ class MotionAccumulator {
   double f_err_sq_ = 0, f_err_max_ = 0, ft_sum_ = 0, fn_sum_ = 0;
   double orient_max_ = 0;
   long lost_ = 0;  // moving samples out of contact
-  bool moved_ = false;
-  Vec3 axis_ = Vec3::UnitZ();  // the force axis (unit)
-  std::vector<Vec3> tcp_, ref_;  // moving samples: TCP and planned positions
+  bool moved_ = false, normal_seen_ = false;
+  double normal_max_ = 0;
+  // Moving samples: TCP and planned positions, and the force axis (unit) whose normal plane is
+  // the surface's there.
+  std::vector<Vec3> tcp_, ref_, axis_;
 };
 
 }  // namespace ftlab

@@ -160,6 +160,11 @@ void RunMetrics::StartForceLog(const Sample& s) {
   ForceLog& fl = force_.back();
   const auto& ph = setup_.phases[s.phase];
   fl.k0 = s.k;
+  // The motion's start is an event: the step is judged up to its last sample before it (the
+  // motion is judged by the motion metrics).
+  if (std::isfinite(ph.motion_start_after)) {
+    fl.k_end = std::min(fl.k_end, fl.k0 + Snap(ph.motion_start_after) + 1);
+  }
   const Vec3 F0 = ph.from_free_space ? Vec3::Zero() : Vec3(ph.F_initial * s.dir_F);
   const Vec3 T0 = ph.from_free_space ? Vec3::Zero() : Vec3(ph.T_initial * s.dir_T);
   fl.F1 = ph.F_magnitude * s.dir_F;
@@ -283,6 +288,7 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kMotionContactLostS, OrNull(mo.contact_lost_s));
   Set(out, M::kMotionFrictionForceMeanN, OrNull(mo.friction_force_mean_N));
   Set(out, M::kMotionFrictionRatio, OrNull(mo.friction_ratio));
+  Set(out, M::kMotionNormalAngleMaxRad, OrNull(mo.normal_angle_max_rad));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

@@ -32,6 +32,9 @@ struct RunMetricsSetup {
     bool from_free_space = false;  ///< approach: y0 = 0 at first touch
     double F_initial = 0, F_magnitude = 0, T_initial = 0, T_magnitude = 0;  ///< N, N*m
     double touch_threshold = 0;    ///< N
+    /// Force control with motion: s from the touch to the motion's start, an event that ends
+    /// the step's window (NaN: the tool holds still).
+    double motion_start_after = std::numeric_limits<double>::quiet_NaN();
     // Move phases: the planned program (owned by the run plan).
     const std::vector<Vec6>* q_program = nullptr;
     const std::vector<Vec3>* p_program = nullptr;

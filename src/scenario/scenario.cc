@@ -235,6 +235,13 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
   mo.acceleration = m.Number("acceleration", mo.acceleration, Range{0.0, 100.0, true});
   mo.start_after = m.Number("start_after", mo.start_after, Range::Closed(0, 1e4));
   mo.turn_with_path = m.String("orientation", "hold", {"hold", "turn"}) == "turn";
+  mo.sensed_surface = m.String("surface", "plane", {"plane", "sensed"}) == "sensed";
+  mo.normal.time_constant =
+      m.Number("normal_time_constant", mo.normal.time_constant, Range{0.0, 10.0, true});
+  if (mo.sensed_surface && (mo.path.size() != 1 || mo.path[0].kind != PathSegment::Kind::kLine)) {
+    m.Fail("path", "with surface: sensed expected one line segment (it is followed in the plane of "
+                   "its direction and the touch's normal)");
+  }
   m.Done();
   return mo;
 }

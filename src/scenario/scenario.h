@@ -12,6 +12,7 @@
 #include "control/joint_pd.h"
 #include "control/ft_feedback.h"
 #include "control/laws.h"
+#include "control/surface_normal.h"
 #include "control/position_regulator.h"
 #include "plan/path.h"
 #include "drives/dc_motor.h"
@@ -77,6 +78,11 @@ struct MotionSpec {
   double start_after = 0.1;     ///< s after the touch
   bool turn_with_path = false;  ///< the orientation turns with the path's tangent about the
                                 ///< surface normal (false: held)
+  /// `surface: sensed`: the surface may curve; its normal is estimated from the sensed force with
+  /// the friction removed (SurfaceNormalEstimator), the force acts along it, and the path's
+  /// tangent and the tool's orientation turn with it (false, `plane`: the force axis is fixed).
+  bool sensed_surface = false;
+  SurfaceNormalOptions normal;  ///< the estimator's `normal_time_constant`
 };
 
 /// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").

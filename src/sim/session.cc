@@ -100,6 +100,7 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
       p.T_initial = ft.torque.initial;
       p.T_magnitude = ft.torque.magnitude;
       p.touch_threshold = ft.touch_threshold;
+      if (ft.motion) p.motion_start_after = ft.motion->start_after;
     }
     m.phases.push_back(p);
   }

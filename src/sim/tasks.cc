@@ -121,11 +121,11 @@ class ForceTorqueTask : public Task {
     }
     in->v_p.setZero();
     const long n = in->k - k_contact_;  // samples since the touch
-    in->F_p = QuinticRamp(F0_, spec_.force.magnitude, n, std::lround(spec_.force.ramp_time / in->dt)) *
-              dir_F_;
-    in->T_p = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n,
-                          std::lround(spec_.torque.ramp_time / in->dt)) *
-              dir_T_;
+    F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, std::lround(spec_.force.ramp_time / in->dt));
+    T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n,
+                         std::lround(spec_.torque.ramp_time / in->dt));
+    in->F_p = F_now_ * dir_F_;
+    in->T_p = T_now_ * dir_T_;
     in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
     if (spec_.motion) Move(state, in, st);
   }
@@ -138,10 +138,16 @@ class ForceTorqueTask : public Task {
   bool touched_ = false, first_sample_ = true;
   long k_contact_ = 0;
   double F0_ = 0.0;
+  double F_now_ = 0.0, T_now_ = 0.0;  // this sample's programmed magnitudes
   Mat3 R_WB_;
   // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
   Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B
   std::unique_ptr<PathProgram> path_;
+  // A sensed surface: the normal's estimate, and the planned position advanced along the path's
+  // tangent turned with it (the path is planned in the plane tangent at the touch).
+  SurfaceNormalEstimator normal_;
+  Vec3 p_sensed_ = Vec3::Zero(), line_dir_ = Vec3::UnitX();
+  double sigma_sensed_ = 0.0;
 
   // Force control with motion: hold the touch position in the motion directions, then follow
   // the path `start_after` later; the orientation held or turned with the path's tangent.
@@ -155,6 +161,15 @@ class ForceTorqueTask : public Task {
         s.center = R_frame_ * s.center;
       }
       path_ = std::make_unique<PathProgram>(state.p_BT, outward, segs, mo.speed, mo.acceleration);
+      SurfaceNormalOptions opt = mo.normal;
+      opt.min_force = spec_.touch_threshold;
+      if (mo.sensed_surface) {  // one line (checked at load): its section plane
+        line_dir_ = segs.front().offset.normalized();
+        opt.plane = outward.cross(line_dir_).normalized();
+      }
+      normal_ = SurfaceNormalEstimator(outward, opt);
+      p_sensed_ = state.p_BT;
+      sigma_sensed_ = 0.0;
     }
     const long n = in->k - k_contact_ - std::lround(mo.start_after / in->dt);
     const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
@@ -163,13 +178,36 @@ class ForceTorqueTask : public Task {
     in->p_p = ps.p;
     in->v_p = n > 0 ? ps.v : Vec3::Zero();
     if (mo.turn_with_path) in->R_hold = Eigen::AngleAxisd(ps.turn, outward) * R_hold_;
-    st->p_ref = ps.p;
+    if (mo.sensed_surface) FollowSensedSurface(ps, n > 0, in, st);
+    st->p_ref = in->p_p;
     st->path_sigma = ps.sigma;
     st->path_speed = n > 0 ? ps.speed : 0.0;
     st->path_cruise = n > 0 && n * in->dt >= path_->cruise_start() - 1e-12 &&
                       n * in->dt <= path_->cruise_end() + 1e-12 &&
                       path_->cruise_end() > path_->cruise_start();
     st->R_ref = in->R_hold;
+  }
+
+  // The planar program wrapped onto the sensed surface: R_n, the rotation taking the touch's
+  // normal to the estimate, turns the force axis, the path's tangent and the orientation; the
+  // planned position advances along the turned tangent by the planned arclength.
+  void FollowSensedSurface(const PathSample& ps, bool moving, LawInput* in, TaskStatus* st) {
+    const Vec3 outward = -dir_F_;
+    normal_.Update(in->feedback.f, in->twist.head<3>(), in->dt);  // holds until it slides
+    const Mat3 R_n = Eigen::Quaterniond::FromTwoVectors(outward, normal_.normal()).toRotationMatrix();
+    // The path's tangent: in the section plane, normal to the estimate, forwards.
+    const Vec3 tangent = R_n * line_dir_;
+    p_sensed_ += (ps.sigma - sigma_sensed_) * tangent;
+    sigma_sensed_ = ps.sigma;
+    const Vec3 axis = -normal_.normal();
+    in->F_p = F_now_ * axis;
+    in->T_p = T_now_ * (R_n * dir_T_);
+    in->force_axis = axis;
+    in->p_p = p_sensed_;
+    in->v_p = moving ? Vec3(ps.speed * tangent) : Vec3::Zero();
+    in->R_hold = R_n * in->R_hold;
+    st->dir_F = axis;
+    st->dir_T = R_n * dir_T_;
   }
 };
 

@@ -257,6 +257,11 @@ TEST(CliSweep, DivergingVariantsAreExit3OnTheirRowsAndTheOthersFinish) {
   const size_t at = xml.find("<size ");
   ASSERT_NE(at, std::string::npos);
   xml.insert(at + 6, "nstack=\"200\" ");  // loads, but overflows MuJoCo's stack at contact
+  // Without the dome: at qpos0 (where MuJoCo compiles the model) the arm passes through it, and
+  // those contacts would overflow this stack already at load.
+  const size_t dome = xml.find("<geom name=\"dome\"");
+  ASSERT_NE(dome, std::string::npos);
+  xml.erase(dome, xml.find("/>", dome) + 2 - dome);
   const std::string tiny = test::WriteFile(dir + "/tiny_stack.xml", xml);
   const auto r = test::RunFtlab("sweep scenarios/fig4_force.yaml --jobs 2 --vary model.mjcf=" +
                                 test::SourcePath("mjcf/arm6.xml") + "," + tiny +

@@ -289,7 +289,9 @@ def force_phases(r, scen, out):
         if not len(rows):
             continue
         k0, k_end = int(r.k[rows[0]]), r.phase_end(i)
-        last = rows[-1]
+        if ph.get("motion"):  # the motion's start ends the step's window
+            k_end = min(k_end, k0 + round(ph["motion"]["start_after"] / r.ts) + 1)
+        last = rows[r.k[rows] < k_end][-1]
         approach = "approach" in ph
         F1, T1 = F_p[last], T_p[last]  # the program's final value (the ramp is done)
         if ph["force"]["magnitude"] == 0:
@@ -364,7 +366,7 @@ def motion(r, out):
     c = r.c
     names = ["motion_force_error_rms_pct", "motion_force_error_max_pct", "motion_path_error_max_m",
              "motion_path_error_rms_m", "motion_orientation_error_max_rad", "motion_contact_lost_s",
-             "motion_friction_force_mean_N", "motion_friction_ratio"]
+             "motion_friction_force_mean_N", "motion_friction_ratio", "motion_normal_angle_max_rad"]
     for n in names:
         out[n] = None
     if "path_s" not in c:
@@ -385,13 +387,13 @@ def motion(r, out):
         out["motion_friction_ratio"] = float(c["F_contact_t"][cruise].sum() / fn) if fn > 0 else None
     if not moving.any():
         return
-    # Distances in the plane normal to the force axis, from each TCP sample to the whole polyline
-    # of the planned positions (a global search; ftlab searches a window).
-    axis = Fp[moving][-1] / Fmag[moving][-1]
-    P = np.eye(3) - np.outer(axis, axis)
-    tcp = vec(c, "tcp_")[moving] @ P.T
-    ref = np.stack([c["tcp_ref_x"], c["tcp_ref_y"], c["tcp_ref_z"]], axis=1)[moving] @ P.T
-    d = np.array([polyline_distance(ref, x) for x in tcp])
+    # Distances in the plane normal to each sample's force axis, from each TCP sample to the
+    # whole polyline of the planned positions (a global search; ftlab searches a window).
+    axes = Fp[moving] / Fmag[moving, None]
+    tcp = vec(c, "tcp_")[moving]
+    ref = np.stack([c["tcp_ref_x"], c["tcp_ref_y"], c["tcp_ref_z"]], axis=1)[moving]
+    d = np.array([polyline_distance(ref - np.outer(ref @ a, a), x - (x @ a) * a)
+                  for x, a in zip(tcp, axes)])
     out["motion_path_error_max_m"] = float(d.max())
     out["motion_path_error_rms_m"] = float(math.sqrt((d ** 2).mean()))
     ang = 0.0
@@ -403,6 +405,11 @@ def motion(r, out):
                                                  c["tcp_ref_yaw"][i])))
     out["motion_orientation_error_max_rad"] = ang
     out["motion_contact_lost_s"] = float(((c["F_contact_n"] < CONTACT_N) & moving).sum() * r.ts)
+    touching = moving & (c["F_contact_n"] >= CONTACT_N)
+    if touching.any():
+        n_true = np.stack([c["contact_nx"], c["contact_ny"], c["contact_nz"]], axis=1)[touching]
+        cos = -(Fp[touching] / Fmag[touching, None] * n_true).sum(axis=1)
+        out["motion_normal_angle_max_rad"] = float(np.arccos(np.clip(cos, -1, 1)).max())
 
 
 def recompute(run_dir):

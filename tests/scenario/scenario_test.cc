@@ -167,6 +167,37 @@ TEST(Scenario, SetOverridesAnyValueAndIsNamedInErrors) {
   EXPECT_THROW(LoadScenario(Write(BaseScenario()), {"novalue"}), ScenarioError);
 }
 
+// A sensed surface's keys: checked with their place, and only one line can be followed on it.
+TEST(Scenario, SensedSurfaceMotionIsChecked) {
+  const std::string curve = test::SourcePath("scenarios/follow_curve.yaml");
+  const Scenario s = LoadScenario(curve);
+  const MotionSpec& mo = *std::get<ForceTorquePhase>(s.phases[0].spec).motion;
+  EXPECT_TRUE(mo.sensed_surface);
+  EXPECT_EQ(mo.normal.time_constant, 0.1);  // the default
+  auto error = [&](const std::string& set) {
+    try {
+      LoadScenario(curve, {set});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("phases.0.motion.surface=curved").find("phases.0.motion.surface"),
+            std::string::npos);
+  EXPECT_NE(error("phases.0.motion.normal_time_constant=0")
+                .find("phases.0.motion.normal_time_constant: expected a finite number in (0, 10]"),
+            std::string::npos)
+      << error("phases.0.motion.normal_time_constant=0");
+  for (const char* path : {"[{line: [0, 0.04, 0]}, {line: [0, 0.04, 0]}]",
+                           "[{arc: {center: [0, 0.05, 0], angle: 30}}]"}) {
+    const std::string e = error(std::string("phases.0.motion.path=") + path);
+    EXPECT_NE(e.find("phases.0.motion.path: with surface: sensed expected one line segment"),
+              std::string::npos)
+        << e;
+  }
+  EXPECT_EQ(error("phases.0.motion.surface=plane"), "");  // the same path on a plane is fine
+}
+
 TEST(Scenario, YamlSyntaxErrorHasLineAndColumn) {
   const std::string err = ErrorOf("name: [unclosed\nmodel: {}\n");
   EXPECT_NE(err.find("s.yaml:"), std::string::npos);

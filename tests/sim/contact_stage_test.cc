@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "orientation/rotation.h"
 #include "sim/runner.h"
 #include "test_util.h"
 
@@ -143,6 +144,47 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
   EXPECT_LT(path_err_max, 1e-4);  // m: the goal (measured 3.7e-5)
   std::printf("follow_line: force error max %.4f N, path error max %.2g m\n", f_err_max,
               path_err_max);
+}
+
+// Force control with motion on the dome, the controller told nothing of its geometry
+// (motion.surface: sensed), against the MJCF's sphere: centre c = (0.65, 0.15, 0.2), radius
+// 0.15 m, with the TCP on the tip's surface. While it moves the TCP stays on the sphere and in
+// the plane z = 0.2 of its great circle, the tool's axis a and the force axis point at the centre,
+// the force along the axis holds 20 N, and the normal turns by the 8 cm of arc (30.6 deg).
+TEST(ForceWithMotion, FollowsTheDomeFromTheSensedNormal) {
+  const Table tab = RunTable("scenarios/follow_curve.yaml");
+  const Vec3 c(0.65, 0.15, 0.2);
+  const double R = 0.15;
+  long moving = 0;
+  double r_err = 0, z_err = 0, a_err = 0, axis_err = 0, f_err = 0, turn = 0;
+  for (size_t i = 0; i < tab.t.rows(); ++i) {
+    if (!(tab.At(i, "path_v") > 0)) continue;
+    ++moving;
+    const Vec3 p = tab.At3(i, "tcp_x", "tcp_y", "tcp_z");
+    const Vec3 inward = (c - p).normalized();
+    r_err = std::max(r_err, std::abs((p - c).norm() - R));
+    z_err = std::max(z_err, std::abs(p.z() - c.z()));
+    const Mat3 R_BT = RpyToMatrix(Vec3(tab.At(i, "tcp_roll"), tab.At(i, "tcp_pitch"), tab.At(i, "tcp_yaw")));
+    a_err = std::max(a_err, std::acos(std::min(1.0, R_BT.col(2).dot(inward))));
+    const Vec3 Fp = tab.At3(i, "F_px", "F_py", "F_pz");
+    axis_err = std::max(axis_err, std::acos(std::min(1.0, Fp.normalized().dot(inward))));
+    if (tab.At(i, "path_cruise") == 1.0) {
+      f_err = std::max(f_err, std::abs(tab.At3(i, "F_rx", "F_ry", "F_rz").dot(Fp.normalized()) - 20));
+    }
+    turn = std::acos(inward.x());
+    EXPECT_GT(tab.At(i, "F_contact_n"), 0.1) << "contact lost at t " << tab.At(i, "t");
+  }
+  const double deg = M_PI / 180;
+  EXPECT_GT(moving, 4000);
+  EXPECT_LT(r_err, 1e-4);       // m (measured 6e-6: the contact's penetration)
+  EXPECT_LT(z_err, 1e-4);       // m (measured 5.5e-5)
+  EXPECT_LT(a_err, 1 * deg);    // the 1 deg (measured 0.60 deg)
+  EXPECT_LT(axis_err, 0.5 * deg);  // measured 0.32 deg
+  EXPECT_LT(f_err, 0.4);        // N of 20: the 2% goal (measured 0.012)
+  EXPECT_NEAR(turn, 0.08 / R, 0.5 * deg);  // the 8 cm of arc on the TCP's sphere
+  std::printf("follow_curve: |p - c| - R max %.2g m, z %.2g m, a %.3f deg, force axis %.3f deg, "
+              "force error %.4f N, normal turned %.2f deg\n",
+              r_err, z_err, a_err / deg, axis_err / deg, f_err, turn / deg);
 }
 
 }  // namespace
