@@ -151,10 +151,28 @@
         </body>
       </body>
     </body>
+
+    <!-- A nut for screwing on the workpiece top (after the arm, so the arm's dofs stay 0-5): it
+         turns about z on the hinge "nut_hinge" against viscous damping 0.5 N*m*s/rad and a
+         friction torque (frictionloss) of 1 N*m, so a torque T about z turns it at
+         (|T| - 1) / 0.5 rad/s. The tool engages it through the weld "nut_seat" (inactive unless a
+         scenario names it as its fixture): a point contact's torsional friction cannot carry the
+         torque. The nut is visual only (no collisions); the bar shows its angle. -->
+    <body name="nut" pos="0.65 -0.15 0.45">
+      <joint name="nut_hinge" type="hinge" axis="0 0 1" range="-100 100" limited="false"
+             damping="0.5" frictionloss="1.0" armature="0.001"/>
+      <inertial mass="0.05" pos="0 0 0.005" diaginertia="1e-5 1e-5 1e-5"/>
+      <geom name="nut" type="cylinder" size="0.022 0.006" pos="0 0 0.006" contype="0"
+            conaffinity="0" rgba="0.75 0.7 0.3 1"/>
+      <geom name="nut_mark" type="box" size="0.03 0.004 0.003" pos="0 0 0.013" contype="0"
+            conaffinity="0" rgba="0.2 0.2 0.2 1"/>
+    </body>
   </worldbody>
 
   <equality>
     <weld name="socket_seat" body1="tool" body2="socket" active="false" solref="0.005 1"
+          solimp="0.95 0.99 0.001"/>
+    <weld name="nut_seat" body1="tool" body2="nut" active="false" solref="0.005 1"
           solimp="0.95 0.99 0.001"/>
   </equality>
 
@@ -173,6 +191,6 @@
   </sensor>
 
   <keyframe>
-    <key name="home" qpos="0 -1.5708 1.5708 -1.5708 -1.5708 0"/>
+    <key name="home" qpos="0 -1.5708 1.5708 -1.5708 -1.5708 0 0"/>
   </keyframe>
 </mujoco>

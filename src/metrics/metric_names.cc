@@ -109,6 +109,13 @@ const std::vector<MetricInfo>& KnownMetrics() {
       {"motion_normal_angle_max_rad", "rad",
        "while moving in contact: max angle between the force axis and the ground-truth inward "
        "surface normal"},
+      {"screw_turns", "", "screwing: |q_end - q_start| / 2 pi of the counted hinge (ground truth)"},
+      {"screw_torque_error_rms_pct", "%",
+       "screwing: 100 RMS (T_r . t - |T_p|) / |T_p| while the hinge turns at the programmed torque"},
+      {"screw_torque_error_max_pct", "%",
+       "screwing: 100 max |T_r . t - |T_p|| / |T_p| while the hinge turns at the programmed torque"},
+      {"screw_force_error_rms_pct", "%",
+       "screwing: 100 RMS (F_r . f - |F_p|) / |F_p| (the axial force) over the same samples"},
   };
   static_assert(static_cast<int>(MetricId::kCount) > 0);
   return kMetrics;

@@ -61,6 +61,10 @@ enum class MetricId {
   kMotionFrictionForceMeanN,
   kMotionFrictionRatio,
   kMotionNormalAngleMaxRad,
+  kScrewTurns,
+  kScrewTorqueErrorRmsPct,
+  kScrewTorqueErrorMaxPct,
+  kScrewForceErrorRmsPct,
   kCount
 };
 

@@ -90,4 +90,35 @@ MotionMetrics MotionAccumulator::Result() const {
   return m;
 }
 
+// The hinge turns below this speed do not count as turning (rad/s).
+constexpr double kTurningSpeed = 0.1;
+
+void ScrewAccumulator::Add(const Sample& s, double T_magnitude) {
+  if (!started_) q0_ = s.screw_q, started_ = true;
+  q_last_ = s.screw_q;
+  const double T = s.T_p.norm(), F = s.F_p.norm();
+  // Turning at the programmed torque: the program at its magnitude, not released, the nut moving.
+  if (s.screw_released || T != T_magnitude || !(T > 0) || std::abs(s.screw_qd) < kTurningSpeed) return;
+  ++turning_;
+  const double e_t = (s.feedback.t.dot(s.T_p / T) - T) / T;
+  t_sq_ += e_t * e_t;
+  t_max_ = std::max(t_max_, std::abs(e_t));
+  if (F > 0) {
+    const double e_f = (s.feedback.f.dot(s.F_p / F) - F) / F;
+    f_sq_ += e_f * e_f;
+  }
+}
+
+ScrewMetrics ScrewAccumulator::Result() const {
+  ScrewMetrics m;
+  if (!started_) return m;
+  m.turns = std::abs(q_last_ - q0_) / (2 * M_PI);
+  if (turning_ > 0) {
+    m.torque_error_rms_pct = 100 * std::sqrt(t_sq_ / turning_);
+    m.torque_error_max_pct = 100 * t_max_;
+    m.force_error_rms_pct = 100 * std::sqrt(f_sq_ / turning_);
+  }
+  return m;
+}
+
 }  // namespace ftlab

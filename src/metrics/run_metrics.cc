@@ -96,6 +96,9 @@ void RunMetrics::OnSample(const Sample& s) {
     joint_err_final_.reset();
   }
   if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts, setup_.n_samples - k);
+  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.screw_q)) {
+    screw_.Add(s, setup_.phases[s.phase].T_magnitude);
+  }
   if (!have_p0_) p0_ = s.p_BT, have_p0_ = true;
   drift_final_ = (s.p_BT - p0_).norm();
   drift_max_ = std::max(drift_max_, drift_final_);
@@ -216,9 +219,13 @@ void RunMetrics::AddForce(const Sample& s) {
     return;
   }
   if (fl.k0 < 0) StartForceLog(s);
-  fl.F.Add(static_cast<double>(s.k), s.feedback.f, s.F_p);
-  fl.T.Add(static_cast<double>(s.k), s.feedback.t, s.T_p);
-  if (fl.k_L >= 0) {
+  // A screw's release (the turn reached) is an event: the step is judged up to the sample before.
+  const bool stepping = !s.screw_released;
+  if (stepping) {
+    fl.F.Add(static_cast<double>(s.k), s.feedback.f, s.F_p);
+    fl.T.Add(static_cast<double>(s.k), s.feedback.t, s.T_p);
+  }
+  if (fl.k_L >= 0 && stepping) {
     fl.contact_F.Add(static_cast<double>(s.k), (s.truth.f - fl.F1).norm());
     fl.contact_T.Add(static_cast<double>(s.k), (s.truth.t - fl.T1).norm());
   }
@@ -289,6 +296,11 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kMotionFrictionForceMeanN, OrNull(mo.friction_force_mean_N));
   Set(out, M::kMotionFrictionRatio, OrNull(mo.friction_ratio));
   Set(out, M::kMotionNormalAngleMaxRad, OrNull(mo.normal_angle_max_rad));
+  const ScrewMetrics sc = screw_.Result();
+  Set(out, M::kScrewTurns, OrNull(sc.turns));
+  Set(out, M::kScrewTorqueErrorRmsPct, OrNull(sc.torque_error_rms_pct));
+  Set(out, M::kScrewTorqueErrorMaxPct, OrNull(sc.torque_error_max_pct));
+  Set(out, M::kScrewForceErrorRmsPct, OrNull(sc.force_error_rms_pct));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

@@ -119,6 +119,7 @@ class RunMetrics : public SampleObserver {
   bool any_sample_ = false;
   // Force control with motion.
   MotionAccumulator motion_;
+  ScrewAccumulator screw_;
   // Moves.
   std::vector<MoveLog> moves_;
   std::vector<Vec3> planned_path_;

@@ -42,6 +42,7 @@ class Replayer {
                   spec.torque_scale),
         spec_(spec) {
     if (series_.rows.empty()) throw IoError(run_dir + "/timeseries.csv: no samples");
+    cols_.AttachScrew(scenario_, arm_.model(), series_);
     scenario_.render.slow_motion = spec.slow_motion;  // the HUD states the video's
     view_ = ResolveView(spec, arm_.model(), data_.get(), arm_, series_, overlays_);
   }
@@ -104,12 +105,28 @@ JointColumns::JointColumns(const RunSeries& s) {
   if (t < 0) throw IoError("timeseries.csv: missing the column t");
 }
 
+void JointColumns::AttachScrew(const Scenario& s, const mjModel* m, const RunSeries& series) {
+  for (const Phase& ph : s.phases) {
+    const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
+    if (!ft || !ft->screw) continue;
+    const int j = mj_name2id(m, mjOBJ_JOINT, ft->screw->joint.c_str());
+    if (j < 0) return;
+    screw_q = series.Col("screw_q");
+    screw_qpos = m->jnt_qposadr[j];
+    return;
+  }
+}
+
 void ReplayRow(const ArmModel& arm, const JointColumns& c, const std::vector<double>& r,
                mjData* d) {
   const mjModel* m = arm.model();
   for (int i = 0; i < kArmDof; ++i) {
     d->qpos[arm.qpos_adr(i)] = r[c.q[i]];
     d->qvel[arm.dof_adr(i)] = r[c.qd[i]];
+  }
+  // The nut keeps its last logged angle outside the screw phase (NaN there).
+  if (c.screw_q >= 0 && c.screw_qpos >= 0 && std::isfinite(r[c.screw_q])) {
+    d->qpos[c.screw_qpos] = r[c.screw_q];
   }
   d->time = r[c.t];
   mj_kinematics(m, d);

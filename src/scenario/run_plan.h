@@ -29,6 +29,7 @@ struct PhasePlan {
   std::shared_ptr<const JointProgram> program;  ///< move: the planned program
   Vec6 q_hold = Vec6::Zero();                   ///< hold: the previous phase's final target
   double regulate_after_touch = 0.0;            ///< force_torque: s, resolved default
+  int screw_qpos = -1, screw_dof = -1;          ///< screw: the counted hinge's qpos and dof
 };
 
 /// A scenario made runnable on its model.

@@ -261,6 +261,8 @@ void RunSession::Regulate() {
   task_status_.path_sigma = task_status_.path_speed = kNaN;
   task_status_.path_cruise = false;
   task_status_.R_ref.setConstant(kNaN);
+  task_status_.screw_angle = kNaN;
+  task_status_.screw_released = false;
   task_->Program(state_, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
@@ -334,6 +336,11 @@ void RunSession::Observe(double t) {
   }
   x.contact = contact_;
   x.t_touch = t_touch_;
+  x.screw_angle = ts.screw_angle;
+  x.screw_released = ts.screw_released;
+  const PhasePlan& pp = plan_.phases[phase_];
+  x.screw_q = pp.screw_qpos >= 0 ? d_->qpos[pp.screw_qpos] : kNaN;
+  x.screw_qd = pp.screw_dof >= 0 ? d_->qvel[pp.screw_dof] : kNaN;
   for (SampleObserver* o : observers_) o->OnSample(x);
 }
 

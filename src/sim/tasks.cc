@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "control/laws.h"
+#include "orientation/rotation.h"
 
 namespace ftlab {
 namespace {
@@ -82,6 +83,9 @@ class ForceTorqueTask : public Task {
     first_sample_ = true;
     k_contact_ = in->k;
     F0_ = spec_.force.initial;
+    R_prev_ = state.R_BT;
+    turned_ = 0.0;
+    k_release_ = -1;
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
@@ -124,6 +128,7 @@ class ForceTorqueTask : public Task {
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, std::lround(spec_.force.ramp_time / in->dt));
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n,
                          std::lround(spec_.torque.ramp_time / in->dt));
+    if (spec_.screw) Screw(state, in, st);
     in->F_p = F_now_ * dir_F_;
     in->T_p = T_now_ * dir_T_;
     in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
@@ -139,6 +144,27 @@ class ForceTorqueTask : public Task {
   long k_contact_ = 0;
   double F0_ = 0.0;
   double F_now_ = 0.0, T_now_ = 0.0;  // this sample's programmed magnitudes
+  // Screwing: the tool's turn about dir_T, summed sample by sample, and the release's sample.
+  Mat3 R_prev_ = Mat3::Identity();
+  double turned_ = 0.0, T_release_ = 0.0;
+  long k_release_ = -1;
+
+  // The tool turns with the torque until it has turned spec_.screw->angle about dir_T; from that
+  // sample the torque ramps to 0 over torque.ramp_time.
+  void Screw(const ArmState& state, LawInput* in, TaskStatus* st) {
+    turned_ += MatrixToRotationVector(state.R_BT * R_prev_.transpose()).dot(dir_T_);
+    R_prev_ = state.R_BT;
+    if (k_release_ < 0 && turned_ >= spec_.screw->angle) {
+      k_release_ = in->k;
+      T_release_ = T_now_;
+    }
+    if (k_release_ >= 0) {
+      T_now_ = QuinticRamp(T_release_, 0.0, in->k - k_release_,
+                           std::lround(spec_.torque.ramp_time / in->dt));
+    }
+    st->screw_angle = turned_;
+    st->screw_released = k_release_ >= 0;
+  }
   Mat3 R_WB_;
   // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
   Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B

@@ -256,7 +256,7 @@ TEST(CliSweep, DivergingVariantsAreExit3OnTheirRowsAndTheOthersFinish) {
   std::string xml = test::ReadFile(test::SourcePath("mjcf/arm6.xml"));
   const size_t at = xml.find("<size ");
   ASSERT_NE(at, std::string::npos);
-  xml.insert(at + 6, "nstack=\"200\" ");  // loads, but overflows MuJoCo's stack at contact
+  xml.insert(at + 6, "nstack=\"240\" ");  // loads, but overflows MuJoCo's stack at contact
   // Without the dome: at qpos0 (where MuJoCo compiles the model) the arm passes through it, and
   // those contacts would overflow this stack already at load.
   const size_t dome = xml.find("<geom name=\"dome\"");

@@ -291,6 +291,9 @@ def force_phases(r, scen, out):
         k0, k_end = int(r.k[rows[0]]), r.phase_end(i)
         if ph.get("motion"):  # the motion's start ends the step's window
             k_end = min(k_end, k0 + round(ph["motion"]["start_after"] / r.ts) + 1)
+        released = np.nonzero((r.phase == i) & (c["screw_released"] > 0.5))[0]
+        if len(released):  # so does a screw's release
+            k_end = min(k_end, int(r.k[released[0]]))
         last = rows[r.k[rows] < k_end][-1]
         approach = "approach" in ph
         F1, T1 = F_p[last], T_p[last]  # the program's final value (the ramp is done)
@@ -412,6 +415,31 @@ def motion(r, out):
         out["motion_normal_angle_max_rad"] = float(np.arccos(np.clip(cos, -1, 1)).max())
 
 
+def screw(r, out):
+    """Screwing (README, Metrics): rows of a force phase with a counted hinge."""
+    c = r.c
+    names = ["screw_turns", "screw_torque_error_rms_pct", "screw_torque_error_max_pct",
+             "screw_force_error_rms_pct"]
+    for n in names:
+        out[n] = None
+    on = np.isfinite(c["screw_q"])
+    if not on.any():
+        return
+    q = c["screw_q"][on]
+    out["screw_turns"] = float(abs(q[-1] - q[0]) / (2 * math.pi))
+    Tp, Fp = vec(c, "T_p"), vec(c, "F_p")
+    T, F = np.linalg.norm(Tp, axis=1), np.linalg.norm(Fp, axis=1)
+    T_mag = np.array([r.phases[p]["torque"]["magnitude"] if p >= 0 else 0.0 for p in r.phase])
+    turning = on & (c["screw_released"] < 0.5) & (T == T_mag) & (T > 0) & (np.abs(c["screw_qd"]) >= 0.1)
+    if not turning.any():
+        return
+    e_t = ((vec(c, "T_r")[turning] * Tp[turning]).sum(axis=1) / T[turning] - T[turning]) / T[turning]
+    e_f = ((vec(c, "F_r")[turning] * Fp[turning]).sum(axis=1) / F[turning] - F[turning]) / F[turning]
+    out["screw_torque_error_rms_pct"] = float(100 * math.sqrt((e_t ** 2).mean()))
+    out["screw_torque_error_max_pct"] = float(100 * np.abs(e_t).max())
+    out["screw_force_error_rms_pct"] = float(100 * math.sqrt((e_f ** 2).mean()))
+
+
 def recompute(run_dir):
     cols, scen, _ = load(run_dir)
     r = Run(cols, scen)
@@ -420,6 +448,7 @@ def recompute(run_dir):
     positioning(r, out)
     force_phases(r, scen, out)
     motion(r, out)
+    screw(r, out)
     return out
 
 
