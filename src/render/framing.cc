@@ -67,6 +67,24 @@ FreeCamera FrameSide(const FramingInput& in) {
   const double s = look.dot(out);
   if (s > 1e-6 * out.norm() || (std::abs(s) <= 1e-6 * out.norm() && look.y() < 0)) look = -look;
   cam.azimuth = std::atan2(look.y(), look.x()) / kDeg + in.around_deg;
+  // Along a path the path must show at its length. A force that is mostly vertical (a top face):
+  // forward = cos(50) n + sin(50) m, n the force, m across the path away from the arm's elbow
+  // (the camera stands on the other side). Mostly horizontal (a face): the side view turned by 50
+  // deg about the vertical towards the force, so the camera stands on the surface's open side.
+  const Vec3 n = in.force_dir.normalized(), m_raw = n.cross(in.path_dir);
+  if (in.force_dir.norm() > 1e-9 && in.path_dir.norm() > 1e-6 && m_raw.norm() > 1e-6 * in.path_dir.norm()) {
+    if (std::abs(n.z()) > 0.7) {
+      Vec3 m = m_raw.normalized();
+      const double arm = m.dot(in.arm_dir);
+      if (std::abs(arm) > 0.02 * in.arm_dir.norm() ? arm < 0 : m.z() > 0) m = -m;
+      const Vec3 fwd = std::cos(50 * kDeg) * n + std::sin(50 * kDeg) * m;
+      cam.azimuth = std::atan2(fwd.y(), fwd.x()) / kDeg + in.around_deg;
+      cam.elevation = std::asin(std::clamp(fwd.z(), -1.0, 1.0)) / kDeg + (in.elevation_deg + 20);
+    } else {
+      const double turn = look.x() * n.y() - look.y() * n.x() > 0 ? 50 : -50;  // towards n
+      cam.azimuth += turn;
+    }
+  }
   // Distance: every point inside the fill fraction of the image, on both axes.
   Vec3 f, u, r;
   cam.lookat = centre;

@@ -14,6 +14,8 @@ struct FramingInput {
   Vec3 force_dir = Vec3::Zero();  ///< W: the operation's main force direction (0: none)
   Vec3 load_dir = Vec3::Zero();   ///< W: the main external load's direction (0: none)
   Vec3 torque_dir = Vec3::Zero(); ///< W: the commanded torque's direction (0: none)
+  Vec3 path_dir = Vec3::Zero();   ///< W: force control with motion: the path's start to end
+  Vec3 arm_dir = Vec3::Zero();    ///< W: from the tool to the arm's elbow (the camera avoids it)
   Vec3 away_from = Vec3::Zero();  ///< W, m: the robot's base; the camera stands on the far side
   double fovy_deg = 45.0;         ///< the free camera's vertical field of view
   double aspect = 4.0 / 3.0;      ///< width / height of the image
@@ -26,6 +28,9 @@ struct FramingInput {
 /// The side view: it looks across force_dir and load_dir (their plane faces the camera), or,
 /// without a load across them, force_dir and torque_dir, or force_dir and the vertical; horizontal in azimuth, from `elevation_deg`, on the side of the
 /// points away from `away_from`; distance and look-at make every point fit the image's `fill`.
+/// With a path (force control with motion) it looks at the surface instead, across the path and
+/// 50 deg off the force, from the side of the path away from the arm's elbow (from above when
+/// that is undecided): the path shows at its length, the force beside it, the arm behind.
 FreeCamera FrameSide(const FramingInput& in);
 
 /// The camera frame of a MuJoCo free camera: forward (into the image), up and right, in W.

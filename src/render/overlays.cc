@@ -79,6 +79,7 @@ constexpr double kBeside = 0.04, kBesideStep = 0.028;         // m: arrows' offs
 
 struct OverlayComposer::Cols {
   int t, phase, F_r[3], F_p[3], T_r[3], T_p[3], contact[3], normal[3], Fn, Ft, n, t_touch;
+  int path_s, path_v, ref[3], tcp[3];
   Vec3 Get(const std::vector<double>& row, const int* c) const {
     if (c[0] < 0) return Vec3::Constant(NAN);
     return Vec3(row[c[0]], row[c[1]], row[c[2]]);
@@ -99,7 +100,11 @@ OverlayComposer::OverlayComposer(const Scenario& s, const ArmModel& arm, const m
     c.T_p[a] = series.Col(std::string("T_p") + ax[a]);
     c.contact[a] = series.Col(std::string("contact_") + ax[a]);
     c.normal[a] = series.Col(std::string("contact_n") + ax[a]);
+    c.ref[a] = series.Col(std::string("tcp_ref_") + ax[a]);
+    c.tcp[a] = series.Col(std::string("tcp_") + ax[a]);
   }
+  c.path_s = series.Col("path_s");
+  c.path_v = series.Col("path_v");
   c.t = series.Col("t");
   c.phase = series.Col("phase");
   c.Fn = series.Col("F_contact_n");
@@ -140,6 +145,19 @@ OverlayComposer::OverlayComposer(const Scenario& s, const ArmModel& arm, const m
   if (style == OverlayStyle::kTcp) {  // the earlier overlays' fixed scales
     force_scale_ = force_scale > 0 ? force_scale : 0.01;
     torque_scale_ = torque_scale > 0 ? torque_scale : 0.1;
+  }
+  // The path: the moving rows, about 150 of them evenly spread (and the last).
+  std::vector<size_t> moving;
+  for (size_t i = 0; i < series.rows.size(); ++i) {
+    if (c.Get(series.rows[i], c.path_v) > 0) moving.push_back(i);
+  }
+  const size_t every = std::max<size_t>(1, moving.size() / 150);
+  for (size_t j = 0; j < moving.size(); ++j) {
+    if (j % every != 0 && j + 1 != moving.size()) continue;
+    const std::vector<double>& r = series.rows[moving[j]];
+    const Vec3 Fp = c.Get(r, c.F_p);
+    path_.push_back({c.Get(r, c.t), c.Get(r, c.ref), c.Get(r, c.tcp),
+                     Fp.norm() > 0 ? Vec3(-Fp.normalized()) : Vec3::UnitZ()});
   }
   for (const LoadEvent& l : s.loads) stand_off_.push_back(StandOff(m, l.site));
   if (!s.loads.empty()) {
@@ -227,6 +245,7 @@ void OverlayComposer::ComposeContact(const std::vector<double>& row, const mjDat
                                       c.Get(row, c.Fn), c.Get(row, c.Ft)));
     }
   }
+  ComposePath(row, d, out);
   // Each active load where it acts: a force pushes on its point, a torque turns about it.
   if (loads_) {
     const long n = std::lround(c.Get(row, c.t) / s_.timestep) - 1;  // the step logged with the row
@@ -264,6 +283,30 @@ void OverlayComposer::ComposeContact(const std::vector<double>& row, const mjDat
       out->legend.push_back(MakeLabel(grey, "arrows: 1 cm = %g N", force_per_cm_));
     }
   }
+}
+
+// The planned path (green) and, up to this row, the TCP's trace (violet): thin lines 2.5 mm off
+// the surface, so the part under the tool shows.
+void OverlayComposer::ComposePath(const std::vector<double>& row, const mjData* d, Overlay* out) const {
+  using namespace overlay_colour;
+  if (path_.size() < 2) return;
+  const Mat3 R_WB = BodyRotation(d, arm_.base_body());
+  const Vec3 p_WB(d->xpos + 3 * arm_.base_body());
+  auto W = [&](const Vec3& p_B, const Vec3& out_B) { return Vec3(R_WB * (p_B + 0.0025 * out_B) + p_WB); };
+  const double t = c_->Get(row, c_->t);
+  for (size_t j = 0; j + 1 < path_.size(); ++j) {
+    const PathPoint &a = path_[j], &b = path_[j + 1];
+    Overlay::Segment planned{W(a.planned, a.outward), W(b.planned, b.outward), 0.0018, {}};
+    SetRgba(kPathPlanned, 1.0f, planned.rgba);
+    out->segments.push_back(planned);
+    if (b.t <= t) {
+      Overlay::Segment trace{W(a.tcp, a.outward), W(b.tcp, b.outward), 0.0022, {}};
+      SetRgba(kPathTravelled, 1.0f, trace.rgba);
+      out->segments.push_back(trace);
+    }
+  }
+  out->legend.push_back(MakeLabel(kPathPlanned, "path: planned"));
+  if (path_.front().t <= t) out->legend.push_back(MakeLabel(kPathTravelled, "path: travelled"));
 }
 
 void OverlayComposer::ComposeTcp(const std::vector<double>& row, const mjData* d, Overlay* out) const {
@@ -315,6 +358,7 @@ void OverlayComposer::Extent(const std::vector<double>& row, const mjData* d,
     points->push_back(a.from + a.vec);
   }
   for (const Overlay::Marker& k : ov.markers) points->push_back(k.center);
+  for (const Overlay::Segment& k : ov.segments) points->push_back(k.from);
 }
 
 ViewSpec ResolveView(const RenderSpec& spec, const mjModel* m, mjData* d, const ArmModel& arm,
@@ -363,6 +407,10 @@ ViewSpec ResolveView(const RenderSpec& spec, const mjModel* m, mjData* d, const 
     in.elevation_deg = -35;
   }
   Vec3 first_tcp = Vec3::Zero(), last_tcp = Vec3::Zero();
+  int elbow = -1;  // the body the arm's third joint turns
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_qposadr[j] == arm.qpos_adr(2)) elbow = m->jnt_bodyid[j];
+  }
   for (size_t i : pick) {
     const std::vector<double>& r = series.rows[i];
     ReplayRow(arm, jc, r, d);
@@ -372,11 +420,13 @@ ViewSpec ResolveView(const RenderSpec& spec, const mjModel* m, mjData* d, const 
     last_tcp = tcp;
     in.points.push_back(tcp);
     in.points.push_back(Vec3(d->site_xpos + 3 * arm.ft_site()));
+    if (elbow >= 0) in.arm_dir += Vec3(d->xpos + 3 * elbow) - tcp;
     if (!path && fp >= 0 && std::isfinite(r[fp])) in.force_dir += R_WB * Vec3(r[fp], r[fp + 1], r[fp + 2]);
     if (!path && lf >= 0) in.load_dir += Vec3(r[lf], r[lf + 1], r[lf + 2]);
     if (!path && tp >= 0 && std::isfinite(r[tp])) in.torque_dir += R_WB * Vec3(r[tp], r[tp + 1], r[tp + 2]);
   }
   if (path) in.force_dir = last_tcp - first_tcp;
+  if (!path) in.path_dir = BodyRotation(d, arm.base_body()) * overlays.path_direction();
   in.away_from = Vec3(d->xpos + 3 * arm.base_body());
   // First the direction (from the tool alone), then the extent with the arrows as drawn from it.
   FreeCamera cam = FrameSide(in);

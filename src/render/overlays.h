@@ -24,6 +24,8 @@ inline constexpr float kTorqueMeasured[3] = {0.0f, 0.9f, 0.9f};   // cyan
 inline constexpr float kTorqueCommanded[3] = {0.9f, 0.9f, 0.9f};  // white
 inline constexpr float kLoad[3] = {1.0f, 0.1f, 0.75f};            // magenta
 inline constexpr float kContact[3] = {1.0f, 1.0f, 0.0f};           // yellow
+inline constexpr float kPathPlanned[3] = {0.15f, 0.85f, 0.15f};     // green
+inline constexpr float kPathTravelled[3] = {0.6f, 0.1f, 1.0f};      // violet
 }  // namespace overlay_colour
 
 /// Builds one sample's Overlay from the logged row and the replayed kinematics.
@@ -49,6 +51,10 @@ class OverlayComposer {
   /// Where the force arrows' heads are at `row` (the contact point, or the TCP without
   /// contact), W; false if the row draws no force.
   bool Anchor(const std::vector<double>& row, const mjData* d, Vec3* anchor_W) const;
+  /// Force control with motion: the planned path's start to end, B (0 without a path).
+  Vec3 path_direction() const {
+    return path_.size() < 2 ? Vec3::Zero() : Vec3(path_.back().planned - path_.front().planned);
+  }
 
  private:
   struct Cols;
@@ -67,6 +73,14 @@ class OverlayComposer {
   bool torques_ = false;  // some force phase commands a torque: torque arrows are drawn
   std::unique_ptr<LoadStage> loads_;
   std::vector<double> stand_off_;  // m, per load: its arrows stay this far from its site
+  // Force control with motion: the planned path and the TCP's trace, B, at most ~150 rows of the
+  // moving samples (time, planned point, TCP, the surface's outward direction -F_p).
+  struct PathPoint {
+    double t;
+    Vec3 planned, tcp, outward;
+  };
+  std::vector<PathPoint> path_;
+  void ComposePath(const std::vector<double>& row, const mjData* d, Overlay* out) const;
 };
 
 /// The run's view: an MJCF camera by name, or the free camera of the preset (auto-framed ones

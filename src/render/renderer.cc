@@ -129,6 +129,20 @@ void AddMarker(mjvScene* scn, const Overlay::Marker& k) {
   g->emission = 0.3f;
 }
 
+void AddSegment(mjvScene* scn, const Overlay::Segment& k) {
+  const Vec3 v = k.to - k.from;
+  const double length = v.norm();
+  if (scn->ngeom >= scn->maxgeom || !(length > 1e-9) || !k.from.allFinite() || !k.to.allFinite()) {
+    return;
+  }
+  mjvGeom* g = scn->geoms + scn->ngeom++;
+  const auto R = ZTo(v / length);  // a capsule's axis is its local z
+  const Vec3 mid = 0.5 * (k.from + k.to);
+  const mjtNum size[3] = {k.radius, 0.5 * length, 0};  // radius, half-length
+  mjv_initGeom(g, mjGEOM_CAPSULE, size, mid.data(), R.data(), k.rgba);
+  g->emission = 0.3f;
+}
+
 }  // namespace
 
 const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, const ViewSpec& v,
@@ -157,6 +171,7 @@ const std::vector<unsigned char>& OffscreenRenderer::Render(const mjData* d, con
   im.scn.flags[mjRND_SHADOW] = shadows_;
   im.scn.flags[mjRND_REFLECTION] = reflections_;
   for (const Overlay::Marker& k : ov.markers) AddMarker(&im.scn, k);
+  for (const Overlay::Segment& k : ov.segments) AddSegment(&im.scn, k);
   for (const Overlay::Arrow& a : ov.arrows) AddArrow(&im.scn, a);
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &im.scn, &im.con);

@@ -35,6 +35,12 @@ struct Overlay {
     double radius, thickness;
     float rgba[4];
   };
+  /// A thin line piece (a capsule from `from` to `to`).
+  struct Segment {
+    Vec3 from, to;  ///< m
+    double radius;  ///< m
+    float rgba[4];
+  };
   /// A legend line: a box of the colour with the text in it.
   struct Label {
     float rgb[3];
@@ -42,11 +48,13 @@ struct Overlay {
   };
   std::vector<Arrow> arrows;
   std::vector<Marker> markers;
+  std::vector<Segment> segments;
   std::vector<Label> legend;        ///< bottom left, first on top
   std::string hud_left, hud_right;  ///< text, lines separated by '\n'
   void Clear() {
     arrows.clear();
     markers.clear();
+    segments.clear();
     legend.clear();
     hud_left.clear();
     hud_right.clear();

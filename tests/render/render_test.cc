@@ -238,14 +238,15 @@ TEST_F(VideoTest, PlotsScriptWritesItsFiles) {
   }
 }
 
-// A press on the top face with a side load (examples/scenarios/press_top.yaml), rendered with
-// the shipped defaults: the side camera and the contact overlays.
-class ContactOverlayTest : public ::testing::Test {
+// A shipped run (Run::kScenario), rendered with its defaults: the side camera and the contact
+// overlays.
+template <class Run>
+class LoggedRunTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // No test is current here: a name of this process's own (ctest runs each test alone).
-    dir_ = new std::string(test::TempDir("press_top_" + std::to_string(getpid())));
-    const auto r = test::RunFtlab("run examples/scenarios/press_top.yaml --out " + *dir_);
+    dir_ = new std::string(test::TempDir(std::string(Run::kName) + "_" + std::to_string(getpid())));
+    const auto r = test::RunFtlab(std::string("run ") + Run::kScenario + " --out " + *dir_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     // The logged rows, read here on their own (no ftlab code).
     std::ifstream in(*dir_ + "/timeseries.csv");
@@ -305,13 +306,24 @@ class ContactOverlayTest : public ::testing::Test {
     return {n, nearest};
   }
   static constexpr int kW = 640, kH = 480;
-  static std::string* dir_;
-  static std::vector<std::string> names_;
-  static std::vector<std::vector<double>> rows_;
+  inline static std::string* dir_ = nullptr;
+  inline static std::vector<std::string> names_;
+  inline static std::vector<std::vector<double>> rows_;
 };
-std::string* ContactOverlayTest::dir_ = nullptr;
-std::vector<std::string> ContactOverlayTest::names_;
-std::vector<std::vector<double>> ContactOverlayTest::rows_;
+
+// A press on the top face with a side load.
+struct PressTop {
+  static constexpr const char* kScenario = "examples/scenarios/press_top.yaml";
+  static constexpr const char* kName = "press_top";
+};
+using ContactOverlayTest = LoggedRunTest<PressTop>;
+
+// Force control with motion along a line on the face.
+struct FollowLine {
+  static constexpr const char* kScenario = "scenarios/follow_line.yaml";
+  static constexpr const char* kName = "follow_line";
+};
+using PathOverlayTest = LoggedRunTest<FollowLine>;
 
 TEST_F(ContactOverlayTest, ArrowsMarkerAndLoadAreDrawnWhereTheyAct) {
   using namespace overlay_colour;
@@ -379,6 +391,35 @@ TEST_F(ContactOverlayTest, SideCameraFramesTheToolLargeAndWhole) {
   // and the load (+y): along x.
   EXPECT_DOUBLE_EQ(f.view.free.elevation, -20.0);
   EXPECT_NEAR(std::abs(std::cos(f.view.free.azimuth * M_PI / 180)), 1.0, 1e-9);
+}
+
+// The planned path (green) is drawn over its whole length from the start, the TCP's trace (violet)
+// only where the TCP has been: mid-way along the 10 cm line, violet lies at its start and not at its
+// end, green at its end; before the motion there is no violet. Points are the logged planned
+// positions (tcp_ref_*), 2.5 mm off the face along -F_p, projected with MuJoCo's conventions.
+TEST_F(PathOverlayTest, PlannedPathAndTraceAreDrawnWhereTheyLie) {
+  using namespace overlay_colour;
+  size_t first = 0, last = 0;
+  for (size_t i = 0; i < rows_.size(); ++i) {
+    if (!(At(i, "path_v") > 0)) continue;
+    if (!first) first = i;
+    last = i;
+  }
+  ASSERT_GT(last, first);
+  const double t_mid = 0.5 * (At(first, "t") + At(last, "t"));
+  const RenderedFrame f = Frame(t_mid);
+  auto off = [&](size_t row) -> Vec3 {
+    return At3(row, "tcp_ref_") - 0.0025 * At3(row, "F_p").normalized();
+  };
+  const Vec2 start = Project(f, off(first) + 0.2 * (off(last) - off(first)));
+  const Vec2 end = Project(f, off(first) + 0.9 * (off(last) - off(first)));
+  for (const Vec2& q : {start, end}) ASSERT_TRUE(q.x() > 0 && q.x() < kW && q.y() > 0 && q.y() < kH);
+  EXPECT_GT(Near(f, kPathTravelled, start, 6).first, 3);
+  EXPECT_LT(Near(f, kPathTravelled, end, 6).first, 1);
+  EXPECT_GT(Near(f, kPathPlanned, end, 6).first, 3);
+  const RenderedFrame before = Frame(At(first, "t") - 0.05);
+  EXPECT_LT(Near(before, kPathTravelled, Vec2(kW / 2.0, kH / 2.0), 1e4).first, 1);
+  EXPECT_GT(Near(before, kPathPlanned, Project(before, off(last)), 6).first, 3);
 }
 
 }  // namespace
