@@ -146,12 +146,12 @@ OverlayComposer::OverlayComposer(const Scenario& s, const ArmModel& arm, const m
     force_scale_ = force_scale > 0 ? force_scale : 0.01;
     torque_scale_ = torque_scale > 0 ? torque_scale : 0.1;
   }
-  // The path: the moving rows, about 150 of them evenly spread (and the last).
+  // The path: the moving rows, about 60 of them evenly spread (and the last).
   std::vector<size_t> moving;
   for (size_t i = 0; i < series.rows.size(); ++i) {
     if (c.Get(series.rows[i], c.path_v) > 0) moving.push_back(i);
   }
-  const size_t every = std::max<size_t>(1, moving.size() / 150);
+  const size_t every = std::max<size_t>(1, moving.size() / 60);
   for (size_t j = 0; j < moving.size(); ++j) {
     if (j % every != 0 && j + 1 != moving.size()) continue;
     const std::vector<double>& r = series.rows[moving[j]];
@@ -285,22 +285,24 @@ void OverlayComposer::ComposeContact(const std::vector<double>& row, const mjDat
   }
 }
 
-// The planned path (green) and, up to this row, the TCP's trace (violet): thin lines 2.5 mm off
-// the surface, so the part under the tool shows.
+// The planned path (green) and, up to this row, the TCP's trace (violet): lines 2.5 and 4 mm off
+// the surface (the trace in front), so the part under the tool shows.
 void OverlayComposer::ComposePath(const std::vector<double>& row, const mjData* d, Overlay* out) const {
   using namespace overlay_colour;
   if (path_.size() < 2) return;
   const Mat3 R_WB = BodyRotation(d, arm_.base_body());
   const Vec3 p_WB(d->xpos + 3 * arm_.base_body());
-  auto W = [&](const Vec3& p_B, const Vec3& out_B) { return Vec3(R_WB * (p_B + 0.0025 * out_B) + p_WB); };
+  auto W = [&](const Vec3& p_B, const Vec3& out_B, double off) {
+    return Vec3(R_WB * (p_B + off * out_B) + p_WB);
+  };
   const double t = c_->Get(row, c_->t);
   for (size_t j = 0; j + 1 < path_.size(); ++j) {
     const PathPoint &a = path_[j], &b = path_[j + 1];
-    Overlay::Segment planned{W(a.planned, a.outward), W(b.planned, b.outward), 0.0018, {}};
+    Overlay::Segment planned{W(a.planned, a.outward, 0.0025), W(b.planned, b.outward, 0.0025), 3.0, {}};
     SetRgba(kPathPlanned, 1.0f, planned.rgba);
     out->segments.push_back(planned);
     if (b.t <= t) {
-      Overlay::Segment trace{W(a.tcp, a.outward), W(b.tcp, b.outward), 0.0022, {}};
+      Overlay::Segment trace{W(a.tcp, a.outward, 0.004), W(b.tcp, b.outward, 0.004), 4.0, {}};
       SetRgba(kPathTravelled, 1.0f, trace.rgba);
       out->segments.push_back(trace);
     }

@@ -73,7 +73,7 @@ class OverlayComposer {
   bool torques_ = false;  // some force phase commands a torque: torque arrows are drawn
   std::unique_ptr<LoadStage> loads_;
   std::vector<double> stand_off_;  // m, per load: its arrows stay this far from its site
-  // Force control with motion: the planned path and the TCP's trace, B, at most ~150 rows of the
+  // Force control with motion: the planned path and the TCP's trace, B, at most ~60 rows of the
   // moving samples (time, planned point, TCP, the surface's outward direction -F_p).
   struct PathPoint {
     double t;

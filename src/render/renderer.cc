@@ -136,11 +136,9 @@ void AddSegment(mjvScene* scn, const Overlay::Segment& k) {
     return;
   }
   mjvGeom* g = scn->geoms + scn->ngeom++;
-  const auto R = ZTo(v / length);  // a capsule's axis is its local z
-  const Vec3 mid = 0.5 * (k.from + k.to);
-  const mjtNum size[3] = {k.radius, 0.5 * length, 0};  // radius, half-length
-  mjv_initGeom(g, mjGEOM_CAPSULE, size, mid.data(), R.data(), k.rgba);
-  g->emission = 0.3f;
+  const auto R = ZTo(v / length);  // a line runs along its local z from its position
+  const mjtNum size[3] = {k.width_px, k.width_px, length};
+  mjv_initGeom(g, mjGEOM_LINE, size, k.from.data(), R.data(), k.rgba);
 }
 
 }  // namespace

@@ -35,10 +35,10 @@ struct Overlay {
     double radius, thickness;
     float rgba[4];
   };
-  /// A thin line piece (a capsule from `from` to `to`).
+  /// A line piece from `from` to `to` (an OpenGL line: it costs next to nothing to draw).
   struct Segment {
-    Vec3 from, to;  ///< m
-    double radius;  ///< m
+    Vec3 from, to;    ///< m
+    double width_px;  ///< line width, pixels
     float rgba[4];
   };
   /// A legend line: a box of the colour with the text in it.
