@@ -79,7 +79,9 @@ FreeCamera FrameSide(const FramingInput& in) {
       if (std::abs(arm) > 0.02 * in.arm_dir.norm() ? arm < 0 : m.z() > 0) m = -m;
       const Vec3 fwd = std::cos(50 * kDeg) * n + std::sin(50 * kDeg) * m;
       cam.azimuth = std::atan2(fwd.y(), fwd.x()) / kDeg + in.around_deg;
-      cam.elevation = std::asin(std::clamp(fwd.z(), -1.0, 1.0)) / kDeg + (in.elevation_deg + 20);
+      // The preset's own elevation beyond the side view's (oblique: 15 deg more) still applies.
+      const double extra = in.elevation_deg - FramingInput().elevation_deg;
+      cam.elevation = std::asin(std::clamp(fwd.z(), -1.0, 1.0)) / kDeg + extra;
     } else {
       const double turn = look.x() * n.y() - look.y() * n.x() > 0 ? 50 : -50;  // towards n
       cam.azimuth += turn;
