@@ -23,7 +23,7 @@ fixture: nut_seat
 initial:
   pose:
     position: [0.65, -0.15, 0.463]   # the tip on the nut's top (z = 0.462)
-    orientation: {form: rpy, degrees: true, values: [180, 0, -105]}   # down; wrist_3 at -9.6 deg: a turn ends 9.6 deg inside its +2 pi limit
+    orientation: {form: rpy, degrees: true, values: [180, 0, -85]}   # down; wrist_3 at -29.6 deg: the turn and the release end inside its +2 pi limit
     seed_deg: [-25, -62, 37, -65, -90, 0]
 phases:
   - name: screw

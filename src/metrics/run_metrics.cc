@@ -99,6 +99,13 @@ void RunMetrics::OnSample(const Sample& s) {
   if (s.kind == TaskKind::kForceTorque && std::isfinite(s.screw_q)) {
     screw_.Add(s, setup_.phases[s.phase].T_magnitude);
   }
+  bool at_limit = false;
+  for (int j = 0; j < 6; ++j) {
+    if (s.q[j] <= setup_.q_max[j] && s.q[j] >= setup_.q_min[j]) continue;
+    at_limit = true;
+    if (limit_joint_ < 0) limit_joint_ = j, limit_t_ = s.t, limit_q_ = s.q[j];
+  }
+  limit_samples_ += at_limit;
   if (!have_p0_) p0_ = s.p_BT, have_p0_ = true;
   drift_final_ = (s.p_BT - p0_).norm();
   drift_max_ = std::max(drift_max_, drift_final_);
@@ -248,6 +255,18 @@ std::vector<std::string> RunMetrics::Failures() const {
                   "phase '%s' never touched the surface: the largest |F_r| during the approach "
                   "was %.4g N at t = %.4f s, below approach.touch_threshold %.4g N",
                   ph.name.c_str(), fl.approach_peak_f, fl.approach_peak_t, ph.touch_threshold);
+    out.push_back(buf);
+  }
+  if (limit_joint_ >= 0) {
+    const int j = limit_joint_;
+    const std::string name = j < static_cast<int>(setup_.joint_names.size()) ? setup_.joint_names[j] : "";
+    char buf[400];
+    std::snprintf(buf, sizeof(buf),
+                  "joint %d '%s' reached its limit at t = %.4f s (q = %.6g rad, range [%.6g, %.6g]) "
+                  "and stayed beyond it for %.4g s: the limit's constraint force acted on the arm "
+                  "beside the controller's",
+                  j + 1, name.c_str(), limit_t_, limit_q_, setup_.q_min[j], setup_.q_max[j],
+                  limit_samples_ * setup_.ts);
     out.push_back(buf);
   }
   return out;

@@ -48,6 +48,11 @@ struct RunMetricsSetup {
   };
   std::vector<LoadInfo> loads;
   bool synthesised_sensor = false;  ///< the sensor path is made from the ground truth (weld)
+  /// The arm's joint ranges (rad) and names: a sample beyond one is a joint at its limit, whose
+  /// constraint force acts on the arm beside the controller's.
+  Vec6 q_min = Vec6::Constant(-std::numeric_limits<double>::infinity());
+  Vec6 q_max = Vec6::Constant(std::numeric_limits<double>::infinity());
+  std::vector<std::string> joint_names;
 };
 
 /// A sample's ground-truth contact: |F_true| at or above this (N).
@@ -97,6 +102,9 @@ class RunMetrics : public SampleObserver {
   RunMetricsSetup setup_;
   std::vector<long> load_start_;  ///< per load: first sample (LONG_MAX until resolved)
   long touch_k_ = -1;
+  long limit_samples_ = 0;  // samples with an arm joint beyond its range
+  int limit_joint_ = -1;    // the first one, and when
+  double limit_t_ = 0, limit_q_ = 0;
   // Run-level accumulators.
   long joint_samples_ = 0;
   double joint_err_max_ = 0;

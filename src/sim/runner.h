@@ -44,7 +44,8 @@ struct RunResult {
   std::string diagnostic;       ///< why it diverged (quantity, time), or failed beyond a bound
   nlohmann::json metrics;       ///< metric name -> number or null (deterministic)
   std::vector<CheckResult> checks;
-  std::vector<std::string> failures;  ///< failures that are no bound (a phase never touched)
+  std::vector<std::string> failures;  ///< failures that are no bound (a phase never touched, a
+                                      ///< joint at its limit)
   std::string out_dir;          ///< where outputs went ("" if none)
   long steps = 0;               ///< physics steps taken
   double sim_time_s = 0.0;

@@ -74,6 +74,9 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
   m.duration = s.duration;
   m.n_samples = (std::lround(s.duration / s.timestep) + s.substeps - 1) / s.substeps;
   m.synthesised_sensor = !s.fixture.empty();
+  m.q_min = plan.arm.q_min();
+  m.q_max = plan.arm.q_max();
+  m.joint_names = plan.arm.joint_names();
   for (size_t k = 0; k < s.phases.size(); ++k) {
     const Phase& ph = s.phases[k];
     RunMetricsSetup::PhaseInfo p;

@@ -228,9 +228,27 @@ TEST(Screwing, TurnsTheNutAtTheSpeedItsHingeSets) {
   EXPECT_LT(force_err, 0.15);   // N of 15 (1%)
   EXPECT_LT(count_err, 0.02);   // rad: the weld's twist under 2 N*m
   EXPECT_GT(-q_end / (2 * M_PI), 1.0);
-  EXPECT_LT(-q_end / (2 * M_PI), 1.05);
+  EXPECT_LT(-q_end / (2 * M_PI), 1.1);  // the nut turns on while the torque ramps down
   std::printf("screw: speed error %.2g rad/s, torque %.2g N*m, force %.2g N, count %.2g rad, "
               "turns %.4f\n", speed_err, torque_err, force_err, count_err, -q_end / (2 * M_PI));
+}
+
+// The same turn from wrist_3 at +0.4 deg instead of -29.6 deg: the turn and its release need
+// 2 pi + 0.45 rad of wrist_3, so it reaches its +2 pi limit. The run fails with one line naming
+// the joint, when and how long (a limit's constraint force is not the controller's).
+TEST(Screwing, AJointAtItsLimitFailsTheRunWithOneLine) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/screw.yaml"),
+                            {"initial.pose.orientation.values=[180, 0, -115]"});
+  const RunPlan plan = PlanScenario(s);
+  ASSERT_NEAR(plan.q0[5], 0.4 * M_PI / 180, 0.01);
+  RunOptions o;
+  o.write_outputs = false;
+  const RunResult r = RunScenario(s, plan, o);
+  EXPECT_EQ(r.ExitCode(), 1);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0].rfind("joint 6 'wrist_3' reached its limit at t = ", 0), 0u) << r.failures[0];
+  EXPECT_NE(r.failures[0].find("range [-6.28319, 6.28319]"), std::string::npos) << r.failures[0];
+  EXPECT_EQ(r.failures[0].find('\n'), std::string::npos);
 }
 
 }  // namespace
