@@ -56,7 +56,7 @@ TEST(SurfaceNormal, FollowsConstantCurvatureWithoutLag) {
     est.Update(-N * n + f * tangent, v, dt);
     if (t >= 2.0) worst_late = std::max(worst_late, Angle(est.normal(), n));
   }
-  EXPECT_LT(worst_late, 2e-5);  // rad; a first-order filter of tau would lag V tau / R = 0.013
+  EXPECT_LT(worst_late, 1e-6);  // rad (measured 2.1e-8); a first-order filter of tau lags V tau / R = 0.013
   EXPECT_NEAR(est.curvature().norm(), 1 / R, 0.01 / R);
   std::printf("constant curvature: worst angle after 2 s %.3g rad, curvature %.5f 1/m\n",
               worst_late, est.curvature().norm());
