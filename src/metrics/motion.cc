@@ -17,6 +17,10 @@ double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
   return (a + u * ab - x).norm();
 }
 
+// y's component along y_p (|y_p| = norm > 0) less |y_p|: a regulated vector's error along its
+// setpoint's axis.
+double ErrorAlong(const Vec3& y, const Vec3& y_p, double norm) { return y.dot(y_p / norm) - norm; }
+
 }  // namespace
 
 void MotionAccumulator::Add(const Sample& s, double ts, long samples_left) {
@@ -46,7 +50,7 @@ void MotionAccumulator::Add(const Sample& s, double ts, long samples_left) {
   }
   if (s.path_cruise) {
     ++cruise_;
-    const double e = s.feedback.f.dot(axis) - F;
+    const double e = ErrorAlong(s.feedback.f, s.F_p, F);
     f_err_sq_ += e * e / (F * F);
     f_err_max_ = std::max(f_err_max_, std::abs(e) / F);
     ft_sum_ += s.contact.tangential_force;
@@ -100,11 +104,11 @@ void ScrewAccumulator::Add(const Sample& s, double T_magnitude) {
   // Turning at the programmed torque: the program at its magnitude, not released, the nut moving.
   if (s.screw_released || T != T_magnitude || !(T > 0) || std::abs(s.screw_qd) < kTurningSpeed) return;
   ++turning_;
-  const double e_t = (s.feedback.t.dot(s.T_p / T) - T) / T;
+  const double e_t = ErrorAlong(s.feedback.t, s.T_p, T) / T;
   t_sq_ += e_t * e_t;
   t_max_ = std::max(t_max_, std::abs(e_t));
   if (F > 0) {
-    const double e_f = (s.feedback.f.dot(s.F_p / F) - F) / F;
+    const double e_f = ErrorAlong(s.feedback.f, s.F_p, F) / F;
     f_sq_ += e_f * e_f;
   }
 }

@@ -246,6 +246,18 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
   return mo;
 }
 
+// screw: {angle: deg, joint: the counted hinge}: a torque phase without motion.
+ScrewSpec ReadScrew(MapReader& r, const ForceTorquePhase& p) {
+  MapReader sc = r.Map("screw");
+  ScrewSpec screw;
+  if (!(p.torque.magnitude > 0)) r.Fail("screw", "needs a torque setpoint (it turns about it)");
+  screw.angle = sc.Number("angle", 360.0, Range{0.0, 3600.0, true}) * M_PI / 180.0;
+  screw.joint = sc.String("joint", std::nullopt);
+  sc.Done();
+  if (p.motion) r.Fail("screw", "cannot be combined with motion:");
+  return screw;
+}
+
 ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   ForceTorquePhase p;
   p.force = ReadSetpoint(r, "force");
@@ -273,16 +285,7 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
     g.Done();
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
-  if (r.Has("screw")) {
-    MapReader sc = r.Map("screw");
-    ScrewSpec screw;
-    if (!(p.torque.magnitude > 0)) r.Fail("screw", "needs a torque setpoint (it turns about it)");
-    screw.angle = sc.Number("angle", 360.0, Range{0.0, 3600.0, true}) * M_PI / 180.0;
-    screw.joint = sc.String("joint", std::nullopt);
-    sc.Done();
-    if (p.motion) r.Fail("screw", "cannot be combined with motion:");
-    p.screw = screw;
-  }
+  if (r.Has("screw")) p.screw = ReadScrew(r, p);
   if (r.Has("approach")) {
     MapReader a = r.Map("approach");
     p.approach = true;

@@ -70,7 +70,11 @@ class ForceTorqueTask : public Task {
  public:
   ForceTorqueTask(const ForceTorquePhase& spec, double regulate_after_touch, double dt,
                   const Mat3& R_WB)
-      : spec_(spec), regulate_after_samples_(std::lround(regulate_after_touch / dt)), R_WB_(R_WB) {}
+      : spec_(spec),
+        regulate_after_samples_(std::lround(regulate_after_touch / dt)),
+        ramp_F_samples_(std::lround(spec.force.ramp_time / dt)),
+        ramp_T_samples_(std::lround(spec.torque.ramp_time / dt)),
+        R_WB_(R_WB) {}
   TaskKind kind() const override { return TaskKind::kForceTorque; }
 
   void Start(const ArmState& state, LawInput* in) override {
@@ -125,9 +129,8 @@ class ForceTorqueTask : public Task {
     }
     in->v_p.setZero();
     const long n = in->k - k_contact_;  // samples since the touch
-    F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, std::lround(spec_.force.ramp_time / in->dt));
-    T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n,
-                         std::lround(spec_.torque.ramp_time / in->dt));
+    F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
+    T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
     if (spec_.screw) Screw(state, in, st);
     in->F_p = F_now_ * dir_F_;
     in->T_p = T_now_ * dir_T_;
@@ -138,6 +141,7 @@ class ForceTorqueTask : public Task {
  private:
   const ForceTorquePhase& spec_;
   long regulate_after_samples_;  // PIDs start this many samples after the touch
+  long ramp_F_samples_, ramp_T_samples_;  // the setpoint ramps (and the screw's release), samples
   Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX();
   Mat3 R_hold_ = Mat3::Identity();
   bool touched_ = false, first_sample_ = true;
@@ -148,23 +152,6 @@ class ForceTorqueTask : public Task {
   Mat3 R_prev_ = Mat3::Identity();
   double turned_ = 0.0, T_release_ = 0.0;
   long k_release_ = -1;
-
-  // The tool turns with the torque until it has turned spec_.screw->angle about dir_T; from that
-  // sample the torque ramps to 0 over torque.ramp_time.
-  void Screw(const ArmState& state, LawInput* in, TaskStatus* st) {
-    turned_ += MatrixToRotationVector(state.R_BT * R_prev_.transpose()).dot(dir_T_);
-    R_prev_ = state.R_BT;
-    if (k_release_ < 0 && turned_ >= spec_.screw->angle) {
-      k_release_ = in->k;
-      T_release_ = T_now_;
-    }
-    if (k_release_ >= 0) {
-      T_now_ = QuinticRamp(T_release_, 0.0, in->k - k_release_,
-                           std::lround(spec_.torque.ramp_time / in->dt));
-    }
-    st->screw_angle = turned_;
-    st->screw_released = k_release_ >= 0;
-  }
   Mat3 R_WB_;
   // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
   Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B
@@ -187,15 +174,15 @@ class ForceTorqueTask : public Task {
         s.center = R_frame_ * s.center;
       }
       path_ = std::make_unique<PathProgram>(state.p_BT, outward, segs, mo.speed, mo.acceleration);
-      SurfaceNormalOptions opt = mo.normal;
-      opt.min_force = spec_.touch_threshold;
-      if (mo.sensed_surface) {  // one line (checked at load): its section plane
+      if (mo.sensed_surface) {  // one line (checked at load), followed in its section plane
         line_dir_ = segs.front().offset.normalized();
+        SurfaceNormalOptions opt = mo.normal;
+        opt.min_force = spec_.touch_threshold;
         opt.plane = outward.cross(line_dir_).normalized();
+        normal_ = SurfaceNormalEstimator(outward, opt);
+        p_sensed_ = state.p_BT;
+        sigma_sensed_ = 0.0;
       }
-      normal_ = SurfaceNormalEstimator(outward, opt);
-      p_sensed_ = state.p_BT;
-      sigma_sensed_ = 0.0;
     }
     const long n = in->k - k_contact_ - std::lround(mo.start_after / in->dt);
     const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
@@ -212,6 +199,22 @@ class ForceTorqueTask : public Task {
                       n * in->dt <= path_->cruise_end() + 1e-12 &&
                       path_->cruise_end() > path_->cruise_start();
     st->R_ref = in->R_hold;
+  }
+
+  // The tool turns with the torque until it has turned spec_.screw->angle about dir_T; from that
+  // sample the torque ramps to 0 over torque.ramp_time.
+  void Screw(const ArmState& state, LawInput* in, TaskStatus* st) {
+    turned_ += MatrixToRotationVector(state.R_BT * R_prev_.transpose()).dot(dir_T_);
+    R_prev_ = state.R_BT;
+    if (k_release_ < 0 && turned_ >= spec_.screw->angle) {
+      k_release_ = in->k;
+      T_release_ = T_now_;
+    }
+    if (k_release_ >= 0) {
+      T_now_ = QuinticRamp(T_release_, 0.0, in->k - k_release_, ramp_T_samples_);
+    }
+    st->screw_angle = turned_;
+    st->screw_released = k_release_ >= 0;
   }
 
   // The planar program wrapped onto the sensed surface: R_n, the rotation taking the touch's
