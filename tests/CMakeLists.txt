@@ -30,6 +30,7 @@ ftlab_add_test(math_tests
   control/ft_feedback_test.cc
   control/laws_test.cc
   control/surface_normal_test.cc
+  control/compliance_law_test.cc
   metrics/run_metrics_test.cc
   drives/dc_motor_test.cc
   plan/profile_test.cc

@@ -3,11 +3,14 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
+
+#include "control/compliance_law.h"
 
 namespace ftlab {
 namespace {
@@ -31,6 +34,16 @@ std::string ExecutableDir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string() : exe.parent_path().string();
+}
+
+// ftlab's own laws behind a factory (typed `law.params`): the baseline.
+const std::shared_ptr<const LawRegistry>& BuiltInLaws() {
+  static const auto* laws = [] {
+    auto r = std::make_shared<LawRegistry>();
+    r->Add(ComplianceLawFactory());
+    return new std::shared_ptr<const LawRegistry>(std::move(r));
+  }();
+  return *laws;
 }
 
 }  // namespace
@@ -96,6 +109,21 @@ UserLaw LoadUserLaw(const std::string& path, const std::string& name, std::strin
   return out;
 }
 
+std::string BuiltInNames() {
+  std::string names;
+  for (const std::string& n : BuiltInLaws()->Names()) names += (names.empty() ? "'" : ", '") + n + "'";
+  return names;
+}
+
+std::vector<std::string> BuiltInFactoryLaws(const std::string& task) {
+  std::vector<std::string> out;
+  for (const std::string& n : BuiltInLaws()->Names()) {
+    const auto& tasks = BuiltInLaws()->Find(n)->tasks;
+    if (std::find(tasks.begin(), tasks.end(), task) != tasks.end()) out.push_back(n);
+  }
+  return out;
+}
+
 void AddLawSearchDir(const std::string& dir) {
   std::lock_guard<std::mutex> lock(host_mu);
   SearchDirs().push_back(dir);
@@ -111,6 +139,11 @@ void RegisterHostLaw(LawFactory factory) {
 
 UserLaw FindHostLaw(const std::string& name, std::string* error) {
   UserLaw out;
+  if (const LawFactory* f = BuiltInLaws()->Find(name)) {
+    out.registry = BuiltInLaws();
+    out.factory = f;
+    return out;
+  }
   std::lock_guard<std::mutex> lock(host_mu);
   const auto it = HostLaws().find(name);
   if (it != HostLaws().end()) {
@@ -120,8 +153,8 @@ UserLaw FindHostLaw(const std::string& name, std::string* error) {
   }
   std::string names;
   for (const auto& [n, r] : HostLaws()) names += (names.empty() ? "'" : ", '") + n + "'";
-  *error = "law '" + name + "' is neither built in nor registered by this program (registered: " +
-           (names.empty() ? std::string("none") : names) +
+  *error = "law '" + name + "' is neither built in nor registered by this program (built in: " +
+           BuiltInNames() + "; registered: " + (names.empty() ? std::string("none") : names) +
            "); a law from a shared library needs `library:`";
   return out;
 }

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "control/law_registry.h"
 
@@ -35,8 +36,13 @@ void AddLawSearchDir(const std::string& dir);
 /// ftlab.register_law): a phase's `law: {name, params}` without `library` names one of them.
 /// Registering a name again replaces it (for the runs loaded afterwards). Thread-safe.
 void RegisterHostLaw(LawFactory factory);
-/// The host law `name` (`library` is ""); an empty `factory` with *error set (naming the
-/// registered laws) if there is none.
+/// The names of ftlab's own factory laws serving `task` ("compliance" for "force_torque"):
+/// a phase names one as `law: NAME` or `law: {name: NAME, params: {...}}`.
+std::vector<std::string> BuiltInFactoryLaws(const std::string& task);
+std::string BuiltInNames();  ///< all of them, quoted, comma-separated
+
+/// ftlab's factory law `name`, else the host law `name` (`library` is ""); an empty `factory`
+/// with *error set (naming the built-in and the registered laws) if there is none.
 UserLaw FindHostLaw(const std::string& name, std::string* error);
 
 }  // namespace ftlab

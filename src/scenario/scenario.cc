@@ -509,7 +509,24 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
           fs::absolute(ph.user_law->library).lexically_normal().string();
     }
   } else {
-    ph.law = r.String("law", law, {law});
+    // A name: the task's built-in law, or one of ftlab's factory laws with its defaults.
+    std::vector<std::string> names = {law};
+    for (const std::string& n : BuiltInFactoryLaws(ph.controller)) names.push_back(n);
+    ph.law = r.String("law", law, names);
+    if (ph.law != law) {
+      std::string error;
+      auto u = std::make_shared<UserLaw>(FindHostLaw(ph.law, &error));
+      YAML::Node params(YAML::NodeType::Map);
+      for (const LawParam& lp : u->factory->params) {
+        ph.law_params[lp.name] = lp.def;
+        params[lp.name] = lp.def;
+      }
+      ph.user_law = std::move(u);
+      // The resolved copy states the parameters, as for `law: {name, params}`.
+      resolved["phases"][k]["law"] = YAML::Node(YAML::NodeType::Map);
+      resolved["phases"][k]["law"]["name"] = ph.law;
+      resolved["phases"][k]["law"]["params"] = params;
+    }
   }
   ph.start = *t_phase;
   if (r.Has("duration") || !last) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "control/compliance_law.h"
 #include "scenario/run_plan.h"
 #include "sim/runner.h"
 #include "scenario/scenario.h"
@@ -209,6 +210,70 @@ TEST(HostLaw, SearchDirsFindBareLibraryNames) {
   EXPECT_EQ(FindLawLibrary("searched_law", "/"), "");
   AddLawSearchDir(dir);
   EXPECT_EQ(FindLawLibrary("searched_law", "/"), dir + "/libsearched_law.so");
+}
+
+}  // namespace
+}  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// The baseline (control/compliance_law.h): a built-in law behind a factory, named as a string or
+// as a map with typed params, served to force_torque phases only.
+TEST(BuiltInFactoryLaw, ComplianceByNameTakesItsDefaultsAndTheResolvedScenarioStatesThem) {
+  const Scenario s =
+      LoadScenario(test::SourcePath("scenarios/fig4_force.yaml"), {"phases.0.law=compliance"});
+  ASSERT_TRUE(s.phases[0].user_law);
+  EXPECT_EQ(s.phases[0].law, "compliance");
+  EXPECT_EQ(s.phases[0].user_law->library, "");
+  const ComplianceParams d;
+  EXPECT_EQ(s.phases[0].law_params.at("force_kp"), d.force_kp);
+  EXPECT_EQ(s.phases[0].law_params.at("position_bandwidth"), d.position_bandwidth);
+  const std::string resolved = ResolvedYaml(s);
+  EXPECT_NE(resolved.find("force_kp"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("library"), std::string::npos) << resolved;
+  // The resolved text loads again to the same law and parameters.
+  const std::string dir = test::TempDir("compliance_resolved");
+  const Scenario again = LoadScenario(test::WriteFile(dir + "/scenario.yaml", resolved));
+  EXPECT_EQ(again.phases[0].law, "compliance");
+  EXPECT_EQ(again.phases[0].law_params, s.phases[0].law_params);
+}
+
+TEST(BuiltInFactoryLaw, ComplianceParamsAreValidatedAndOnlyForceTorquePhasesTakeIt) {
+  const Scenario s = LoadScenario(test::SourcePath("scenarios/fig4_force.yaml"),
+                                  {"phases.0.law={name: compliance, params: {force_kp: 3}}"});
+  EXPECT_EQ(s.phases[0].law_params.at("force_kp"), 3);
+  auto error = [](const std::string& file, const std::string& set) {
+    try {
+      LoadScenario(test::SourcePath(file), {set});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string range =
+      error("scenarios/fig4_force.yaml", "phases.0.law={name: compliance, params: {damping: -1}}");
+  EXPECT_NE(range.find("phases.0.law.params.damping"), std::string::npos) << range;
+  // hold.yaml's phase is a joint_pd one.
+  const std::string hold = error("scenarios/hold.yaml", "phases.0.law=compliance");
+  EXPECT_NE(hold.find("phases.0.law: expected one of 'joint_pd'"), std::string::npos) << hold;
+  const std::string hold_map = error("scenarios/hold.yaml", "phases.0.law={name: compliance}");
+  EXPECT_NE(hold_map.find("serves force_torque, not a 'joint_pd' phase"), std::string::npos)
+      << hold_map;
+}
+
+// The run with the baseline settles on the commanded force on the face (no load: the step
+// window runs to the phase's end).
+TEST(BuiltInFactoryLaw, ComplianceHoldsTheFig4ForceOnTheFace) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/fig4_force.yaml"),
+                            {"phases.0.law=compliance", "loads=[]", "expect={}"});
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.write_outputs = false;
+  const RunResult r = RunScenario(s, plan, o);
+  ASSERT_EQ(r.status, RunResult::Status::kOk) << r.diagnostic;
+  ASSERT_TRUE(r.metrics.at("force_settling_time_s").is_number());
+  EXPECT_LT(r.metrics.at("force_steady_state_error_pct").get<double>(), 0.1);
 }
 
 }  // namespace

@@ -353,7 +353,7 @@ TEST(ScenarioLaw, DefaultsByTaskAndValidatedAgainstIt) {
     ADD_FAILURE() << "a joint law on a force task was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--set phases.0.law=joint_pid: phases.0.law: expected one of "
-                                     "'ft_pid', got \"joint_pid\"");
+                                     "'ft_pid' 'compliance', got \"joint_pid\"");
   }
   // The resolved scenario names the law, so a re-run of it uses the same one.
   EXPECT_NE(ResolvedYaml(s).find("law: ft_pid"), std::string::npos);
