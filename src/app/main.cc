@@ -255,6 +255,7 @@ struct Cli {
   std::vector<std::string> vary;
   std::string shard_spec, merge_dir;
   std::string tune_path, tune_loop = "force", tune_out;
+  std::vector<std::string> tune_keys;
   double tune_span = 16.0;
   std::vector<std::string> set_files;
   CLI::App *run, *render, *validate, *orient, *ik, *check, *sweep, *tune;
@@ -346,6 +347,9 @@ struct Cli {
         ->required()
         ->check(CLI::IsMember({"position", "force", "torque"}));
     tune->add_option("--set", sets, "Override a value in every candidate: key.path=value");
+    tune->add_option("--key", tune_keys,
+                     "Tune this scenario key instead of the loop's gain (repeatable: one gain "
+                     "set to all; e.g. phases.0.law.params.force_ki)");
     tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
     tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
         ->check(NumberIn(1.0, 1e6, false, false));
@@ -363,6 +367,7 @@ struct Cli {
     ftlab::TuneOptions o;
     o.loop = ftlab::ParseTuneLoop(tune_loop);
     o.sets = sets;
+    o.keys = tune_keys;
     o.jobs = jobs;
     o.span = tune_span;
     o.progress = isatty(fileno(stderr));

@@ -162,13 +162,51 @@ const char* TuneLoopName(TuneLoop loop) {
 }
 
 std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std::string>& sets,
-                                  TuneLoop loop, double* initial_value) {
+                                  TuneLoop loop, double* initial_value,
+                                  const std::vector<std::string>& explicit_keys) {
   const Scenario s = LoadScenario(file, sets);
+  if (!explicit_keys.empty()) {
+    for (size_t i = 0; i < explicit_keys.size(); ++i) {
+      const std::string& key = explicit_keys[i];
+      YAML::Node node = s.resolved;
+      std::stringstream ss(key);
+      for (std::string part; node && std::getline(ss, part, '.');) {
+        if (node.IsSequence()) {
+          char* end = nullptr;
+          const long idx = std::strtol(part.c_str(), &end, 10);
+          node = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) < node.size()
+                     ? node[static_cast<size_t>(idx)]
+                     : YAML::Node();
+        } else {
+          node = node.IsMap() ? node[part] : YAML::Node();
+        }
+      }
+      double v = 0.0;
+      const bool number = node && node.IsScalar() && YAML::convert<double>::decode(node, v);
+      if (!number || !(v > 0) || !std::isfinite(v)) {
+        throw ScenarioError(file + ": tune --key " + key + ": " +
+                            (number ? "the scenario's value is " + Num(v)
+                                    : std::string("the resolved scenario has no number there")) +
+                            "; expected a positive number to start from (give one with --set " +
+                            key + "=V)");
+      }
+      if (i == 0) *initial_value = v;
+    }
+    return explicit_keys;
+  }
   std::vector<std::string> keys;
   std::optional<double> v0;
   for (size_t k = 0; k < s.phases.size(); ++k) {
     const Phase& ph = s.phases[k];
     const std::string base = "phases." + std::to_string(k) + ".gains.";
+    if (ph.user_law && ph.law == "compliance" && loop != TuneLoop::kPosition) {
+      // The baseline (control/compliance_law.h): its force / torque loop's proportional gain,
+      // the one that sets its loop's speed for a given virtual damping.
+      const std::string param = loop == TuneLoop::kForce ? "force_kp" : "torque_kp";
+      keys.push_back("phases." + std::to_string(k) + ".law.params." + param);
+      if (!v0) v0 = ph.law_params.at(param);
+      continue;
+    }
     if (ph.user_law) continue;  // its own parameters, not ftlab's gains
     if (loop == TuneLoop::kPosition) {
       const PositionGains* g = nullptr;
@@ -192,7 +230,7 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
   }
   if (!(*v0 > 0)) {
     // ki = 0 (e.g. a point contact's torque): start the search from the force loop's scale.
-    v0 = loop == TuneLoop::kPosition ? 30.0 : 800.0;
+    v0 = loop == TuneLoop::kPosition ? 30.0 : keys[0].find(".law.params.") != std::string::npos ? 0.05 : 800.0;
   }
   *initial_value = *v0;
   return keys;
@@ -201,7 +239,7 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
 TuneResult Tune(const std::string& file, const TuneOptions& o) {
   TuneResult res;
   double v0 = 0;
-  res.keys = TuneKeys(file, o.sets, o.loop, &v0);
+  res.keys = TuneKeys(file, o.sets, o.loop, &v0, o.keys);
   res.criteria_metrics = CriteriaMetrics(o.loop);
   const double x0 = std::log2(v0), half_span = std::log2(std::max(o.span, 1.0));
   std::map<double, TuneEval> cache;  // by log2 value (exact grid points)
@@ -330,6 +368,7 @@ std::string TuneFragment(const std::string& file, const TuneOptions& o, const Tu
   std::ostringstream out;
   out << "# ftlab tune " << file << " --loop " << TuneLoopName(o.loop);
   for (const auto& s : o.sets) out << " --set " << s;
+  for (const auto& k : o.keys) out << " --key " << k;
   out << "\n# Apply: ftlab run " << file << " --set-file THIS_FILE\n";
   out << "# Criteria: overshoot <= " << kMaxOvershootPct << "%, axis spread <= " << kMaxSpreadPct
       << "%, steady-state error <= " << kMaxSsePct << "%, force/torque settling ratio 1 +- "

@@ -19,6 +19,9 @@ const char* TuneLoopName(TuneLoop loop);
 struct TuneOptions {
   TuneLoop loop = TuneLoop::kForce;
   std::vector<std::string> sets;  ///< --set overrides applied to every candidate
+  /// --key: the scenario keys set to the gain, instead of the loop's own (e.g. a law's
+  /// `phases.0.law.params.force_ki`); the loop still chooses the criteria.
+  std::vector<std::string> keys;
   int jobs = 1;
   double span = 16.0;             ///< search [v0 / span, v0 * span] around the scenario's value
   int refinements = 4;            ///< halving steps after the grid (step 2^-refinements at the end)
@@ -47,9 +50,13 @@ struct TuneResult {
 
 /// The gain keys the loop tunes in `file` (with `sets` applied): position -> every move/hold
 /// phase's gains.bandwidth; force / torque -> every force_torque phase's gains.force.ki /
-/// gains.torque.ki. Throws ScenarioError if the scenario has no such phase.
+/// gains.torque.ki, or law.params.force_kp / torque_kp under the built-in baseline law
+/// `compliance`. Throws ScenarioError if the scenario has no such phase. With `explicit_keys`
+/// those keys instead, each naming a positive number of the resolved scenario (the first one's
+/// value is the start); a key that names none throws ScenarioError naming it.
 std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std::string>& sets,
-                                  TuneLoop loop, double* initial_value);
+                                  TuneLoop loop, double* initial_value,
+                                  const std::vector<std::string>& explicit_keys = {});
 
 /// Runs the search. Deterministic: the same scenario gives the same gains.
 TuneResult Tune(const std::string& file, const TuneOptions& options);

@@ -538,6 +538,46 @@ TEST(CliTune, APhaseUnderAUsersLawIsNotTuned) {
       << r.output;
 }
 
+// --key tunes a named key (here the baseline law's force integral) on the loop's criteria: from
+// K_iF = 25, where Fig. 4's force never settles before the load, to a gain with which the run
+// settles (judged by the run's own metrics.json, not by the tuner's table).
+TEST(CliTune, KeyTunesTheNamedKeyAndAKeyWithoutANumberIsOneLine) {
+  const std::string dir = test::TempDir("tune_key");
+  const std::string frag = dir + "/force_gains.yaml";
+  const std::string base = "scenarios/fig4_force.yaml --loop force --span 4 "
+                           "--set phases.0.law.name=compliance ";
+  const auto t = test::RunFtlab("tune " + base + "--set phases.0.law.params.force_ki=25 "
+                                "--key phases.0.law.params.force_ki --out " + frag);
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("keys: phases.0.law.params.force_ki"), std::string::npos) << t.output;
+  EXPECT_NE(test::ReadFile(frag).find("--key phases.0.law.params.force_ki"), std::string::npos);
+  const auto keys = ReadOverridesFile(frag);
+  ASSERT_EQ(keys.size(), 1u);
+  ASSERT_EQ(keys[0].rfind("phases.0.law.params.force_ki=", 0), 0u) << keys[0];
+  EXPECT_GT(std::stod(keys[0].substr(keys[0].find('=') + 1)), 25.0);
+  auto settling = [&](const std::string& out, const std::string& set) {
+    test::RunFtlab("run scenarios/fig4_force.yaml --set phases.0.law.name=compliance " + set +
+                   " --out " + out);
+    return nlohmann::json::parse(test::ReadFile(out + "/metrics.json"))["metrics"]
+        ["force_settling_time_s"];
+  };
+  EXPECT_TRUE(settling(dir + "/before", "--set phases.0.law.params.force_ki=25").is_null());
+  EXPECT_TRUE(settling(dir + "/after", "--set-file " + frag).is_number());
+  for (const std::string& key : {"phases.0.nope.x", "phases.0.law.name", "phases.7.duration"}) {
+    const auto e = test::RunFtlab("tune " + base + "--key " + key + " --out " + dir + "/x.yaml");
+    EXPECT_EQ(e.exit_code, 2) << key;
+    EXPECT_NE(e.output.find("tune --key " + key + ": the resolved scenario has no number there"),
+              std::string::npos)
+        << e.output;
+  }
+  const auto zero = test::RunFtlab("tune " + base + "--set phases.0.law.params.force_ki=0 --key "
+                                   "phases.0.law.params.force_ki --out " + dir + "/x.yaml");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.output.find("the scenario's value is 0; expected a positive number"),
+            std::string::npos)
+      << zero.output;
+}
+
 TEST(CliTune, DetunedForceLoopIsTunedBackWithinTheShippedBounds) {
   const std::string dir = test::TempDir("tune");
   const std::string frag = dir + "/force_gains.yaml";
