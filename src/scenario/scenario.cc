@@ -242,6 +242,23 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
     m.Fail("path", "with surface: sensed expected one line segment (it is followed in the plane of "
                    "its direction and the touch's normal)");
   }
+  const double length = PathProgram(Vec3::Zero(), -n, mo.path, mo.speed, mo.acceleration).length();
+  std::vector<MapReader> steps = m.MapList("force_program", false);
+  for (MapReader& st : steps) {
+    MotionSpec::ForceStep fs;
+    fs.at = st.Number("at", std::nullopt, Range::Closed(0, 1e3));
+    if (fs.at > length + 1e-9) {
+      st.Fail("at", "is beyond the path's length " + FormatNumber(length) + " m (expected 0 .. length)");
+    }
+    if (!mo.force_program.empty() && !(fs.at > mo.force_program.back().at)) {
+      st.Fail("at", "expected an arclength beyond the previous step's " +
+                        FormatNumber(mo.force_program.back().at) + " m (steps in increasing order)");
+    }
+    fs.magnitude = st.Number("magnitude", std::nullopt, Range{0.0, 1e4, true});
+    fs.ramp_time = st.Number("ramp_time", force.ramp_time, Range::NonNegative());
+    st.Done();
+    mo.force_program.push_back(fs);
+  }
   m.Done();
   return mo;
 }

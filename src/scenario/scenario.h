@@ -83,6 +83,15 @@ struct MotionSpec {
   /// tangent and the tool's orientation turn with it (false, `plane`: the force axis is fixed).
   bool sensed_surface = false;
   SurfaceNormalOptions normal;  ///< the estimator's `normal_time_constant`
+  /// `force_program`: F_p's magnitude as a program along the path. When the planned arclength
+  /// reaches `at` (the motion has started), the magnitude ramps (quintic) from its value then to
+  /// `magnitude` over `ramp_time`; entries in increasing `at`, within the path's length.
+  struct ForceStep {
+    double at = 0.0;         ///< m of arclength
+    double magnitude = 0.0;  ///< N, > 0
+    double ramp_time = 0.0;  ///< s (default: force.ramp_time)
+  };
+  std::vector<ForceStep> force_program;
 };
 
 /// Screwing (a force phase's `screw:`): the torque program turns the tool about the torque axis

@@ -16,14 +16,14 @@ std::string Quote(const YAML::Node& v) {
   return "a map";
 }
 
+}  // namespace
+
 std::string FormatNumber(double x) {
   std::ostringstream s;
   s.precision(12);
   s << x;
   return s.str();
 }
-
-}  // namespace
 
 bool Range::Contains(double x) const {
   if (!std::isfinite(x)) return false;

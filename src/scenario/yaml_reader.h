@@ -16,6 +16,9 @@
 
 namespace ftlab {
 
+/// A number for a message: up to 12 significant digits, no trailing zeros.
+std::string FormatNumber(double x);
+
 /// Bad scenario input. what() = "LOCATION: KEY.PATH: message". Maps to exit code 2.
 class ScenarioError : public InputError {
  public:

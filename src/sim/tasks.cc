@@ -90,6 +90,7 @@ class ForceTorqueTask : public Task {
     R_prev_ = state.R_BT;
     turned_ = 0.0;
     k_release_ = -1;
+    next_step_ = 0;
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
@@ -161,6 +162,10 @@ class ForceTorqueTask : public Task {
   SurfaceNormalEstimator normal_;
   Vec3 p_sensed_ = Vec3::Zero(), line_dir_ = Vec3::UnitX();
   double sigma_sensed_ = 0.0;
+  // The force program along the path: the next step's index, and the running step's start.
+  size_t next_step_ = 0;
+  long k_step_ = 0, step_samples_ = 0;
+  double F_step_from_ = 0.0;
 
   // Force control with motion: hold the touch position in the motion directions, then follow
   // the path `start_after` later; the orientation held or turned with the path's tangent.
@@ -174,6 +179,7 @@ class ForceTorqueTask : public Task {
         s.center = R_frame_ * s.center;
       }
       path_ = std::make_unique<PathProgram>(state.p_BT, outward, segs, mo.speed, mo.acceleration);
+      next_step_ = 0;
       if (mo.sensed_surface) {  // one line (checked at load), followed in its section plane
         line_dir_ = segs.front().offset.normalized();
         SurfaceNormalOptions opt = mo.normal;
@@ -186,6 +192,7 @@ class ForceTorqueTask : public Task {
     }
     const long n = in->k - k_contact_ - std::lround(mo.start_after / in->dt);
     const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
+    ForceProgram(mo, ps, n > 0, in);
     in->follow_path = true;
     in->force_axis = dir_F_;
     in->p_p = ps.p;
@@ -199,6 +206,28 @@ class ForceTorqueTask : public Task {
                       n * in->dt <= path_->cruise_end() + 1e-12 &&
                       path_->cruise_end() > path_->cruise_start();
     st->R_ref = in->R_hold;
+  }
+
+  // F_p's magnitude along the path: from the sample at which the planned arclength reaches a
+  // step's `at`, a quintic ramp from the magnitude then to the step's.
+  void ForceProgram(const MotionSpec& mo, const PathSample& ps, bool moving, LawInput* in) {
+    const auto& steps = mo.force_program;
+    auto programmed = [&] {  // the running step's ramp, else the phase's own program
+      return next_step_ == 0 ? F_now_
+                             : QuinticRamp(F_step_from_, steps[next_step_ - 1].magnitude,
+                                           in->k - k_step_, step_samples_);
+    };
+    double F = programmed();
+    while (moving && next_step_ < steps.size() && ps.sigma >= steps[next_step_].at - 1e-12) {
+      F_step_from_ = F;
+      k_step_ = in->k;
+      step_samples_ = std::lround(steps[next_step_].ramp_time / in->dt);
+      ++next_step_;
+      F = programmed();
+    }
+    if (next_step_ == 0) return;
+    F_now_ = F;
+    in->F_p = F_now_ * dir_F_;
   }
 
   // The tool turns with the torque until it has turned spec_.screw->angle about dir_T; from that

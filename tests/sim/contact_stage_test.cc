@@ -146,6 +146,35 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
               path_err_max);
 }
 
+// F_p as a program along the path (examples/scenarios/follow_line_program.yaml: 20 N, 30 N from
+// 3 cm, 25 N from 6 cm, 0.3 s quintic ramps): the logged program steps at the first sample whose
+// planned arclength reaches `at`, is the quintic's midpoint (the mean of its ends) 150 samples
+// later, and the physics' normal force holds each plateau.
+TEST(ForceWithMotion, TheForceIsAProgramAlongThePath) {
+  const Table tab = RunTable("examples/scenarios/follow_line_program.yaml");
+  const Vec3 a(std::sin(85 * M_PI / 180), 0, std::cos(85 * M_PI / 180));
+  struct Step { double at, from, to; };
+  const Step steps[] = {{0.03, 20, 30}, {0.06, 30, 25}};
+  size_t i = 0;
+  for (const Step& st : steps) {
+    while (i < tab.t.rows() && !(tab.At(i, "path_s") >= st.at - 1e-12)) {
+      const double F = tab.At3(i, "F_px", "F_py", "F_pz").norm();
+      if (tab.At(i, "path_v") > 0) EXPECT_NEAR(F, st.from, 1e-9) << i;  // moving, before `at`
+      ++i;
+    }
+    ASSERT_LT(i + 400, tab.t.rows());
+    EXPECT_NEAR(tab.At3(i, "F_px", "F_py", "F_pz").norm(), st.from, 1e-9);  // the ramp's start
+    EXPECT_NEAR(tab.At3(i + 150, "F_px", "F_py", "F_pz").norm(), (st.from + st.to) / 2, 1e-9);
+    EXPECT_NEAR(tab.At3(i + 300, "F_px", "F_py", "F_pz").norm(), st.to, 1e-9);
+    // 0.1 s after the ramp the contact's own normal force is on the new plateau (the face's
+    // normal is x; the force axis is 5 degrees off it, so F_n = |F_p| cos 5 deg).
+    EXPECT_NEAR(tab.At(i + 400, "F_contact_n"), st.to * a.x(), 0.01 * st.to) << st.at;
+    const Vec3 F = tab.At3(i + 400, "F_rx", "F_ry", "F_rz");
+    EXPECT_NEAR(F.dot(a), st.to, 0.002 * st.to) << st.at;
+    i += 301;
+  }
+}
+
 // Force control with motion on the dome, the controller told nothing of its geometry
 // (motion.surface: sensed), against the MJCF's sphere: centre c = (0.65, 0.15, 0.2), radius
 // 0.15 m, with the TCP on the tip's surface. While it moves the TCP stays on the sphere and in

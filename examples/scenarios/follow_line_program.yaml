@@ -1,0 +1,63 @@
+# F_p as a program along the path: follow_line's 20 N on the face, raised to 30 N when the tool
+# has travelled 3 cm and lowered to 25 N at 6 cm, each over a 0.3 s quintic ramp, while it moves
+# at 2 cm/s (mu = 0.5, impratio 0.01, as follow_line). The forces stay at or above 20 N: a step
+# to 10 N chattered (0.33 s out of contact), as this contact's friction at 2 cm/s (about 6.5 N)
+# then exceeds mu N (README, "Force control with motion").
+name: follow_line_program
+description: follow_line with the force programmed along the path, 20 -> 30 N at 3 cm -> 25 N at 6 cm
+model:
+  mjcf: ../../mjcf/arm6.xml
+  tcp_site: tcp
+  ft_site: ft_site
+  force_sensor: ft_force
+  torque_sensor: ft_torque
+physics:
+  timestep: 0.0005
+  controller_period: 0.001
+environment:
+  friction: 0.5
+  # MuJoCo 2.2's sliding friction at the cone's limit makes this contact chatter (README): with a
+  # friction impedance 100x softer than the normal one the friction stays in its viscous range
+  # (6.5 N at 20 N and 2 cm/s, 65% of mu N) and the contact holds.
+  impratio: 0.01
+duration: 7.0
+drives:
+  model: dc_motor
+initial:
+  pose:
+    position: [0.5495, -0.05, 0.30]   # 0.5 mm before the face (x = 0.55)
+    orientation: {form: rpy, degrees: true, values: [0, 85, 0]}
+    seed_deg: [-25, -99, 130, -37, 64, -88]
+phases:
+  - name: follow_line
+    controller: force_torque
+    feedback: sensor
+    approach: {speed: 0.002, touch_threshold: 1.0, regulate_after: 0.02}
+    force:
+      magnitude: 20
+      direction: {form: rpy, degrees: true, values: [0, 85, 0], axis: a}
+      ramp_time: 0.015
+    torque: {magnitude: 0}
+    gains:
+      force: {ki: 800}
+      torque: {ki: 0}
+      translational_damping: 200
+      rotational_damping: 5
+      orientation_stiffness: 500
+    motion:
+      path:
+        - line: [0, 0.10, 0]
+      speed: 0.02
+      acceleration: 0.2
+      start_after: 0.1
+      force_program:
+        - {at: 0.03, magnitude: 30, ramp_time: 0.3}
+        - {at: 0.06, magnitude: 25, ramp_time: 0.3}
+render:
+  fps: 30
+expect:   # issue 12's flat-face goals at 2 cm/s, against the program
+  motion_force_error_rms_pct: {max: 1}
+  motion_force_error_max_pct: {max: 3}
+  motion_path_error_max_m: {max: 0.0001}
+  motion_contact_lost_s: {max: 0}
+  motion_orientation_error_max_rad: {max: 0.0175}   # 1 deg
