@@ -1,10 +1,11 @@
-# F_p as a program along the path: follow_line's 20 N on the face, raised to 30 N when the tool
-# has travelled 3 cm and lowered to 25 N at 6 cm, each over a 0.3 s quintic ramp, while it moves
+# F_p as a program along the path, then a lift-off: follow_line's 20 N on the face, raised to
+# 30 N when the tool has travelled 3 cm and lowered to 25 N at 6 cm, each over a 0.3 s quintic
+# ramp, while it moves
 # at 2 cm/s (mu = 0.5, impratio 0.01, as follow_line). The forces stay at or above 20 N: a step
 # to 10 N chattered (0.33 s out of contact), as this contact's friction at 2 cm/s (about 6.5 N)
 # then exceeds mu N (README, "Force control with motion").
 name: follow_line_program
-description: follow_line with the force programmed along the path, 20 -> 30 N at 3 cm -> 25 N at 6 cm
+description: follow_line with the force programmed along the path (20 -> 30 N at 3 cm -> 25 N at 6 cm), then lift-off
 model:
   mjcf: ../../mjcf/arm6.xml
   tcp_site: tcp
@@ -20,7 +21,7 @@ environment:
   # friction impedance 100x softer than the normal one the friction stays in its viscous range
   # (6.5 N at 20 N and 2 cm/s, 65% of mu N) and the contact holds.
   impratio: 0.01
-duration: 7.0
+duration: 7.5
 drives:
   model: dc_motor
 initial:
@@ -53,11 +54,17 @@ phases:
       force_program:
         - {at: 0.03, magnitude: 30, ramp_time: 0.3}
         - {at: 0.06, magnitude: 25, ramp_time: 0.3}
+    # 0.2 s after the line's end the force ramps to 0 over 0.2 s; the tool then leaves the face
+    # along its normal at 1 cm/s and stops 1 cm out.
+    lift_off: {after: 0.2, ramp_time: 0.2, speed: 0.01, distance: 0.01}
 render:
   fps: 30
-expect:   # issue 12's flat-face goals at 2 cm/s, against the program
+expect:   # issue 12's flat-face goals at 2 cm/s, against the program; a clean lift-off
   motion_force_error_rms_pct: {max: 1}
   motion_force_error_max_pct: {max: 3}
   motion_path_error_max_m: {max: 0.0001}
   motion_contact_lost_s: {max: 0}
   motion_orientation_error_max_rad: {max: 0.0175}   # 1 deg
+  lift_off_release_time_s: {max: 0.25}
+  lift_off_slip_max_m: {max: 0.0002}
+  lift_off_clearance_m: {min: 0.0095, max: 0.0115}

@@ -66,6 +66,7 @@ struct Sample {
   double screw_angle = 0;       ///< rad
   bool screw_released = false;
   double screw_q = 0, screw_qd = 0;  ///< rad, rad/s: the nut's hinge
+  int lift_off = 0;  ///< the force phase's lift-off: 0 before, 1 releasing, 2 retracting
   // Ground truth of the tool's contacts (the last physics step's, like `truth`).
   ContactReading contact;
   double t_touch = 0.0;  ///< s: the run's first touch of a force phase (NaN before it)

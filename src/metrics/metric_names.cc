@@ -116,6 +116,12 @@ const std::vector<MetricInfo>& KnownMetrics() {
        "screwing: 100 max |T_r . t - |T_p|| / |T_p| while the hinge turns at the programmed torque"},
       {"screw_force_error_rms_pct", "%",
        "screwing: 100 RMS (F_r . f - |F_p|) / |F_p| (the axial force) over the same samples"},
+      {"lift_off_release_time_s", "s",
+       "lift-off: from its start until the contact's normal force stays below 0.1 N"},
+      {"lift_off_slip_max_m", "m",
+       "lift-off: the TCP's largest displacement along the surface while still in contact"},
+      {"lift_off_clearance_m", "m",
+       "lift-off: the TCP's distance out along the normal from its start, at the phase's end"},
   };
   static_assert(static_cast<int>(MetricId::kCount) > 0);
   return kMetrics;

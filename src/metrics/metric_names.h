@@ -65,6 +65,9 @@ enum class MetricId {
   kScrewTorqueErrorRmsPct,
   kScrewTorqueErrorMaxPct,
   kScrewForceErrorRmsPct,
+  kLiftOffReleaseTimeS,
+  kLiftOffSlipMaxM,
+  kLiftOffClearanceM,
   kCount
 };
 

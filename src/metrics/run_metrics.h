@@ -128,6 +128,7 @@ class RunMetrics : public SampleObserver {
   // Force control with motion.
   MotionAccumulator motion_;
   ScrewAccumulator screw_;
+  LiftOffAccumulator lift_off_;
   // Moves.
   std::vector<MoveLog> moves_;
   std::vector<Vec3> planned_path_;

@@ -263,6 +263,20 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
   return mo;
 }
 
+// lift_off: {after, ramp_time, speed, distance}: a force phase leaves the surface at its end.
+LiftOffSpec ReadLiftOff(MapReader& r, const ForceTorquePhase& p) {
+  MapReader m = r.Map("lift_off");
+  LiftOffSpec lo;
+  if (!(p.force.magnitude > 0)) r.Fail("lift_off", "needs a force setpoint (it retracts against it)");
+  if (p.screw) r.Fail("lift_off", "cannot follow screw: (the fixture's weld holds the tool)");
+  lo.after = m.Number("after", lo.after, Range::Closed(0, 1e4));
+  lo.ramp_time = m.Number("ramp_time", lo.ramp_time, Range::Closed(0, 100));
+  lo.speed = m.Number("speed", lo.speed, Range{0.0, 1.0, true});
+  lo.distance = m.Number("distance", lo.distance, Range{0.0, 1.0, true});
+  m.Done();
+  return lo;
+}
+
 // screw: {angle: deg, joint: the counted hinge}: a torque phase without motion.
 ScrewSpec ReadScrew(MapReader& r, const ForceTorquePhase& p) {
   MapReader sc = r.Map("screw");
@@ -303,6 +317,7 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
   if (r.Has("screw")) p.screw = ReadScrew(r, p);
+  if (r.Has("lift_off")) p.lift_off = ReadLiftOff(r, p);
   if (r.Has("approach")) {
     MapReader a = r.Map("approach");
     p.approach = true;

@@ -266,6 +266,7 @@ void RunSession::Regulate() {
   task_status_.R_ref.setConstant(kNaN);
   task_status_.screw_angle = kNaN;
   task_status_.screw_released = false;
+  task_status_.lift_off = 0;
   task_->Program(state_, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
@@ -341,6 +342,7 @@ void RunSession::Observe(double t) {
   x.t_touch = t_touch_;
   x.screw_angle = ts.screw_angle;
   x.screw_released = ts.screw_released;
+  x.lift_off = ts.lift_off;
   const PhasePlan& pp = plan_.phases[phase_];
   x.screw_q = pp.screw_qpos >= 0 ? d_->qpos[pp.screw_qpos] : kNaN;
   x.screw_qd = pp.screw_dof >= 0 ? d_->qvel[pp.screw_dof] : kNaN;

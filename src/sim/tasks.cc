@@ -91,6 +91,7 @@ class ForceTorqueTask : public Task {
     turned_ = 0.0;
     k_release_ = -1;
     next_step_ = 0;
+    k_lift_ = -1;
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
@@ -129,14 +130,18 @@ class ForceTorqueTask : public Task {
       st->reset.t = spec_.torque.initial * dir_T_;
     }
     in->v_p.setZero();
+    const double F_last = F_now_, T_last = T_now_;  // the last sample's programmed magnitudes
     const long n = in->k - k_contact_;  // samples since the touch
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
     if (spec_.screw) Screw(state, in, st);
+    const bool lifting = k_lift_ >= 0 && in->k >= k_lift_;
+    if (lifting) Release(F_last, T_last, in);
     in->F_p = F_now_ * dir_F_;
     in->T_p = T_now_ * dir_T_;
     in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
     if (spec_.motion) Move(state, in, st);
+    if (spec_.lift_off) LiftOff(state, lifting, in, st);
   }
 
  private:
@@ -166,6 +171,54 @@ class ForceTorqueTask : public Task {
   size_t next_step_ = 0;
   long k_step_ = 0, step_samples_ = 0;
   double F_step_from_ = 0.0;
+  // Lift-off: its first sample (-1: not yet known), the magnitudes it ramps from, the ramp's
+  // length, the retraction's start and direction.
+  long k_lift_ = -1, lift_samples_ = 0;
+  double F_lift_from_ = 0.0, T_lift_from_ = 0.0;
+  bool retracting_ = false;
+  Vec3 p_retract_ = Vec3::Zero(), outward_lift_ = Vec3::UnitX();
+
+  // The wrench's ramp to 0 from the magnitudes programmed when the lift-off began.
+  void Release(double F_last, double T_last, LawInput* in) {
+    if (in->k == k_lift_) {
+      F_lift_from_ = F_last;
+      T_lift_from_ = T_last;
+      retracting_ = false;
+    }
+    F_now_ = QuinticRamp(F_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
+    T_now_ = QuinticRamp(T_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
+  }
+
+  // Lift-off: when it starts (known once the touch, and the path's duration, are); while the
+  // wrench ramps to 0 the tool holds its place (the path's end with motion); then it leaves the
+  // surface along the outward normal under the law's free-space velocity control, and stops
+  // `distance` out.
+  void LiftOff(const ArmState& state, bool lifting, LawInput* in, TaskStatus* st) {
+    const LiftOffSpec& lo = *spec_.lift_off;
+    if (k_lift_ < 0) {
+      double t = lo.after;
+      if (spec_.motion && path_) t += spec_.motion->start_after + path_->duration();
+      k_lift_ = k_contact_ + std::lround(t / in->dt);
+      lift_samples_ = std::lround(lo.ramp_time / in->dt);
+      return;
+    }
+    if (!lifting) return;
+    st->lift_off = 1;
+    if (in->k == k_lift_) outward_lift_ = -(in->follow_path ? in->force_axis : dir_F_);
+    if (in->k - k_lift_ < lift_samples_) return;
+    st->lift_off = 2;
+    if (!retracting_) {
+      retracting_ = true;
+      p_retract_ = state.p_BT;
+    }
+    in->in_contact = false;
+    in->follow_path = false;
+    in->F_p.setZero();
+    in->T_p.setZero();
+    in->regulate = false;
+    const double out = (state.p_BT - p_retract_).dot(outward_lift_);
+    in->v_p = out < lo.distance ? Vec3(lo.speed * outward_lift_) : Vec3::Zero();
+  }
 
   // Force control with motion: hold the touch position in the motion directions, then follow
   // the path `start_after` later; the orientation held or turned with the path's tangent.
@@ -212,6 +265,7 @@ class ForceTorqueTask : public Task {
   // step's `at`, a quintic ramp from the magnitude then to the step's.
   void ForceProgram(const MotionSpec& mo, const PathSample& ps, bool moving, LawInput* in) {
     const auto& steps = mo.force_program;
+    if (k_lift_ >= 0 && in->k >= k_lift_) return;  // the lift-off's ramp rules
     auto programmed = [&] {  // the running step's ramp, else the phase's own program
       return next_step_ == 0 ? F_now_
                              : QuinticRamp(F_step_from_, steps[next_step_ - 1].magnitude,

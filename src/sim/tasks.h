@@ -31,6 +31,8 @@ struct TaskStatus {
   // as the controller measures it, and whether the torque has been released (the turn reached).
   double screw_angle = 0;
   bool screw_released = false;
+  // Lift-off: 0 before it, 1 while the wrench ramps to 0, 2 while (and after) it retracts.
+  int lift_off = 0;
 };
 
 class Task {

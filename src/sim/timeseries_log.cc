@@ -104,6 +104,8 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
       {{"screw_released"}, "", [](const Sample& s, double* o) { o[0] = s.screw_released ? 1.0 : 0.0; }},
       {{"screw_q"}, "rad", [](const Sample& s, double* o) { o[0] = s.screw_q; }},
       {{"screw_qd"}, "rad/s", [](const Sample& s, double* o) { o[0] = s.screw_qd; }},
+      // Lift-off: 0 before, 1 while the wrench ramps to 0, 2 while and after it retracts.
+      {{"lift_off"}, "", [](const Sample& s, double* o) { o[0] = s.lift_off; }},
   };
   return kGroups;
 }

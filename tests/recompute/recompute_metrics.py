@@ -294,6 +294,9 @@ def force_phases(r, scen, out):
         released = np.nonzero((r.phase == i) & (c["screw_released"] > 0.5))[0]
         if len(released):  # so does a screw's release
             k_end = min(k_end, int(r.k[released[0]]))
+        lifted = np.nonzero((r.phase == i) & (c["lift_off"] > 0.5))[0]
+        if len(lifted):  # and a lift-off's start
+            k_end = min(k_end, int(r.k[lifted[0]]))
         last = rows[r.k[rows] < k_end][-1]
         approach = "approach" in ph
         F1, T1 = F_p[last], T_p[last]  # the program's final value (the ramp is done)
@@ -440,6 +443,33 @@ def screw(r, out):
     out["screw_force_error_rms_pct"] = float(100 * math.sqrt((e_f ** 2).mean()))
 
 
+def lift_off(r, out):
+    """Leaving the surface (README, Metrics): from the first row with lift_off > 0, over the rows
+    of force phases."""
+    c = r.c
+    for n in ["lift_off_release_time_s", "lift_off_slip_max_m", "lift_off_clearance_m"]:
+        out[n] = None
+    force_rows = np.array([p >= 0 and r.phases[p]["controller"] == "force_torque" for p in r.phase])
+    lifting = np.nonzero(force_rows & (c["lift_off"] > 0.5))[0]
+    if not len(lifting):
+        return
+    i0 = lifting[0]
+    rows = np.nonzero(force_rows & (np.arange(len(r.phase)) >= i0))[0]
+    Fp = vec(c, "F_p")[i0]
+    n = -Fp / np.linalg.norm(Fp)
+    d = vec(c, "tcp_")[rows] - vec(c, "tcp_")[i0]
+    contact = c["F_contact_n"][rows] >= 0.1
+    along = d @ n
+    tangential = np.linalg.norm(d - np.outer(along, n), axis=1)
+    out["lift_off_slip_max_m"] = float(tangential[contact].max()) if contact.any() else 0.0
+    out["lift_off_clearance_m"] = float(along[-1])
+    if contact[-1]:
+        return  # never released: null (and a failure)
+    last = np.nonzero(contact)[0]
+    out["lift_off_release_time_s"] = (
+        float((r.k[rows[last[-1]]] + 1 - r.k[i0]) * r.ts) if len(last) else 0.0)
+
+
 def recompute(run_dir):
     cols, scen, _ = load(run_dir)
     r = Run(cols, scen)
@@ -449,6 +479,7 @@ def recompute(run_dir):
     force_phases(r, scen, out)
     motion(r, out)
     screw(r, out)
+    lift_off(r, out)
     return out
 
 

@@ -175,6 +175,45 @@ TEST(ForceWithMotion, TheForceIsAProgramAlongThePath) {
   }
 }
 
+// Leaving the surface (the same scenario's lift_off: 0.2 s after the line's end, a 0.2 s ramp of
+// the force to 0, then 1 cm out along the normal at 1 cm/s): the logged program is the quintic
+// from 25 N to 0, the contact's own normal force is gone once the ramp ends and stays gone, the
+// tool hardly slides while the force goes, and it ends 1 cm out along -a.
+TEST(ForceWithMotion, LiftOffReleasesTheForceAndLeavesAlongTheNormal) {
+  const Table tab = RunTable("examples/scenarios/follow_line_program.yaml");
+  const Vec3 out(-std::sin(85 * M_PI / 180), 0, -std::cos(85 * M_PI / 180));  // -a
+  size_t k0 = 0;
+  while (k0 < tab.t.rows() && tab.At(k0, "lift_off") == 0) ++k0;
+  ASSERT_LT(k0 + 1000, tab.t.rows());
+  EXPECT_NEAR(tab.At3(k0, "F_px", "F_py", "F_pz").norm(), 25.0, 1e-9);
+  EXPECT_NEAR(tab.At3(k0 + 100, "F_px", "F_py", "F_pz").norm(), 12.5, 1e-9);
+  EXPECT_EQ(tab.At(k0 + 199, "lift_off"), 1);
+  EXPECT_EQ(tab.At(k0 + 200, "lift_off"), 2);
+  EXPECT_EQ(tab.At3(k0 + 200, "F_px", "F_py", "F_pz").norm(), 0.0);
+  const Vec3 p0 = tab.At3(k0, "tcp_x", "tcp_y", "tcp_z");
+  double slip = 0;
+  for (size_t i = k0; i < tab.t.rows(); ++i) {
+    const Vec3 d = tab.At3(i, "tcp_x", "tcp_y", "tcp_z") - p0;
+    if (tab.At(i, "F_contact_n") >= 0.1) slip = std::max(slip, (d - d.dot(out) * out).norm());
+    if (i >= k0 + 205) EXPECT_LT(tab.At(i, "F_contact_n"), 0.1) << "t " << tab.At(i, "t");
+  }
+  EXPECT_LT(slip, 2e-4);  // m (measured 8e-5)
+  const Vec3 d_end = tab.At3(tab.t.rows() - 1, "tcp_x", "tcp_y", "tcp_z") - p0;
+  EXPECT_GT(d_end.dot(out), 0.01);
+  EXPECT_LT(d_end.dot(out), 0.011);
+  // A lift-off the phase ends before it is done is a failure of the run, with one line.
+  Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_program.yaml"),
+                            {"phases.0.lift_off.after=1.9"});
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.write_outputs = false;
+  const RunResult r = RunScenario(s, plan, o);
+  EXPECT_EQ(r.ExitCode(), 1);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_NE(r.failures[0].find("never left the surface"), std::string::npos) << r.failures[0];
+  EXPECT_TRUE(r.metrics.at("lift_off_release_time_s").is_null());
+}
+
 // Force control with motion on the dome, the controller told nothing of its geometry
 // (motion.surface: sensed), against the MJCF's sphere: centre c = (0.65, 0.15, 0.2), radius
 // 0.15 m, with the TCP on the tip's surface. While it moves the TCP stays on the sphere and in
