@@ -56,6 +56,36 @@ LawOutput ComplianceLaw::Update(const LawInput& in) {
   return {LawOutput::Kind::kJointTorque, tau.cwiseMax(-in.torque_limit).cwiseMin(in.torque_limit)};
 }
 
+namespace {
+
+// The parameters as `law.params` declares them, each bound to its member (one list for the
+// declaration and the reading).
+struct Field {
+  const char* name;
+  const char* unit;
+  double ComplianceParams::*member;
+  double min, max;
+  const char* meaning;
+};
+const Field kFields[] = {
+    {"force_kp", "1", &ComplianceParams::force_kp, 0.0, 1e3,
+     "K_pF: virtual wrench per newton of force error"},
+    {"force_ki", "1/s", &ComplianceParams::force_ki, 0.0, 1e4, "K_iF: integral of the force error"},
+    {"torque_kp", "1", &ComplianceParams::torque_kp, 0.0, 1e3,
+     "K_pT: virtual torque per N*m of torque error"},
+    {"torque_ki", "1/s", &ComplianceParams::torque_ki, 0.0, 1e4, "K_iT"},
+    {"damping", "N*s/m", &ComplianceParams::damping, 0.0, 1e6, "D_t: on the virtual TCP's velocity"},
+    {"rotational_damping", "N*m*s/rad", &ComplianceParams::rotational_damping, 0.0, 1e5, "D_r"},
+    {"orientation_stiffness", "N*m/rad", &ComplianceParams::orientation_stiffness, 0.0, 1e6,
+     "K_o: holds R_hold"},
+    {"path_stiffness", "N/m", &ComplianceParams::path_stiffness, 0.0, 1e7,
+     "K_x: in the motion directions"},
+    {"position_bandwidth", "rad/s", &ComplianceParams::position_bandwidth, 1.0, 1e4,
+     "w_q: the joint position tracking's (critically damped)"},
+};
+
+}  // namespace
+
 LawFactory ComplianceLawFactory() {
   const ComplianceParams d;
   LawFactory f;
@@ -64,30 +94,10 @@ LawFactory ComplianceLawFactory() {
       "baseline: forward-dynamics compliance control (FZI's design), a force loop through J^T "
       "driving a virtual arm whose joint positions a stiff joint position controller tracks";
   f.tasks = {"force_torque"};
-  f.params = {
-      {"force_kp", "1", d.force_kp, 0.0, 1e3, "K_pF: virtual wrench per newton of force error"},
-      {"force_ki", "1/s", d.force_ki, 0.0, 1e4, "K_iF: integral of the force error"},
-      {"torque_kp", "1", d.torque_kp, 0.0, 1e3, "K_pT: virtual torque per N*m of torque error"},
-      {"torque_ki", "1/s", d.torque_ki, 0.0, 1e4, "K_iT"},
-      {"damping", "N*s/m", d.damping, 0.0, 1e6, "D_t: on the virtual TCP's velocity"},
-      {"rotational_damping", "N*m*s/rad", d.rotational_damping, 0.0, 1e5, "D_r"},
-      {"orientation_stiffness", "N*m/rad", d.orientation_stiffness, 0.0, 1e6,
-       "K_o: holds R_hold"},
-      {"path_stiffness", "N/m", d.path_stiffness, 0.0, 1e7, "K_x: in the motion directions"},
-      {"position_bandwidth", "rad/s", d.position_bandwidth, 1.0, 1e4,
-       "w_q: the joint position tracking's (critically damped)"},
-  };
+  for (const Field& x : kFields) f.params.push_back({x.name, x.unit, d.*x.member, x.min, x.max, x.meaning});
   f.make = [](const LawParams& p, double) {
     ComplianceParams c;
-    c.force_kp = p.at("force_kp");
-    c.force_ki = p.at("force_ki");
-    c.torque_kp = p.at("torque_kp");
-    c.torque_ki = p.at("torque_ki");
-    c.damping = p.at("damping");
-    c.rotational_damping = p.at("rotational_damping");
-    c.orientation_stiffness = p.at("orientation_stiffness");
-    c.path_stiffness = p.at("path_stiffness");
-    c.position_bandwidth = p.at("position_bandwidth");
+    for (const Field& x : kFields) c.*x.member = p.at(x.name);
     return std::make_unique<ComplianceLaw>(c);
   };
   return f;

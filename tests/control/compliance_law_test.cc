@@ -110,7 +110,7 @@ TEST(ComplianceLaw, AProportionalLoopReachesTheForceOnASpringWall) {
   p.damping = 400;
   p.orientation_stiffness = 0;
   p.position_bandwidth = 100;
-  const double m = 2.0, k_wall = 2e4, x_wall = 0.0, dt_ctrl = 1e-3, dt = 1e-4;
+  const double m = 2.0, k_wall = 2e4, x_wall = 0.0, dt = 1e-4;  // the plant at 10 kHz
   ComplianceLaw law(p);
   LawInput in = CartesianArm(m);
   in.in_contact = true;
