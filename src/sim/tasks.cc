@@ -175,7 +175,6 @@ class ForceTorqueTask : public Task {
   // length, the retraction's start and direction.
   long k_lift_ = -1, lift_samples_ = 0;
   double F_lift_from_ = 0.0, T_lift_from_ = 0.0;
-  bool retracting_ = false;
   Vec3 p_retract_ = Vec3::Zero(), outward_lift_ = Vec3::UnitX();
 
   // The wrench's ramp to 0 from the magnitudes programmed when the lift-off began.
@@ -183,7 +182,6 @@ class ForceTorqueTask : public Task {
     if (in->k == k_lift_) {
       F_lift_from_ = F_last;
       T_lift_from_ = T_last;
-      retracting_ = false;
     }
     F_now_ = QuinticRamp(F_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
     T_now_ = QuinticRamp(T_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
@@ -207,10 +205,7 @@ class ForceTorqueTask : public Task {
     if (in->k == k_lift_) outward_lift_ = -(in->follow_path ? in->force_axis : dir_F_);
     if (in->k - k_lift_ < lift_samples_) return;
     st->lift_off = 2;
-    if (!retracting_) {
-      retracting_ = true;
-      p_retract_ = state.p_BT;
-    }
+    if (in->k - k_lift_ == lift_samples_) p_retract_ = state.p_BT;  // the retraction's start
     in->in_contact = false;
     in->follow_path = false;
     in->F_p.setZero();
