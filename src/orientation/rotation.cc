@@ -179,6 +179,24 @@ Mat3 OaToMatrix(const Vec3& o, const Vec3& a) {
   return R;
 }
 
+Vec3 ConeDirection(const Vec3& normal, const Vec3& reference, double inclination, double azimuth) {
+  if (!std::isfinite(inclination) || !std::isfinite(azimuth)) {
+    throw OrientationError("the cone's inclination and azimuth must be finite");
+  }
+  if (!(normal.norm() > 1e-12) || !normal.allFinite()) {
+    throw OrientationError("the cone's normal " + Str(normal) + " is not a direction");
+  }
+  const Vec3 n = normal.normalized();
+  const Vec3 r_perp = reference - reference.dot(n) * n;
+  if (!reference.allFinite() || r_perp.norm() < 1e-9 * std::max(1.0, reference.norm())) {
+    throw OrientationError("the cone's reference " + Str(reference) +
+                           " is parallel to its normal (expected a direction across it)");
+  }
+  const Vec3 r = r_perp.normalized();
+  return std::cos(inclination) * n +
+         std::sin(inclination) * (std::cos(azimuth) * r + std::sin(azimuth) * n.cross(r));
+}
+
 Mat3 AxisAngleToMatrix(double theta, const Vec3& axis) {
   CheckUnit(axis, "direction cosines Vc");
   if (!std::isfinite(theta)) throw OrientationError("angle theta is not finite");

@@ -77,6 +77,12 @@ void MatrixToAxisAngle(const Mat3& R, double* theta, Vec3* axis);
 Vec3 MatrixToRotationVector(const Mat3& R);
 Mat3 RotationVectorToMatrix(const Vec3& phi);
 
+/// A direction on the cone about `normal`: d = cos(inclination) n + sin(inclination) (cos(azimuth) r
+/// + sin(azimuth) n x r), with n = normal / |normal| and r the unit part of `reference` normal to n
+/// (azimuth 0 leans towards `reference`, +90 deg towards n x reference). Angles in rad. Throws
+/// OrientationError if normal is zero, reference is parallel to it, or an angle is not finite.
+Vec3 ConeDirection(const Vec3& normal, const Vec3& reference, double inclination, double azimuth);
+
 /// Inverse of the left Jacobian of SO(3): d(log R)/dt = JlInv(log R) * omega for dR/dt = [omega]x R.
 /// Valid for |phi| < 2*pi.
 Mat3 SO3LeftJacobianInverse(const Vec3& phi);

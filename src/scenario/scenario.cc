@@ -147,11 +147,32 @@ MovePhase ReadMove(MapReader& r) {
   return p;
 }
 
-// direction: [x, y, z] (normalised) or an axis of an orientation: {form, values, degrees,
-// extrinsic, axis: n | o | a}.
+// direction: [x, y, z] (normalised), an axis of an orientation: {form, values, degrees,
+// extrinsic, axis: n | o | a}, or a direction on a cone: {form: cone, normal, reference,
+// inclination, azimuth} (degrees).
 Vec3 ReadDirection(MapReader& r, const std::string& key, const Vec3& def) {
   if (r.IsMap(key)) {
     MapReader m = r.Map(key);
+    const std::string form = m.String("form", std::nullopt);
+    if (form == "cone") {
+      const Vec3 n(m.Vector("normal", 3, std::nullopt, Range::Any()));
+      const Vec3 ref(m.Vector("reference", 3, std::nullopt, Range::Any()));
+      const double incl = m.Number("inclination", std::nullopt, Range::Closed(0, 180));
+      const double azim = m.Number("azimuth", 0.0, Range::Closed(-3600, 3600));
+      Vec3 d;
+      try {
+        d = ConeDirection(n, ref, incl * M_PI / 180.0, azim * M_PI / 180.0);
+      } catch (const OrientationError& e) {
+        m.Fail(n.norm() > 1e-12 ? "reference" : "normal", e.what());
+      }
+      m.Done();
+      return d;
+    }
+    try {
+      OrientationForm::Parse(form, false);
+    } catch (const OrientationError& e) {
+      m.Fail("form", std::string(e.what()) + "; a direction also takes form: cone");
+    }
     const Mat3 R = ReadOrientation(m, nullptr);
     const std::string axis = m.String("axis", "a", {"n", "o", "a"});
     m.Done();

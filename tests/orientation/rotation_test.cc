@@ -265,3 +265,31 @@ TEST(So3, LeftJacobianInverseMatchesFiniteDifferences) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// The cone direction by hand: on the normal at 0, towards the reference at 90 deg, towards
+// n x r at azimuth 90 deg; Fig. 4's force, a of RPY(0, 85, 0), is 5 deg off the face's normal x
+// towards z; the reference only counts across the normal; bad cones are refused.
+TEST(ConeDirection, ByHandAndAgainstFig4sRpy) {
+  const Vec3 n(2, 0, 0), r(0, 0, 1);
+  EXPECT_NEAR((ConeDirection(n, r, 0, 1.0) - Vec3(1, 0, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((ConeDirection(n, r, M_PI / 2, 0) - Vec3(0, 0, 1)).norm(), 0, 1e-15);
+  EXPECT_NEAR((ConeDirection(n, r, M_PI / 2, M_PI / 2) - Vec3(0, -1, 0)).norm(), 0, 1e-15);  // x cross z = -y
+  const double d = M_PI / 180;
+  const Vec3 a = RpyToMatrix(Vec3(0, 85 * d, 0)).col(2);
+  EXPECT_NEAR((ConeDirection(n, r, 5 * d, 0) - a).norm(), 0, 1e-15);
+  EXPECT_NEAR((ConeDirection(n, Vec3(3, 0, 1), 5 * d, 0) - a).norm(), 0, 1e-15);
+  for (double az : {0.3, 1.7, -2.2}) {
+    const Vec3 v = ConeDirection(n, r, 20 * d, az);
+    EXPECT_NEAR(v.norm(), 1.0, 1e-15);
+    EXPECT_NEAR(std::acos(v.x()), 20 * d, 1e-12);  // the inclination from the normal
+  }
+  EXPECT_THROW(ConeDirection(Vec3::Zero(), r, 0.1, 0), OrientationError);
+  EXPECT_THROW(ConeDirection(n, Vec3(-4, 0, 0), 0.1, 0), OrientationError);
+  EXPECT_THROW(ConeDirection(n, r, NAN, 0), OrientationError);
+}
+
+}  // namespace
+}  // namespace ftlab

@@ -198,6 +198,43 @@ TEST(Scenario, SensedSurfaceMotionIsChecked) {
   EXPECT_EQ(error("phases.0.motion.surface=plane"), "");  // the same path on a plane is fine
 }
 
+// A setpoint direction on a cone (form: cone): Fig. 4's force given as 5 deg off the face's normal
+// is a of RPY(0, 85, 0); its keys are checked with their place.
+TEST(Scenario, ConeDirectionIsReadAndChecked) {
+  const std::string fig4 = test::SourcePath("scenarios/fig4_force.yaml");
+  const std::string key = "phases.0.force.direction=";
+  const Scenario s = LoadScenario(fig4, {key + "{form: cone, normal: [1, 0, 0], reference: [0, 0, 1], "
+                                               "inclination: 5}"});
+  const Vec3 d = std::get<ForceTorquePhase>(s.phases[0].spec).force.direction;
+  EXPECT_NEAR((d - RpyToMatrix(Vec3(0, 85 * M_PI / 180, 0)).col(2)).norm(), 0, 1e-15);
+  auto error = [&](const std::string& dir) {
+    try {
+      LoadScenario(fig4, {key + dir});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::pair<const char*, const char*> cases[] = {
+      {"{form: cone, normal: [1, 0, 0], reference: [2, 0, 0], inclination: 5}",
+       "phases.0.force.direction.reference: the cone's reference"},
+      {"{form: cone, normal: [0, 0, 0], reference: [0, 0, 1], inclination: 5}",
+       "phases.0.force.direction.normal: the cone's normal"},
+      {"{form: cone, normal: [1, 0, 0], reference: [0, 0, 1], inclination: 181}",
+       "phases.0.force.direction.inclination"},
+      {"{form: cone, normal: [1, 0, 0], reference: [0, 0, 1]}",
+       "phases.0.force.direction.inclination"},
+      {"{form: cone, normal: [1, 0], reference: [0, 0, 1], inclination: 5}",
+       "phases.0.force.direction.normal"},
+      {"{form: cone, normal: [1, 0, 0], reference: [0, 0, 1], inclination: 5, tilt: 3}",
+       "phases.0.force.direction.tilt"},
+      {"{form: conic, values: [0, 0, 0]}", "a direction also takes form: cone"},
+  };
+  for (const auto& [dir, want] : cases) {
+    EXPECT_NE(error(dir).find(want), std::string::npos) << dir << ": " << error(dir);
+  }
+}
+
 // The force program along the path: steps in increasing arclength within the path's length
 // (follow_line's 10 cm line), positive magnitudes, ramp times defaulting to force.ramp_time.
 TEST(Scenario, ForceProgramAlongThePathIsChecked) {
