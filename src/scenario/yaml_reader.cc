@@ -403,6 +403,23 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* 
   if (path_out) *path_out = path;
 }
 
+YAML::Node NodeAt(const YAML::Node& root, const std::string& path) {
+  YAML::Node node = YAML::Clone(root);
+  std::stringstream ss(path);
+  for (std::string part; node && std::getline(ss, part, '.');) {
+    if (node.IsSequence()) {
+      char* end = nullptr;
+      const long idx = std::strtol(part.c_str(), &end, 10);
+      const bool ok = !part.empty() && *end == '\0' && idx >= 0 &&
+                      static_cast<size_t>(idx) < node.size();
+      node = ok ? node[static_cast<size_t>(idx)] : YAML::Node(YAML::NodeType::Undefined);
+    } else {
+      node = node.IsMap() ? node[part] : YAML::Node(YAML::NodeType::Undefined);
+    }
+  }
+  return node;
+}
+
 size_t FirstInvalidUtf8(const std::string& text) {
   const auto* b = reinterpret_cast<const unsigned char*>(text.data());
   const size_t n = text.size();

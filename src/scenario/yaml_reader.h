@@ -108,6 +108,9 @@ class MapReader {
 /// keys. Throws ScenarioError for a malformed assignment or an index past a list's end.
 void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* path_out);
 
+/// The node at key path "a.b.0.c" in `root` (list indices as numbers), or an undefined node.
+YAML::Node NodeAt(const YAML::Node& root, const std::string& path);
+
 /// Index of the first byte of `text` that is not well-formed UTF-8 (overlong forms, surrogates
 /// and code points beyond U+10FFFF included), or std::string::npos if it all is.
 size_t FirstInvalidUtf8(const std::string& text);

@@ -135,7 +135,7 @@ class ForceTorqueTask : public Task {
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
     if (spec_.screw) Screw(state, in, st);
-    const bool lifting = k_lift_ >= 0 && in->k >= k_lift_;
+    const bool lifting = Lifting(in->k);
     if (lifting) Release(F_last, T_last, in);
     in->F_p = F_now_ * dir_F_;
     in->T_p = T_now_ * dir_T_;
@@ -176,6 +176,8 @@ class ForceTorqueTask : public Task {
   long k_lift_ = -1, lift_samples_ = 0;
   double F_lift_from_ = 0.0, T_lift_from_ = 0.0;
   Vec3 p_retract_ = Vec3::Zero(), outward_lift_ = Vec3::UnitX();
+
+  bool Lifting(long k) const { return k_lift_ >= 0 && k >= k_lift_; }
 
   // The wrench's ramp to 0 from the magnitudes programmed when the lift-off began.
   void Release(double F_last, double T_last, LawInput* in) {
@@ -260,7 +262,7 @@ class ForceTorqueTask : public Task {
   // step's `at`, a quintic ramp from the magnitude then to the step's.
   void ForceProgram(const MotionSpec& mo, const PathSample& ps, bool moving, LawInput* in) {
     const auto& steps = mo.force_program;
-    if (k_lift_ >= 0 && in->k >= k_lift_) return;  // the lift-off's ramp rules
+    if (Lifting(in->k)) return;  // the lift-off's ramp rules
     auto programmed = [&] {  // the running step's ramp, else the phase's own program
       return next_step_ == 0 ? F_now_
                              : QuinticRamp(F_step_from_, steps[next_step_ - 1].magnitude,

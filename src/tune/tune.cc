@@ -168,19 +168,7 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
   if (!explicit_keys.empty()) {
     for (size_t i = 0; i < explicit_keys.size(); ++i) {
       const std::string& key = explicit_keys[i];
-      YAML::Node node = s.resolved;
-      std::stringstream ss(key);
-      for (std::string part; node && std::getline(ss, part, '.');) {
-        if (node.IsSequence()) {
-          char* end = nullptr;
-          const long idx = std::strtol(part.c_str(), &end, 10);
-          node = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) < node.size()
-                     ? node[static_cast<size_t>(idx)]
-                     : YAML::Node();
-        } else {
-          node = node.IsMap() ? node[part] : YAML::Node();
-        }
-      }
+      const YAML::Node node = NodeAt(s.resolved, key);
       double v = 0.0;
       const bool number = node && node.IsScalar() && YAML::convert<double>::decode(node, v);
       if (!number || !(v > 0) || !std::isfinite(v)) {
