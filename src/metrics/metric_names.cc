@@ -122,6 +122,18 @@ const std::vector<MetricInfo>& KnownMetrics() {
        "lift-off: the TCP's largest displacement along the surface while still in contact"},
       {"lift_off_clearance_m", "m",
        "lift-off: the TCP's distance out along the normal from its start, at the phase's end"},
+      {"contact_force_overshoot_pct", "%",
+       "force_overshoot_pct judged on the ground-truth contact force F_true (physics)"},
+      {"contact_force_steady_state_error_pct", "%",
+       "force_steady_state_error_pct judged on F_true: 100 mean|F_true - F_p| / |F_p|"},
+      {"contact_force_settling_time_s", "s",
+       "force_settling_time_s judged on F_true (2% band of the step, each stepping component)"},
+      {"contact_torque_overshoot_pct", "%",
+       "torque_overshoot_pct judged on the ground-truth contact torque T_true (physics)"},
+      {"contact_torque_steady_state_error_pct", "%",
+       "torque_steady_state_error_pct judged on T_true: 100 mean|T_true - T_p| / |T_p|"},
+      {"contact_torque_settling_time_s", "s",
+       "torque_settling_time_s judged on T_true (2% band of the step, each stepping component)"},
   };
   static_assert(static_cast<int>(MetricId::kCount) > 0);
   return kMetrics;

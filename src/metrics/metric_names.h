@@ -68,6 +68,12 @@ enum class MetricId {
   kLiftOffReleaseTimeS,
   kLiftOffSlipMaxM,
   kLiftOffClearanceM,
+  kContactForceOvershootPct,
+  kContactForceSteadyStateErrorPct,
+  kContactForceSettlingTimeS,
+  kContactTorqueOvershootPct,
+  kContactTorqueSteadyStateErrorPct,
+  kContactTorqueSettlingTimeS,
   kCount
 };
 

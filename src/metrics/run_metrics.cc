@@ -208,6 +208,8 @@ void RunMetrics::StartForceLog(const Sample& s) {
   const double k_L_end = static_cast<double>(fl.k_L_end);
   fl.F = VectorStepAccumulator(F0, fl.F1, k0, k_settle_last, k_last, k_L, F_base, k_L_end);
   fl.T = VectorStepAccumulator(T0, fl.T1, k0, k_settle_last, k_last, k_L, T_base, k_L_end);
+  fl.true_F = fl.F;
+  fl.true_T = fl.T;
   if (fl.k_L >= 0) {
     fl.contact_F = DisturbanceAccumulator(0.0, k_L, k_L_end, 0.02 * F_base);
     fl.contact_T = DisturbanceAccumulator(0.0, k_L, k_L_end, 0.02 * T_base);
@@ -232,6 +234,8 @@ void RunMetrics::AddForce(const Sample& s) {
   if (stepping) {
     fl.F.Add(static_cast<double>(s.k), s.feedback.f, s.F_p);
     fl.T.Add(static_cast<double>(s.k), s.feedback.t, s.T_p);
+    fl.true_F.Add(static_cast<double>(s.k), s.truth.f, s.F_p);
+    fl.true_T.Add(static_cast<double>(s.k), s.truth.t, s.T_p);
   }
   if (fl.k_L >= 0 && stepping) {
     fl.contact_F.Add(static_cast<double>(s.k), (s.truth.f - fl.F1).norm());
@@ -391,7 +395,8 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
   nlohmann::json ft_phases = nlohmann::json::array();
   Worst f_os, f_sse, f_sse_abs, f_settle, f_after, f_rms, f_peak, f_rec, f_spread, t_os, t_sse,
       t_sse_abs, t_settle, t_after, t_rms, t_peak, t_rec, t_spread, ratio, c_f_peak, c_f_rec,
-      c_t_peak, c_t_rec, fb_sf, fb_cf, fb_st, fb_ct;
+      c_t_peak, c_t_rec, fb_sf, fb_cf, fb_st, fb_ct, c_f_os, c_f_sse, c_f_settle, c_t_os,
+      c_t_sse, c_t_settle;
   for (const ForceLog& fl : force_) {
     if (fl.samples == 0) continue;
     const VectorStepMetrics fm = fl.F.Result();
@@ -417,6 +422,11 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
     t_rms.Add(tm.error_rms), t_peak.Add(tm.disturbance_peak);
     t_rec.Add(Scaled(tm.recovery_time_s, ts)), t_spread.Add(tm.axis_spread_pct);
     ratio.Add(r);
+    const VectorStepMetrics cfm = fl.true_F.Result(), ctm = fl.true_T.Result();
+    c_f_os.Add(cfm.overshoot_pct), c_f_sse.Add(cfm.steady_state_error_pct);
+    c_f_settle.Add(Scaled(cfm.settling_time_s, ts));
+    c_t_os.Add(ctm.overshoot_pct), c_t_sse.Add(ctm.steady_state_error_pct);
+    c_t_settle.Add(Scaled(ctm.settling_time_s, ts));
     if (fl.k_L >= 0) {
       const DisturbanceMetrics cf = fl.contact_F.Result(), ct = fl.contact_T.Result();
       c_f_peak.Add(cf.peak), c_f_rec.Add(Scaled(cf.recovery_s, ts));
@@ -460,6 +470,12 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
       {M::kContactForceRecoveryTimeS, &c_f_rec},
       {M::kContactTorqueDisturbancePeakNm, &c_t_peak},
       {M::kContactTorqueRecoveryTimeS, &c_t_rec},
+      {M::kContactForceOvershootPct, &c_f_os},
+      {M::kContactForceSteadyStateErrorPct, &c_f_sse},
+      {M::kContactForceSettlingTimeS, &c_f_settle},
+      {M::kContactTorqueOvershootPct, &c_t_os},
+      {M::kContactTorqueSteadyStateErrorPct, &c_t_sse},
+      {M::kContactTorqueSettlingTimeS, &c_t_settle},
       {M::kFeedbackErrorSensorN, &fb_sf},
       {M::kFeedbackErrorComputedN, &fb_cf},
       {M::kFeedbackErrorSensorNm, &fb_st},

@@ -82,6 +82,7 @@ class RunMetrics : public SampleObserver {
     Vec3 F1 = Vec3::Zero(), T1 = Vec3::Zero();
     long k_L = -1, k_L_end = 0;  // the load judged (-1: none) and its window's end (exclusive)
     VectorStepAccumulator F, T;
+    VectorStepAccumulator true_F, true_T;  // the same step judged on the ground truth
     DisturbanceAccumulator contact_F, contact_T;
     long samples = 0;
     double sensor_err_f = 0, sensor_err_t = 0, computed_err_f = 0, computed_err_t = 0;

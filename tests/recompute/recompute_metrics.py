@@ -342,6 +342,10 @@ def force_phases(r, scen, out):
         add("contact_force_recovery_time_s", cf["recovery"])
         add("contact_torque_disturbance_peak_Nm", ct["peak"])
         add("contact_torque_recovery_time_s", ct["recovery"])
+        for pre, m in (("contact_force", cf), ("contact_torque", ct)):
+            add(f"{pre}_overshoot_pct", m["overshoot"])
+            add(f"{pre}_steady_state_error_pct", m["sse_pct"])
+            add(f"{pre}_settling_time_s", m["settle"])
         ratio = None
         if f["settle"] is not None and t["settle"] is not None and t["settle"] > 0:
             ratio = f["settle"] / t["settle"]
@@ -361,7 +365,10 @@ def force_phases(r, scen, out):
         "torque_disturbance_peak_Nm", "torque_recovery_time_s", "torque_axis_settling_spread_pct",
         "force_torque_settling_ratio", "contact_force_disturbance_peak_N",
         "contact_force_recovery_time_s", "contact_torque_disturbance_peak_Nm",
-        "contact_torque_recovery_time_s", "feedback_error_sensor_N", "feedback_error_sensor_Nm",
+        "contact_torque_recovery_time_s", "contact_force_overshoot_pct",
+        "contact_force_steady_state_error_pct", "contact_force_settling_time_s",
+        "contact_torque_overshoot_pct", "contact_torque_steady_state_error_pct",
+        "contact_torque_settling_time_s", "feedback_error_sensor_N", "feedback_error_sensor_Nm",
         "feedback_error_computed_N", "feedback_error_computed_Nm"]
     for n in names:
         out[n] = worst(keys.get(n, []))
