@@ -90,6 +90,7 @@ add_library(ftlab_lib STATIC
   src/sim/batch.cc
   src/common/interrupt.cc
   src/tune/tune.cc
+  src/study/study.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
   src/plan/program.cc

@@ -59,6 +59,9 @@ ftlab_add_test(lib_tests
 ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)
 add_dependencies(cli_tests ftlab)
 
+ftlab_add_test(study_tests study/study_test.cc LIBS ftlab_lib)
+add_dependencies(study_tests ftlab)
+
 # Regression: every shipped scenario against its expect: bounds, through the CLI.
 # In the Release build also against the stored baselines (tests/baselines: every metric within
 # its tolerance), with a JUnit report; the ASan build (-O2, another rounding) checks bounds only.

@@ -35,6 +35,7 @@
 #include "render/renderer.h"
 #include "render/video.h"
 #include "sim/batch.h"
+#include "study/study.h"
 #include "common/interrupt.h"
 #include "tune/tune.h"
 #include "sim/runner.h"
@@ -82,14 +83,14 @@ double ParseNumber(const std::string& text) {
   return x;
 }
 
-// Runs scripts/plot_run.py on a run folder with a Python that has matplotlib (Debian's).
-int RunPlots(const std::string& run_dir) {
-  const char* script_env = std::getenv("FTLAB_PLOT_SCRIPT");
-  std::string script = script_env ? script_env : std::string(FTLAB_SOURCE_DIR) + "/scripts/plot_run.py";
+// Runs scripts/SCRIPT (or $ENV_OVERRIDE) on a folder with a Python that has matplotlib (Debian's).
+int RunPlotScript(const char* script_name, const char* env_override, const std::string& run_dir) {
+  const char* script_env = std::getenv(env_override);
+  std::string script = script_env ? script_env : std::string(FTLAB_SOURCE_DIR) + "/scripts/" + script_name;
   std::string python = "/usr/bin/python3";
   if (access(python.c_str(), X_OK) != 0) python = ftlab::FindProgram("python3");
   if (python.empty()) {
-    std::fprintf(stderr, "ftlab: --plots needs python3 with matplotlib (Debian: python3-matplotlib)\n");
+    std::fprintf(stderr, "ftlab: plots need python3 with matplotlib (Debian: python3-matplotlib)\n");
     return 2;
   }
   // Spawned and waited for with the interrupt flag polled (std::system would hold SIGINT and
@@ -258,7 +259,9 @@ struct Cli {
   std::vector<std::string> tune_keys;
   double tune_span = 16.0;
   std::vector<std::string> set_files;
-  CLI::App *run, *render, *validate, *orient, *ik, *check, *sweep, *tune;
+  std::string study_path;
+  bool no_figures = false;
+  CLI::App *run, *render, *validate, *orient, *ik, *check, *sweep, *tune, *study;
 
   Cli() {
     app.require_subcommand(1);
@@ -340,6 +343,19 @@ struct Cli {
     sweep->add_option("--out", out_dir, "Output folder (default: runs/<name>_sweep)");
     sweep->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
 
+    study = app.add_subcommand(
+        "study", "Run a study file: its operations' variants, study.csv, report.md, figures/");
+    study->add_option("study", study_path, "Study YAML file (studies/*.yaml)")->required();
+    study->add_option("--shard", shard_spec,
+                      "K/N: run only the K-th of N slices of every operation; writes "
+                      "DIR/parts/<operation>/part-K-of-N.json");
+    study->add_option("--merge", merge_dir,
+                      "Join DIR/parts/*/part-*-of-N.json into DIR's study.csv, report.md, figures/ "
+                      "(no runs)");
+    study->add_option("--out", out_dir, "Output folder (default: runs/<name>_study)");
+    study->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
+    study->add_flag("--no-figures", no_figures, "Skip figures/ (no Python needed)");
+
     tune = app.add_subcommand(
         "tune", "Search a loop's gain for no overshoot and fastest settling; write a scenario fragment");
     tune->add_option("scenario", tune_path, "Scenario YAML file")->required();
@@ -415,7 +431,7 @@ struct Cli {
                      Num(st.frames / std::max(st.total_s, 1e-9)) + " fps end to end)" +
                      (video ? ": video.mp4" : "") + (frames ? " frames/" : "");
         }
-        if (plots) plot_code = RunPlots(staging);
+        if (plots) plot_code = RunPlotScript("plot_run.py", "FTLAB_PLOT_SCRIPT", staging);
         if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
       };
     }
@@ -646,6 +662,83 @@ struct Cli {
     return worst;
   }
 
+  int StudyCommand() {
+    if (!merge_dir.empty() && (!shard_spec.empty() || !out_dir.empty())) {
+      throw ftlab::ScenarioError("study --merge DIR takes no --shard or --out (it writes into DIR)");
+    }
+    const ftlab::Study st = ftlab::LoadStudy(study_path);
+    const ftlab::Shard shard = shard_spec.empty() ? ftlab::Shard{} : ftlab::ParseShard(shard_spec);
+    const std::string dir = !merge_dir.empty() ? merge_dir
+                            : out_dir.empty()  ? "runs/" + st.name + "_study"
+                                               : out_dir;
+    // An unsharded study (or a merge) publishes one result set: its folder is held from now.
+    std::unique_ptr<ftlab::RunFolderTransaction> tx;
+    if (shard_spec.empty()) tx = std::make_unique<ftlab::RunFolderTransaction>(dir, "ftlab study " + study_path);
+    ftlab::StudyRows rows;
+    if (!merge_dir.empty()) {
+      rows = ftlab::MergeStudyParts(st, merge_dir);
+    } else {
+      long mine = 0;
+      for (const auto& op : st.operations) {
+        const size_t n = ftlab::SweepSize(op.axes);
+        if (n > static_cast<size_t>(shard.k - 1)) mine += static_cast<long>((n - shard.k + shard.n) / shard.n);
+      }
+      ftlab::Progress progress("study", mine);
+      rows = ftlab::RunStudy(st, jobs, shard, &progress);
+      progress.Done();
+      if (ftlab::InterruptRequested()) throw ftlab::Interrupted("study interrupted (no results written)");
+    }
+    // A variant that is bad input (a combination no single value shows): no results at all.
+    size_t failed = 0;
+    for (size_t o = 0; o < rows.size(); ++o) {
+      for (const auto& r : rows[o]) {
+        if (r.exit_code == 2) {
+          throw ftlab::ScenarioError(study_path + ": operation '" + st.operations[o].name +
+                                     "', variant " + std::to_string(r.index) + ": " + r.message);
+        }
+        if (r.exit_code != 0 && !(r.exit_code == 1 && r.message.empty())) ++failed;
+      }
+    }
+    if (!shard_spec.empty()) {
+      size_t n = 0;
+      for (size_t o = 0; o < rows.size(); ++o) {
+        const std::string parts = ftlab::StudyPartsDir(dir, st.operations[o].name);
+        ftlab::MakeDirectories(parts);
+        const auto& op = st.operations[o];
+        ftlab::WriteFileAtomic(parts + "/" + ftlab::SweepPartName(shard),
+                               ftlab::SweepPartJson(op.scenario, op.axes, op.sets, shard, rows[o]));
+        n += rows[o].size();
+      }
+      std::printf("results: %s/parts/*/%s (%zu of %zu variants; join the parts with ftlab study %s "
+                  "--merge %s)\n", dir.c_str(), ftlab::SweepPartName(shard).c_str(), n,
+                  ftlab::StudySize(st), study_path.c_str(), dir.c_str());
+      return 0;
+    }
+    const std::string& staging = tx->staging();
+    ftlab::WriteFileAtomic(staging + "/study.csv", ftlab::StudyCsv(st, rows));
+    ftlab::WriteFileAtomic(staging + "/report.md", ftlab::StudyReport(st, rows, !no_figures));
+    ftlab::WriteFileAtomic(staging + "/study.json", ftlab::StudySpecJson(st).dump(1) + "\n");
+    ftlab::WriteFileAtomic(staging + "/study.yaml", ftlab::ReadInputFile(study_path, ftlab::kMiB, "study"));
+    if (!no_figures && RunPlotScript("plot_study.py", "FTLAB_STUDY_PLOT_SCRIPT", staging) != 0) {
+      throw ftlab::IoError("plotting the study failed: no results published");
+    }
+    tx->Publish({{"kind", "study"}, {"name", st.name}, {"study_file", study_path},
+                 {"status", merge_dir.empty() ? "complete" : "merged"}});
+    bool all_hold = true;
+    for (size_t c = 0; c < st.claims.size(); ++c) {
+      const ftlab::ClaimOutcome out = ftlab::JudgeClaim(st, st.claims[c], rows);
+      all_hold = all_hold && out.holds();
+      std::printf("claim %zu %s: %zu of %zu variants meet every goal (%s)\n", c + 1,
+                  out.holds() ? "holds" : "does NOT hold", out.passing, out.variants,
+                  st.claims[c].statement.c_str());
+    }
+    size_t total = 0;
+    for (const auto& r : rows) total += r.size();
+    std::printf("results: %s/{report.md,study.csv%s} (%zu variants, %zu failed to run)\n", dir.c_str(),
+                no_figures ? "" : ",figures/", total, failed);
+    return all_hold && failed == 0 ? 0 : 1;
+  }
+
   int ValidateCommand() {
     for (const auto& p : validate_paths) {
       ftlab::Scenario s = ftlab::LoadScenario(p, sets);
@@ -727,6 +820,7 @@ int Main(int argc, char** argv) {
     if (*c.render) return c.RenderCommand();
     if (*c.check) return c.CheckCommand();
     if (*c.sweep) return c.SweepCommand();
+    if (*c.study) return c.StudyCommand();
     if (*c.validate) return c.ValidateCommand();
   } catch (const ftlab::Interrupted& e) {
     std::fprintf(stderr, "ftlab: %s\n", e.what());

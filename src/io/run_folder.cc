@@ -142,7 +142,9 @@ nlohmann::json ManifestFiles(const std::string& dir) {
 bool IsFtlabArtifact(const std::string& name) {
   static const char* kNames[] = {"timeseries.csv", "metrics.json", "scenario.yaml",
                                  "manifest.json",  "video.mp4",    "frames",
-                                 "plots",          "sweep.csv"};
+                                 "plots",          "sweep.csv",    "study.csv",
+                                 "report.md",      "study.json",   "study.yaml",
+                                 "figures"};
   for (const char* n : kNames) {
     if (name == n) return true;
   }

@@ -517,10 +517,6 @@ double LoadEvent::Shape(double t) const {
   return std::clamp(std::min(up, down), 0.0, 1.0);
 }
 
-namespace {
-
-// Reads and parses a YAML file (`what` names it in errors: "scenario", "overrides"): text only,
-// within the size/nesting guard, syntax errors as file:line:col.
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
   std::string s;
   try {
@@ -541,6 +537,8 @@ YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
     throw ScenarioError(path + ": cannot parse YAML: " + e.msg);
   }
 }
+
+namespace {
 
 // Entry k of `phases:` (`last`: the final one), starting at *t_phase (advanced by its
 // duration); `resolved` is the whole resolved scenario.
@@ -756,10 +754,11 @@ RenderSpec ReadRender(MapReader& top) {
   return rs;
 }
 
-// expect: bounds on known metrics (an unknown one is refused with the nearest name).
-std::vector<Bound> ReadExpect(MapReader& top) {
+}  // namespace
+
+std::vector<Bound> ReadBounds(MapReader& parent, const std::string& key) {
   std::vector<Bound> expect;
-  MapReader e = top.Map("expect", true);
+  MapReader e = parent.Map(key, true);
   for (const std::string& metric : e.Keys()) {
     if (!IsKnownMetric(metric)) {
       std::string hint;
@@ -784,7 +783,6 @@ std::vector<Bound> ReadExpect(MapReader& top) {
   return expect;
 }
 
-}  // namespace
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   auto ctx = std::make_shared<ReadContext>();
@@ -859,7 +857,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   s.render = ReadRender(top);
 
-  s.expect = ReadExpect(top);
+  s.expect = ReadBounds(top, "expect");
   top.Done();
   s.resolved = resolved;
   return s;

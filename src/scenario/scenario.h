@@ -219,6 +219,14 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 /// as --set overrides "key=value" in file order. Throws ScenarioError naming the file.
 std::vector<std::string> ReadOverridesFile(const std::string& path);
 
+/// Reads and parses a YAML file (`what` names it in errors: "scenario", "study"): text only,
+/// within the size and nesting guard, syntax errors as file:line:col. Throws ScenarioError.
+YAML::Node LoadYamlFile(const std::string& path, const std::string& what);
+
+/// Bounds on known metrics under `key` of `parent` ({metric: {min, max}}, absent = none), as
+/// `expect:` takes them: an unknown metric is refused with the nearest name.
+std::vector<Bound> ReadBounds(MapReader& parent, const std::string& key);
+
 /// The resolved scenario as YAML text.
 std::string ResolvedYaml(const Scenario& s);
 

@@ -114,6 +114,13 @@ YAML::Node MapReader::Get(const std::string& key) const {
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
+YAML::Node MapReader::Raw(const std::string& key) {
+  used_.push_back(key);
+  const YAML::Node v = Get(key);
+  if (v.IsDefined()) resolved_[key] = YAML::Clone(v);
+  return v;
+}
+
 bool MapReader::Has(const std::string& key) const {
   const YAML::Node v = Get(key);
   return v.IsDefined() && !v.IsNull();

@@ -75,12 +75,18 @@ class MapReader {
   MapReader Map(const std::string& key, bool optional_map = false);
   /// A list of maps (absent = empty unless required).
   std::vector<MapReader> MapList(const std::string& key, bool required);
+  /// The raw value of `key` (undefined if absent) for data of any shape (a study's `set:` values
+  /// and axis values), marked used and copied as given into the resolved map.
+  YAML::Node Raw(const std::string& key);
   /// Keys of this map in document order (for maps whose keys are data, e.g. `expect:`).
   std::vector<std::string> Keys() const;
 
   /// Errors on the first unused key, suggesting the nearest of the used/known keys.
   void Done(const std::vector<std::string>& also_valid = {});
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  /// Fails at the place of `at` (e.g. an element of key's list), naming key's path.
+  [[noreturn]] void FailAt(const std::string& key, const YAML::Node& at,
+                           const std::string& message) const;
 
   const std::string& path() const { return path_; }
   std::string KeyPath(const std::string& key) const;
@@ -92,8 +98,6 @@ class MapReader {
 
  private:
   YAML::Node Get(const std::string& key) const;  // undefined node if absent
-  [[noreturn]] void FailAt(const std::string& key, const YAML::Node& at,
-                           const std::string& message) const;
   [[noreturn]] void Missing(const std::string& key, const std::string& expected) const;
   double ToNumber(const std::string& key, const YAML::Node& v, const Range& range) const;
 

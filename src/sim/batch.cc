@@ -184,10 +184,9 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
 }
 
 namespace {
-
 constexpr const char* kPartFormat = "ftlab-sweep-part/1";
+}  // namespace
 
-// FNV-1a over the scenario file's bytes, the axes and the overrides: parts of one sweep agree.
 std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
                              const std::vector<std::string>& sets) {
   std::string text = ReadInputFile(file, kMiB, "scenario");
@@ -202,8 +201,6 @@ std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxi
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
-
-}  // namespace
 
 std::string SweepPartName(const Shard& shard) {
   return "part-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".json";
@@ -258,6 +255,7 @@ SweepTable MergeSweepParts(const std::string& dir) {
       const int k = doc.at("shard").at(0).get<int>(), nn = doc.at("shard").at(1).get<int>();
       if (fingerprint.empty()) {
         fingerprint = doc.at("fingerprint").get<std::string>();
+        t.fingerprint = fingerprint;
         n = nn;
         total = doc.at("total").get<size_t>();
         t.scenario = doc.at("scenario").get<std::string>();

@@ -73,6 +73,9 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
 std::string SweepPartJson(const std::string& file, const std::vector<SweepAxis>& axes,
                           const std::vector<std::string>& sets, const Shard& shard,
                           const std::vector<SweepRow>& rows);
+/// FNV-1a over the scenario file's bytes, the axes and the overrides: parts of one sweep agree.
+std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
+                             const std::vector<std::string>& sets);
 /// File name of a part: "part-K-of-N.json".
 std::string SweepPartName(const Shard& shard);
 
@@ -80,6 +83,7 @@ struct SweepTable {
   std::vector<SweepAxis> axes;
   std::vector<SweepRow> rows;  ///< the whole product, in order
   std::string scenario;
+  std::string fingerprint;  ///< SweepFingerprint of the parts
 };
 /// Joins the part-*-of-*.json files in `dir`. Throws ScenarioError naming the file when parts
 /// belong to different sweeps, one of N is missing or doubled, or a variant is missing.

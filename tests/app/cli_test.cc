@@ -100,12 +100,19 @@ TEST(Cli, AForcePhaseThatNeverTouchesFailsNamingTheClosestApproach) {
 TEST(Cli, EveryExecutableAndScriptAnswersHelp) {
   const std::string bin = fs::path(FTLAB_BINARY).parent_path().string();
   std::vector<std::string> commands = {
-      "'" + std::string(FTLAB_BINARY) + "' --help", "bash scripts/run.sh --help",
-      "bash scripts/setup.sh --help", "bash scripts/test.sh --help",
-      "bash scripts/test_sanitize.sh -h", "bash scripts/long_run_rss.sh --help",
-      "bash scripts/sweep_slurm.sh --help", "/usr/bin/python3 scripts/plot_run.py --help",
+      "'" + std::string(FTLAB_BINARY) + "' --help", "bash scripts/test_sanitize.sh -h",
       "/usr/bin/python3 tests/recompute/recompute_metrics.py --help",
       "bash tests/slurm/slurm_sweep_test.sh --help"};
+  // Every script in scripts/, whatever its name: a new one cannot be left out.
+  std::vector<std::string> scripts;
+  for (const auto& e : fs::directory_iterator(test::SourcePath("scripts"))) {
+    const std::string name = e.path().filename().string(), ext = e.path().extension().string();
+    if (ext == ".sh") scripts.push_back("bash scripts/" + name + " --help");
+    if (ext == ".py") scripts.push_back("/usr/bin/python3 scripts/" + name + " --help");
+  }
+  std::sort(scripts.begin(), scripts.end());
+  EXPECT_GE(scripts.size(), 9u);
+  commands.insert(commands.end(), scripts.begin(), scripts.end());
   if (fs::exists(bin + "/python/ftlab")) {  // the Python package (not in the ASan build)
     for (const char* py : {"examples/python/pi_force_law.py", "bench/python_law_bench.py"}) {
       commands.push_back("PYTHONPATH='" + bin + "/python' /usr/bin/python3 " + py + " --help");
