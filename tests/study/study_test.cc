@@ -172,6 +172,41 @@ TEST(StudyLoad, BadInputIsOneLineNamingFileKeyAndExpectation) {
   }
 }
 
+// Files that are no study at all: the same guards as scenario files (shared reader).
+TEST(StudyLoad, NonStudyFilesAreOneLine) {
+  const std::string dir = test::TempDir("nonstudy");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"- a\n- b\n", "expected a YAML map of study keys"},
+      {std::string("name: x\0\n", 9), "not a text file (contains NUL bytes)"},
+      {"name: [unclosed\n", "YAML syntax error"},
+      {"name: x\n", "operations: missing; expected a list"},
+      {"name: x\noperations: []\n", "operations: expected at least one entry"},
+  };
+  int n = 0;
+  for (const auto& [text, expect] : cases) {
+    const std::string f = test::WriteFile(dir + "/f" + std::to_string(n++) + ".yaml", text);
+    try {
+      LoadStudy(f);
+      ADD_FAILURE() << "loaded: " << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(LoadStudy(dir + "/no_such.yaml"), ScenarioError);
+}
+
+// Every shipped study loads (its scenarios, sets and axis values included).
+TEST(StudyLoad, EveryShippedStudyLoads) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(test::SourcePath("studies"))) {
+    if (e.path().extension() != ".yaml") continue;
+    const Study st = LoadStudy(e.path().string());
+    EXPECT_FALSE(st.operations.empty()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
 // The claim's verdict, worst case, nulls and failed runs, on rows made by hand.
 TEST(StudyClaims, JudgedOnHandMadeRows) {
   Study st;
