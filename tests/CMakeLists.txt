@@ -62,6 +62,9 @@ add_dependencies(cli_tests ftlab)
 ftlab_add_test(study_tests study/study_test.cc LIBS ftlab_lib)
 add_dependencies(study_tests ftlab)
 
+ftlab_add_test(plant_tests sim/plant_test.cc LIBS ftlab_lib)
+add_dependencies(plant_tests ftlab)
+
 # Regression: every shipped scenario against its expect: bounds, through the CLI.
 # In the Release build also against the stored baselines (tests/baselines: every metric within
 # its tolerance), with a JUnit report; the ASan build (-O2, another rounding) checks bounds only.

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "model/arm_model.h"
 
@@ -47,6 +50,49 @@ inline std::string WriteFile(const std::string& path, const std::string& text) {
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// A CSV file as rows of header -> cell (cells in double quotes may hold commas; "" is a quote).
+inline std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path) {
+  std::stringstream in(ReadFile(path));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string cell;
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"', ++i;
+      } else if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        out.push_back(cell), cell.clear();
+      } else {
+        cell += c;
+      }
+    }
+    out.push_back(cell);
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> r;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+/// A numeric column of a time series (header name with its unit, e.g. "tau_act1[N*m]").
+inline std::vector<double> CsvColumn(const std::vector<std::map<std::string, std::string>>& rows,
+                                     const std::string& name) {
+  std::vector<double> out;
+  for (const auto& r : rows) out.push_back(std::stod(r.at(name)));
+  return out;
 }
 
 struct CommandResult {

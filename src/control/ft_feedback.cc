@@ -1,5 +1,7 @@
 #include "control/ft_feedback.h"
 
+#include <Eigen/Geometry>
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
@@ -55,8 +57,17 @@ FtSensorModel::FtSensorModel(const FtSensorSpec& spec) : spec_(spec), rng_(spec.
 
 Wrench FtSensorModel::Measure(const Wrench& raw, double t, double dt) {
   Wrench x = raw;
-  x.f += spec_.force_bias;
-  x.t += spec_.torque_bias;
+  if (!spec_.misalignment.isZero(0) || spec_.scale_error_pct != 0) {
+    // The sensing axes are turned by the misalignment and scaled by the gain error.
+    const double angle = spec_.misalignment.norm();
+    const Mat3 R = angle > 0 ? Mat3(Eigen::AngleAxisd(angle, spec_.misalignment / angle))
+                             : Mat3::Identity();
+    const double gain = 1.0 + 0.01 * spec_.scale_error_pct;
+    x.f = gain * (R.transpose() * raw.f);
+    x.t = gain * (R.transpose() * raw.t);
+  }
+  x.f += spec_.force_bias + t * spec_.force_drift;
+  x.t += spec_.torque_bias + t * spec_.torque_drift;
   for (int i = 0; i < 3; ++i) {
     if (spec_.force_noise > 0) x.f[i] += spec_.force_noise * normal_(rng_);
     if (spec_.torque_noise > 0) x.t[i] += spec_.torque_noise * normal_(rng_);

@@ -63,6 +63,11 @@ struct FtSensorSpec {
   double filter_time_constant = 0.0;  ///< s, first-order low-pass (0 = none)
   double sample_time = 0.0;         ///< s, sample-and-hold (0 = every controller sample)
   uint64_t seed = 1;                ///< noise is deterministic
+  Vec3 force_drift = Vec3::Zero();   ///< N/s: the bias grows linearly with the run's time
+  Vec3 torque_drift = Vec3::Zero();  ///< N*m/s
+  double scale_error_pct = 0.0;      ///< gain error of every axis: reading = (1 + e) value
+  Vec3 misalignment = Vec3::Zero();  ///< rad: rotation vector of the sensing axes against the
+                                     ///< mounting frame the controller assumes
   /// Rated range per axis of the raw reading (a sensor of the ATI Axia80 / Robotiq FT 300 class);
   /// a run whose sensor load exceeds it stops as an overload (0 = no check).
   double force_range = 500.0;       ///< N

@@ -39,7 +39,11 @@ CurrentLoopGains CurrentLoopGains::ForBandwidth(const MotorParams& m, double ban
 }
 
 TorqueDrive::TorqueDrive(const MotorParams& motor, const CurrentLoopGains& gains)
-    : motor_(motor), gains_(gains) {}
+    : TorqueDrive(motor, gains, motor.JointTorquePerAmp()) {}
+
+TorqueDrive::TorqueDrive(const MotorParams& motor, const CurrentLoopGains& gains,
+                         double nominal_torque_per_amp)
+    : motor_(motor), gains_(gains), nominal_per_amp_(nominal_torque_per_amp) {}
 
 void TorqueDrive::Integrate(double u, double joint_speed, double h) {
   // L di/dt = u - R i - k_e N w: exact over h with u and w constant.
@@ -52,7 +56,7 @@ void TorqueDrive::Integrate(double u, double joint_speed, double h) {
 }
 
 void TorqueDrive::Step(double tau_ref, double joint_speed, double dt) {
-  const double i_ref = std::clamp(tau_ref / motor_.JointTorquePerAmp(), -motor_.current_max,
+  const double i_ref = std::clamp(tau_ref / nominal_per_amp_, -motor_.current_max,
                                   motor_.current_max);
   const double T = gains_.period;
   double left = dt;
@@ -74,7 +78,7 @@ void TorqueDrive::Step(double tau_ref, double joint_speed, double dt) {
 }
 
 void TorqueDrive::Preset(double tau) {
-  i_ = std::clamp(tau / motor_.JointTorquePerAmp(), -motor_.current_max, motor_.current_max);
+  i_ = std::clamp(tau / nominal_per_amp_, -motor_.current_max, motor_.current_max);
   u_ = motor_.resistance * i_;
   integral_ = gains_.ki > 0 ? u_ / gains_.ki : 0.0;
   phase_ = 0.0;

@@ -50,6 +50,10 @@ class TorqueDrive {
  public:
   TorqueDrive() = default;
   TorqueDrive(const MotorParams& motor, const CurrentLoopGains& gains);
+  /// A drive whose motor differs from the one its controller assumes: the current reference is
+  /// tau*/(k_t N) with the controller's `nominal_torque_per_amp` (N*m/A at the joint), while the
+  /// motor delivers its own k_t N i.
+  TorqueDrive(const MotorParams& motor, const CurrentLoopGains& gains, double nominal_torque_per_amp);
 
   /// Advances the drive by `dt` seconds (a whole number of current-loop periods, or less) with
   /// the joint speed `joint_speed` (rad/s, from MuJoCo) held constant. Each period: PI sample
@@ -62,6 +66,8 @@ class TorqueDrive {
   double current() const { return i_; }          ///< A
   double voltage() const { return u_; }          ///< V, last applied
   double torque() const { return motor_.JointTorquePerAmp() * i_; }  ///< N*m at the joint
+  /// The joint torque the controller infers from the measured current: nominal k_t N i.
+  double torque_estimate() const { return nominal_per_amp_ * i_; }
   const MotorParams& motor() const { return motor_; }
   void Reset() { i_ = u_ = integral_ = 0.0; }
   /// Steady state delivering joint torque `tau` at rest (the drive already holds the arm when a
@@ -73,6 +79,7 @@ class TorqueDrive {
 
   MotorParams motor_;
   CurrentLoopGains gains_;
+  double nominal_per_amp_ = 0.0;  // the controller's k_t N
   double i_ = 0.0, u_ = 0.0, integral_ = 0.0;
   double phase_ = 0.0;  // time left until the next PI sample, s
   double decay_h_ = -1.0, decay_ = 0.0;  // exp(-h R / L) for the last step h

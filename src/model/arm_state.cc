@@ -10,12 +10,14 @@ Mat3 SiteRotation(const mjData* d, int site) {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
 }
 
-void SenseArm(const ArmModel& arm, const mjData* d, ArmState* s) {
+void SenseArm(const ArmModel& arm, const mjData* d, ArmState* s) { SenseArm(arm, d, d, s); }
+
+void SenseArm(const ArmModel& arm, const mjData* d, const mjData* model_data, ArmState* s) {
   s->t = d->time;
   for (int i = 0; i < kArmDof; ++i) {
     s->q[i] = d->qpos[arm.qpos_adr(i)];
     s->qd[i] = d->qvel[arm.dof_adr(i)];
-    s->bias[i] = d->qfrc_bias[arm.dof_adr(i)];
+    s->bias[i] = model_data->qfrc_bias[arm.dof_adr(i)];
   }
   const Mat3 R_WB = BodyRotation(d, arm.base_body());
   const Vec3 p_WB = Eigen::Map<const Vec3>(d->xpos + 3 * arm.base_body());
@@ -33,7 +35,7 @@ void SenseArm(const ArmModel& arm, const mjData* d, ArmState* s) {
   }
   const mjModel* m = arm.model();
   s->full_m.resize(static_cast<size_t>(m->nv) * m->nv);
-  mj_fullM(m, s->full_m.data(), d->qM);
+  mj_fullM(m, s->full_m.data(), model_data->qM);
   for (int r = 0; r < kArmDof; ++r) {
     for (int c = 0; c < kArmDof; ++c) {
       s->M(r, c) = s->full_m[static_cast<size_t>(arm.dof_adr(r)) * m->nv + arm.dof_adr(c)];

@@ -27,6 +27,9 @@ struct ArmState {
 /// the FT sensor values are those of the last acceleration stage (one physics step old after
 /// mj_step1). No allocation.
 void SenseArm(const ArmModel& arm, const mjData* d, ArmState* state);
+/// The same, with the dynamics terms (M, bias) from `model_data`: the controller's own model's
+/// data at the same joint state (`d` is the plant's: joints, poses and the sensor reading).
+void SenseArm(const ArmModel& arm, const mjData* d, const mjData* model_data, ArmState* state);
 
 /// Rotation of body `body` in the world, from d->xmat.
 Mat3 BodyRotation(const mjData* d, int body);

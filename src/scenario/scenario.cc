@@ -403,8 +403,69 @@ FtSensorSpec ReadSensor(MapReader& m) {
   s.seed = static_cast<uint64_t>(m.Integer("seed", 1, Range::Count(0, 2e9)));
   s.force_range = m.Number("force_range", 500.0, Range::NonNegative());
   s.torque_range = m.Number("torque_range", 50.0, Range::NonNegative());
+  s.force_drift = ReadVec3(m, "force_drift", s.force_drift);
+  s.torque_drift = ReadVec3(m, "torque_drift", s.torque_drift);
+  s.scale_error_pct = m.Number("scale_error_pct", 0.0, Range::Closed(-50, 50));
+  const Vec3 mis_deg = ReadVec3(m, "misalignment_deg", Vec3::Zero());
+  if (mis_deg.norm() > 30) m.Fail("misalignment_deg", "expected a rotation of at most 30 deg");
+  s.misalignment = mis_deg * (M_PI / 180.0);
   m.Done();
   return s;
+}
+
+// plant: how the simulated robot differs from the controller's model (see PlantSpec).
+PlantSpec ReadPlant(MapReader& top) {
+  PlantSpec p;
+  p.separate_model = top.Has("plant");
+  MapReader r = top.Map("plant", true);
+  // A per-joint list of 6, or one number for all six.
+  auto six = [&](MapReader& m, const std::string& key, const Range& range) {
+    if (m.Has(key) && !m.IsMap(key)) {
+      const YAML::Node v = m.Raw(key);
+      if (v.IsScalar()) {
+        double x = 0;
+        try {
+          x = v.as<double>();
+        } catch (const YAML::Exception&) {
+          m.FailAt(key, v, "expected a number or a list of 6 numbers, got '" + v.Scalar() + "'");
+        }
+        if (!std::isfinite(x) || !range.Contains(x)) {
+          m.FailAt(key, v, "expected " + range.Describe() + ", got " + v.Scalar());
+        }
+        return Vec6(Vec6::Constant(x));
+      }
+    }
+    return Vec6(m.Vector(key, 6, Eigen::VectorXd(Vec6::Zero()), range));
+  };
+  {
+    MapReader t = r.Map("tool", true);
+    p.tool_mass_error_pct = t.Number("mass_error_pct", 0.0, Range{-90, 1000});
+    p.tool_inertia_error_pct = t.Number("inertia_error_pct", 0.0, Range{-90, 1000});
+    p.tool_com_offset = ReadVec3(t, "com_offset", Vec3::Zero());
+    if (p.tool_com_offset.norm() > 0.5) t.Fail("com_offset", "expected an offset of at most 0.5 m");
+    t.Done();
+  }
+  p.link_mass_error_pct = six(r, "link_mass_error_pct", Range{-90, 1000});
+  {
+    MapReader f = r.Map("joint_friction", true);
+    p.coulomb_friction = six(f, "coulomb", Range{0, 1000});
+    p.viscous_friction = six(f, "viscous", Range{0, 1000});
+    f.Done();
+  }
+  {
+    MapReader m = r.Map("motor", true);
+    p.torque_constant_error_pct = six(m, "torque_constant_error_pct", Range{-90, 1000});
+    p.resistance_error_pct = six(m, "resistance_error_pct", Range{-90, 1000});
+    m.Done();
+  }
+  {
+    MapReader d = r.Map("delay", true);
+    p.measurement_delay = d.Integer("measurement", 0, Range::Count(0, 100));
+    p.actuation_delay = d.Integer("actuation", 0, Range::Count(0, 100));
+    d.Done();
+  }
+  r.Done();
+  return p;
 }
 
 DriveSpec ReadDrives(MapReader& d) {
@@ -508,6 +569,13 @@ void CheckYamlShape(const std::string& path, const std::string& text) {
 }
 
 }  // namespace
+
+bool PlantSpec::Perturbs() const {
+  return tool_mass_error_pct != 0 || tool_inertia_error_pct != 0 || !tool_com_offset.isZero(0) ||
+         !link_mass_error_pct.isZero(0) || !coulomb_friction.isZero(0) ||
+         !viscous_friction.isZero(0) || !torque_constant_error_pct.isZero(0) ||
+         !resistance_error_pct.isZero(0) || measurement_delay > 0 || actuation_delay > 0;
+}
 
 double LoadEvent::Shape(double t) const {
   if (t < start || t >= start + duration) return 0.0;
@@ -844,6 +912,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   {
     MapReader m = top.Map("sensor", true);
     s.sensor = ReadSensor(m);
+  }
+  s.plant = ReadPlant(top);
+  if (s.plant.torque_constant_error_pct != Vec6::Zero() || s.plant.resistance_error_pct != Vec6::Zero()) {
+    if (!s.drives.dc_motor) {
+      top.Fail("plant", "motor errors need DC-motor drives (drives.model: dc_motor)");
+    }
   }
   s.fixture = top.String("fixture", std::string());
   ReadEnvironment(top, &s);

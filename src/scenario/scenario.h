@@ -155,6 +155,26 @@ struct DriveSpec {
   double current_loop_period = 1e-4;  ///< s
 };
 
+/// `plant:` - how the simulated robot differs from the controller's model. With the section the
+/// controller computes its dynamics terms (M, gravity and Coriolis, passive torques, the tool's
+/// weight and centre of mass) from its own copy of the nominal model and data, never from the
+/// plant's; the plant alone carries the errors below.
+struct PlantSpec {
+  bool separate_model = false;       ///< the section is present
+  double tool_mass_error_pct = 0.0;  ///< the tool's (payload's) mass: plant = (1 + e) nominal
+  double tool_inertia_error_pct = 0.0;
+  Vec3 tool_com_offset = Vec3::Zero();  ///< m, shift of its centre of mass in its body frame
+  Vec6 link_mass_error_pct = Vec6::Zero();  ///< per arm link (mass and inertia scaled alike)
+  Vec6 coulomb_friction = Vec6::Zero();     ///< N*m, dry friction added to each joint (MuJoCo
+                                            ///< frictionloss: stiction included)
+  Vec6 viscous_friction = Vec6::Zero();     ///< N*m*s/rad, added to each joint's damping
+  Vec6 torque_constant_error_pct = Vec6::Zero();  ///< motor k_t: plant = (1 + e) nominal
+  Vec6 resistance_error_pct = Vec6::Zero();       ///< motor R: plant = (1 + e) nominal
+  int measurement_delay = 0;  ///< controller samples: the controller sees sample k - n
+  int actuation_delay = 0;    ///< controller samples: a command acts from sample k + n
+  bool Perturbs() const;      ///< any perturbation (else the plant equals the model)
+};
+
 /// An external wrench on the tool via xfrc_applied: value(t) = shape(t) * (force, torque).
 struct LoadEvent {
   enum class Frame { kWorld, kBase, kTool };
@@ -196,6 +216,7 @@ struct Scenario {
   std::vector<LoadEvent> loads;
   DriveSpec drives;
   FtSensorSpec sensor;         ///< realism of the FT sensor (`sensor:`)
+  PlantSpec plant;             ///< `plant:`
   std::string fixture;         ///< equality (weld) engaged from the start ("" = none)
   /// s: solref time constant given to every geom and equality of the model (the environment's
   /// stiffness); nullopt = as in the MJCF.

@@ -6,14 +6,23 @@
 
 namespace ftlab {
 
-DriveStage::DriveStage(const DriveSpec& spec, const ArmModel& arm)
+DriveStage::DriveStage(const DriveSpec& spec, const ArmModel& arm, const PlantSpec& plant)
     : arm_(arm), dc_motor_(spec.dc_motor) {
   for (int i = 0; i < kArmDof; ++i) {
-    const MotorParams& mp = spec.motors[i];
-    drives_[i] = TorqueDrive(mp, CurrentLoopGains::ForBandwidth(mp, spec.current_bandwidth,
-                                                                spec.current_loop_period));
+    const MotorParams& nominal = spec.motors[i];
+    MotorParams actual = nominal;
+    actual.torque_constant *= 1.0 + 0.01 * plant.torque_constant_error_pct[i];
+    actual.back_emf *= 1.0 + 0.01 * plant.torque_constant_error_pct[i];  // k_e = k_t in SI
+    actual.resistance *= 1.0 + 0.01 * plant.resistance_error_pct[i];
+    // The current loop is designed on the nominal motor.
+    drives_[i] = TorqueDrive(actual,
+                             CurrentLoopGains::ForBandwidth(nominal, spec.current_bandwidth,
+                                                            spec.current_loop_period),
+                             nominal.JointTorquePerAmp());
   }
 }
+
+
 
 void DriveStage::Preset(const Vec6& tau, mjData* d) {
   for (int i = 0; i < kArmDof; ++i) {
@@ -21,6 +30,7 @@ void DriveStage::Preset(const Vec6& tau, mjData* d) {
     d->ctrl[arm_.actuator(i)] = tau_act_[i] / arm_.gear(i);
     drives_[i].Preset(tau_act_[i]);
   }
+  tau_est_ = tau_act_;  // the preset is the command the drives hold
 }
 
 void DriveStage::Step(const Vec6& tau_cmd, mjData* d, double dt) {
@@ -28,10 +38,11 @@ void DriveStage::Step(const Vec6& tau_cmd, mjData* d, double dt) {
     if (dc_motor_) {
       drives_[i].Step(tau_cmd[i], d->qvel[arm_.dof_adr(i)], dt);
       tau_act_[i] = drives_[i].torque();
+      tau_est_[i] = drives_[i].torque_estimate();
       current_peak_[i] = std::max(current_peak_[i], std::abs(drives_[i].current()));
       voltage_peak_[i] = std::max(voltage_peak_[i], std::abs(drives_[i].voltage()));
     } else {
-      tau_act_[i] = tau_cmd[i];
+      tau_act_[i] = tau_est_[i] = tau_cmd[i];
     }
     d->ctrl[arm_.actuator(i)] = tau_act_[i] / arm_.gear(i);
   }

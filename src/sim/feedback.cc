@@ -5,8 +5,9 @@ namespace ftlab {
 FeedbackStage::FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bool weld_fixture)
     : arm_(arm), weld_fixture_(weld_fixture), sensor_model_(sensor) {}
 
-void FeedbackStage::Compute(const mjModel* m, mjData* d, const ArmState& state,
-                            const Vec6& tau_act, double t, double dt, FtFeedback* fb) {
+void FeedbackStage::Compute(const mjModel* m, mjData* d, const mjData* model_d,
+                            const ArmState& state, const Vec6& tau_act,
+                            const Vec6& joint_friction, double t, double dt, FtFeedback* fb) {
   const Mat3 R_WB = BodyRotation(d, arm_.base_body());
   scratch_.resize(7 * static_cast<size_t>(m->nv));
   mjtNum* jp = scratch_.data();
@@ -21,8 +22,13 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const ArmState& state,
   fb->twist = fb->J * state.qd;
   const Mat3 R_WS = SiteRotation(d, arm_.ft_site());
   const Vec3 p_WS(d->site_xpos + 3 * arm_.ft_site()), p_WT(d->site_xpos + 3 * arm_.tcp_site());
-  const Vec3 c_W(d->subtree_com + 3 * arm_.ft_body()), g_W(m->opt.gravity);
+  // The tool's mass and centre of mass: the plant's for the physics of the reading, the
+  // controller's model's for its compensation (the same without `plant:`).
+  const Vec3 g_W(m->opt.gravity);
+  const Vec3 c_W(model_d->subtree_com + 3 * arm_.ft_body());
   const double mass = arm_.tool_mass();
+  const Vec3 c_W_plant(d->subtree_com + 3 * arm_.ft_body());
+  const double mass_plant = arm_.ft_body() >= 0 ? m->body_subtreemass[arm_.ft_body()] : 0.0;
   // Ground truth from the equations of motion: the generalized constraint force that produced
   // the last step's acceleration, M qacc - qfrc_smooth (contacts, fixture), is J^T W_env; the
   // tool's wrench on the environment is -J^-T of it. (d->qfrc_constraint and the site sensors are
@@ -32,13 +38,14 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const ArmState& state,
   for (int i = 0; i < kArmDof; ++i) {
     Q_c[i] = -(Mqacc[arm_.dof_adr(i)] - d->qfrc_smooth[arm_.dof_adr(i)]);
   }
+  if (!joint_friction.isZero(0)) Q_c += joint_friction;  // the joints' own, not the environment's
   const WrenchMap eq12(fb->J);
   fb->truth = eq12.Exact(Q_c);
   // Sensor path: MuJoCo's site sensors, or with a weld fixture the reading the physics implies.
   Wrench raw{state.f_S, state.tau_S};
   if (weld_fixture_) {
     const Wrench truth_W{R_WB * fb->truth.f, R_WB * fb->truth.t};
-    SensorFromToolWrench(truth_W, R_WS, p_WS, p_WT, c_W, mass, g_W, &raw.f, &raw.t);
+    SensorFromToolWrench(truth_W, R_WS, p_WS, p_WT, c_W_plant, mass_plant, g_W, &raw.f, &raw.t);
   }
   fb->raw = raw;
   const Wrench meas = sensor_model_.Measure(raw, t, dt);
@@ -48,7 +55,7 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const ArmState& state,
   // Coriolis torques and plus its passive (damping) torques, balance J^T W.
   Vec6 Q_r;
   for (int i = 0; i < kArmDof; ++i) {
-    Q_r[i] = tau_act[i] + d->qfrc_passive[arm_.dof_adr(i)] - state.bias[i];
+    Q_r[i] = tau_act[i] + model_d->qfrc_passive[arm_.dof_adr(i)] - state.bias[i];
   }
   fb->computed = eq12.Damped(Q_r);
 }

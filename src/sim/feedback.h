@@ -34,7 +34,17 @@ class FeedbackStage {
   /// Fills `fb` at controller time t (s); dt is the controller period (s) for the sensor's
   /// filter. No allocation after the first call.
   void Compute(const mjModel* m, mjData* d, const ArmState& state, const Vec6& tau_act, double t,
-               double dt, FtFeedback* fb);
+               double dt, FtFeedback* fb) {
+    Compute(m, d, d, state, tau_act, Vec6::Zero(), t, dt, fb);
+  }
+  /// The same with the controller's own model data `model_d` (at the plant's joint state): the
+  /// tool's centre of mass and the passive torques the compensation and eq. 12 use come from it,
+  /// the ground truth and the sensor's physics from the plant (m, d). `joint_friction` (N*m) is
+  /// the arm joints' dry friction of the last step (MuJoCo's frictionloss rows), which the
+  /// constraint force holds beside the environment's and the ground truth leaves out.
+  void Compute(const mjModel* m, mjData* d, const mjData* model_d, const ArmState& state,
+               const Vec6& tau_act, const Vec6& joint_friction, double t, double dt,
+               FtFeedback* fb);
   bool synthesised_sensor() const { return weld_fixture_; }
 
  private:

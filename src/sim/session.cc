@@ -68,6 +68,30 @@ MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) 
   return model;
 }
 
+void ApplyPlant(const PlantSpec& plant, const ArmModel& arm, mjModel* m, mjData* d) {
+  auto scale_body = [&](int b, double mass_pct, double inertia_pct) {
+    m->body_mass[b] *= 1.0 + 0.01 * mass_pct;
+    for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= 1.0 + 0.01 * inertia_pct;
+  };
+  // The tool: every body of the FT body's subtree (the payload beyond the sensor).
+  if (arm.ft_body() >= 0) {
+    for (int b = 0; b < m->nbody; ++b) {
+      int a = b;
+      while (a > 0 && a != arm.ft_body()) a = m->body_parentid[a];
+      if (a != arm.ft_body()) continue;
+      scale_body(b, plant.tool_mass_error_pct, plant.tool_inertia_error_pct);
+      for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += plant.tool_com_offset[k];
+    }
+  }
+  for (int i = 0; i < kArmDof; ++i) {
+    const int b = m->jnt_bodyid[arm.joint(i)];
+    scale_body(b, plant.link_mass_error_pct[i], plant.link_mass_error_pct[i]);
+    m->dof_frictionloss[arm.dof_adr(i)] += plant.coulomb_friction[i];
+    m->dof_damping[arm.dof_adr(i)] += plant.viscous_friction[i];
+  }
+  mj_setConst(m, d);  // subtree masses and the constraint solver's weights of the new masses
+}
+
 RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
   RunMetricsSetup m;
   m.ts = s.controller_period;
@@ -121,12 +145,25 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
       data_(mj_makeData(model_.get())),
       m_(model_.get()),
       d_(data_.get()),
-      drives_(s.drives, plan.arm),
+      mc_(m_),
+      dc_(d_),
+      drives_(s.drives, plan.arm, s.plant),
       loads_(s.loads, plan.arm, model_.get(), s.timestep),
       feedback_(plan.arm, s.sensor, !s.fixture.empty()),
       contacts_(plan.arm, model_.get()),
       metrics_(MakeMetricsSetup(s, plan)) {
   InstallMujocoHandlers();
+  if (s.plant.separate_model) {
+    // The controller keeps the nominal model; the plant takes the perturbations.
+    ctrl_model_.reset(mj_copyModel(nullptr, m_));
+    ctrl_data_.reset(mj_makeData(ctrl_model_.get()));
+    mc_ = ctrl_model_.get();
+    dc_ = ctrl_data_.get();
+    ApplyPlant(s.plant, arm_, model_.get(), d_);
+  }
+  for (int i = 0; i < kArmDof; ++i) joint_friction_ = joint_friction_ || m_->dof_frictionloss[arm_.dof_adr(i)] > 0;
+  state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
+  fb_ring_.assign(state_ring_.size(), FtFeedback{});
   AddObserver(&metrics_);
   for (const Phase& ph : s.phases) {
     phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
@@ -144,7 +181,8 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   Vec6 bias;
   for (int i = 0; i < kArmDof; ++i) bias[i] = d_->qfrc_bias[arm_.dof_adr(i)];
   drives_.Preset(bias, d_);
-  tau_cmd_ = drives_.torque();
+  tau_cmd_ = tau_applied_ = drives_.torque();
+  cmd_ring_.assign(static_cast<size_t>(s.plant.actuation_delay) + 1, tau_cmd_);
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
   if (StopOnMujocoError(error, 0.0)) return;
   contacts_.Measure(m_, d_, &contact_);
@@ -185,7 +223,7 @@ bool RunSession::Step() {
   if (step_ % s_.substeps == 0 && !ControllerSample()) return false;
 
   // Torque Drives between the regulator and the motors; external loads on the tool.
-  drives_.Step(tau_cmd_, d_, s_.timestep);
+  drives_.Step(tau_applied_, d_, s_.timestep);
   loads_.Apply(m_, d_, step_, &load_f_, &load_t_);
   for (StepObserver* o : step_observers_) o->OnStep(m_, d_, step_);
   // Physics, second half: accelerations (contacts, constraints) and integration.
@@ -194,7 +232,18 @@ bool RunSession::Step() {
   if (StopOnFault(faults_->CheckWarnings(d_), t)) return false;
   steps_ = ++step_;
   // The contacts and their forces are of one step only now (mj_step1 renews the contact list).
-  if (step_ % s_.substeps == 0) contacts_.Measure(m_, d_, &contact_);
+  if (step_ % s_.substeps == 0) {
+    contacts_.Measure(m_, d_, &contact_);
+    if (joint_friction_) {  // the solver's rows are consistent with qacc now (after mj_step2)
+      friction_.setZero();
+      for (int r = 0; r < d_->nefc; ++r) {
+        if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
+        for (int i = 0; i < kArmDof; ++i) {
+          if (d_->efc_id[r] == arm_.dof_adr(i)) friction_[i] = d_->efc_force[r];
+        }
+      }
+    }
+  }
   if (InterruptRequested()) {
     Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
          d_->time);
@@ -208,18 +257,22 @@ bool RunSession::ControllerSample() {
   const double t = k_ * s_.controller_period;
   in_.k = k_;
   in_.t = t;
-  // Sense.
-  SenseArm(arm_, d_, &state_);
+  // Sense (the dynamics terms from the controller's model).
+  if (dc_ != d_ && StopOnFault(SyncControllerModel(), t)) return false;
+  SenseArm(arm_, d_, dc_, &state_);
   if (StopOnFault(faults_->CheckState(state_), t)) return false;
-  // A phase starts from where the arm is. A law (a users' one, too) that throws, or commands
-  // a non-finite value, stops the run with its message, as a diverged one.
+  // A phase starts from where the arm is seen. A law (a users' one, too) that throws, or
+  // commands a non-finite value, stops the run with its message, as a diverged one.
   try {
+    // Force-Torque Sensor: the feedback paths (the computed one from the torques the
+    // controller infers from the motor currents).
+    feedback_.Compute(m_, d_, dc_, state_, drives_.torque_estimate(), friction_, t,
+                      s_.controller_period, &fb_);
+    if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
+    Delay();
     while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
       StartPhase(phase_ + 1);
     }
-    // Force-Torque Sensor: the feedback paths.
-    feedback_.Compute(m_, d_, state_, drives_.torque(), t, s_.controller_period, &fb_);
-    if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
     Regulate();
   } catch (const std::exception& e) {
     Stop(RunStatus::kDiverged,
@@ -232,9 +285,46 @@ bool RunSession::ControllerSample() {
          "control law '" + s_.phases[phase_].law + "' commanded a non-finite torque", t);
     return false;
   }
+  // The actuation delay: the command of sample k acts from sample k + n.
+  const size_t n_cmd = cmd_ring_.size();
+  cmd_ring_[static_cast<size_t>(k_) % n_cmd] = tau_cmd_;
+  tau_applied_ = cmd_ring_[static_cast<size_t>(k_ + 1) % n_cmd];  // sample k - n (the preset
+                                                                   // before the first n)
   Observe(t);
   ++k_;
   return true;
+}
+
+std::string RunSession::SyncControllerModel() {
+  mju_copy(dc_->qpos, d_->qpos, m_->nq);
+  mju_copy(dc_->qvel, d_->qvel, m_->nv);
+  dc_->time = d_->time;
+  // What mj_step1 computes of the dynamics, without collision and constraints: kinematics,
+  // centres of mass, the inertia M (CRB), then velocities, passive and bias torques (RNE).
+  for (auto* fn : {mj_kinematics, mj_comPos, mj_crb, mj_fwdVelocity}) {
+    const std::string error = GuardedMjCall(fn, mc_, dc_);
+    if (!error.empty()) return "MuJoCo error in the controller's model: " + error;
+  }
+  return "";
+}
+
+void RunSession::Delay() {
+  const size_t n = state_ring_.size();
+  if (n == 1) {
+    seen_ = &state_;
+    seen_fb_ = &fb_;
+    return;
+  }
+  const size_t slot = static_cast<size_t>(k_) % n;
+  state_ring_[slot] = state_;
+  fb_ring_[slot] = fb_;
+  // Sample k - (n - 1), or the first one before that many were taken.
+  const size_t old = static_cast<size_t>(k_) + 1 < n ? 0 : static_cast<size_t>(k_ + 1) % n;
+  seen_ = &state_ring_[old];
+  seen_now_ = fb_ring_[old];
+  seen_now_.truth = fb_.truth;  // the physics is not delayed
+  seen_now_.raw = fb_.raw;
+  seen_fb_ = &seen_now_;
 }
 
 void RunSession::StartPhase(int k) {
@@ -243,9 +333,9 @@ void RunSession::StartPhase(int k) {
   phase_ = k;
   const Phase& ph = s_.phases[k];
   task_ = MakeTask(s_, plan_, k, after_force);
-  in_.q = state_.q;
-  in_.R_BT = state_.R_BT;
-  task_->Start(state_, &in_);
+  in_.q = seen_->q;
+  in_.R_BT = seen_->R_BT;
+  task_->Start(*seen_, &in_);
   if (!(prev && law_ && KeepsLaw(*prev, ph))) {
     law_ = MakeLaw(ph, s_.controller_period);
     law_->Reset(in_);
@@ -254,12 +344,14 @@ void RunSession::StartPhase(int k) {
 
 void RunSession::Regulate() {
   const auto* ft = std::get_if<ForceTorquePhase>(&s_.phases[phase_].spec);
-  CopySensed(state_, &in_);
-  in_.M = state_.M;
-  in_.bias = state_.bias;
-  in_.J = fb_.J;
-  in_.twist = fb_.twist;
-  in_.feedback = ft && ft->computed_feedback ? fb_.computed : fb_.sensor;
+  const ArmState& seen = *seen_;
+  const FtFeedback& fb = *seen_fb_;
+  CopySensed(seen, &in_);
+  in_.M = seen.M;
+  in_.bias = seen.bias;
+  in_.J = fb.J;
+  in_.twist = fb.twist;
+  in_.feedback = ft && ft->computed_feedback ? fb.computed : fb.sensor;
   // Program: the task's setpoints (the motion fields only a force task with motion sets).
   task_status_.path_sigma = task_status_.path_speed = kNaN;
   task_status_.path_cruise = false;
@@ -267,7 +359,7 @@ void RunSession::Regulate() {
   task_status_.screw_angle = kNaN;
   task_status_.screw_released = false;
   task_status_.lift_off = 0;
-  task_->Program(state_, &in_, &task_status_);
+  task_->Program(seen, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
     if (std::isnan(t_touch_)) t_touch_ = in_.t;
@@ -281,7 +373,7 @@ void RunSession::Regulate() {
   if (out.kind == LawOutput::Kind::kJointTorque) {
     tau_cmd_ = out.value;
   } else {
-    const Vec6 tau = fb_.J.transpose() * out.value + state_.bias;
+    const Vec6 tau = fb.J.transpose() * out.value + seen.bias;
     tau_cmd_ = tau.cwiseMax(-arm_.torque_limit()).cwiseMin(arm_.torque_limit());
   }
 }
@@ -320,8 +412,8 @@ void RunSession::Observe(double t) {
   x.touched = ts.force && in_.in_contact;
   x.touched_now = ts.force && ts.touched_now;
   x.feedback = in_.feedback;
-  x.sensor = fb_.sensor;
-  x.computed = fb_.computed;
+  x.sensor = seen_fb_->sensor;  // what the controller had (delayed); the truth is now
+  x.computed = seen_fb_->computed;
   x.truth = fb_.truth;
   x.tau_cmd = tau_cmd_;
   x.tau_act = drives_.torque();

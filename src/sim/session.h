@@ -36,6 +36,11 @@ enum class RunStatus { kRunning, kDone, kDiverged, kInterrupted };
 /// engaged fixture (the fixture's weld pose is taken at the initial joints q0).
 MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0);
 
+/// Makes `m` the scenario's plant (`plant:`): the tool's and links' masses, inertias and centre of
+/// mass, and the joints' dry and viscous friction as the spec perturbs them; the model's derived
+/// constants are recomputed (mj_setConst on `d`).
+void ApplyPlant(const PlantSpec& plant, const ArmModel& arm, mjModel* m, mjData* d);
+
 /// The run's metric set-up from the spec and the plan (windows as sample indices).
 RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan);
 
@@ -71,6 +76,11 @@ class RunSession {
   bool ControllerSample();  // false: stopped
   void StartPhase(int k);
   void Regulate();
+  // The controller's model data at the plant's joint state: its M, bias and passive torques.
+  // "" or a MuJoCo error.
+  std::string SyncControllerModel();
+  // What the controller sees this sample (the measurement delay applied to state_ and fb_).
+  void Delay();
   void Observe(double t);
   void Stop(RunStatus status, const std::string& what, double t);
   // Stop as diverged if `fault` (a diagnostic, "" = none) is set; true if stopped.
@@ -82,8 +92,13 @@ class RunSession {
   const ArmModel& arm_;
   MjModelPtr model_;
   MjDataPtr data_;
-  const mjModel* m_;
+  const mjModel* m_;  // the plant
   mjData* d_;
+  // The controller's own nominal model and data with `plant:` (else the plant's: mc_ == m_).
+  MjModelPtr ctrl_model_;
+  MjDataPtr ctrl_data_;
+  const mjModel* mc_;
+  mjData* dc_;
   // Stages.
   DriveStage drives_;
   LoadStage loads_;
@@ -103,8 +118,21 @@ class RunSession {
   RunStatus status_ = RunStatus::kRunning;
   std::string diagnostic_;
   double sim_time_ = 0.0;
-  ArmState state_;
+  ArmState state_;  // the plant now (ground truth of what is measured)
   FtFeedback fb_;
+  // The measurement delay: the last n + 1 samples' (state, feedback), and what the controller
+  // sees (state_ and fb_ without a delay).
+  std::vector<ArmState> state_ring_;
+  std::vector<FtFeedback> fb_ring_;
+  const ArmState* seen_ = &state_;
+  const FtFeedback* seen_fb_ = &fb_;
+  FtFeedback seen_now_;  // the delayed feedback with this sample's ground truth
+  // The actuation delay: the last n + 1 commands; the drives follow tau_applied_.
+  std::vector<Vec6> cmd_ring_;
+  Vec6 tau_applied_ = Vec6::Zero();
+  // The arm joints' dry friction (frictionloss) forces of the last step, when any joint has one.
+  bool joint_friction_ = false;
+  Vec6 friction_ = Vec6::Zero();
   ContactReading contact_;  // of the last physics step (read after it, before the next mj_step1)
   double t_touch_ = std::numeric_limits<double>::quiet_NaN();
   LawInput in_;

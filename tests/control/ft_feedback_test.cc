@@ -119,6 +119,33 @@ TEST(FtFeedback, SensorModelBiasFilterAndHold) {
   EXPECT_NEAR(std::sqrt(sum2 / 20000), 0.2, 0.005);
 }
 
+// Scale error, misalignment and drift by hand: a 90 deg misalignment about z reads the x axis's
+// 10 N on the sensor's -y, scaled 1.1, plus 0.1 N/s of drift along x for 2 s.
+TEST(FtFeedback, SensorModelScaleMisalignmentAndDrift) {
+  FtSensorSpec spec;
+  spec.scale_error_pct = 10;
+  spec.misalignment = Vec3(0, 0, M_PI / 2);
+  spec.force_drift = Vec3(0.1, 0, 0);
+  spec.torque_drift = Vec3(0, 0, -0.05);
+  FtSensorModel s(spec);
+  Wrench raw;
+  raw.f = Vec3(10, 0, 0);
+  raw.t = Vec3(0, 2, 0);
+  const Wrench m = s.Measure(raw, 2.0, 0.001);
+  EXPECT_NEAR(m.f.x(), 0.2, 1e-12);
+  EXPECT_NEAR(m.f.y(), -11.0, 1e-12);
+  EXPECT_NEAR(m.f.z(), 0.0, 1e-12);
+  EXPECT_NEAR(m.t.x(), 2.2, 1e-12);  // (0, 2, 0) seen from axes turned +90 deg about z
+  EXPECT_NEAR(m.t.y(), 0.0, 1e-12);
+  EXPECT_NEAR(m.t.z(), -0.1, 1e-12);
+  // The modulus is only scaled by a misalignment alone.
+  FtSensorSpec tilt;
+  tilt.misalignment = Vec3(0.01, -0.02, 0.005);
+  FtSensorModel t(tilt);
+  raw.f = Vec3(3, -4, 12);
+  EXPECT_NEAR(t.Measure(raw, 0.0, 0.001).f.norm(), 13.0, 1e-12);
+}
+
 TEST(FtRegulator, FeedforwardInvertsTheModelAndSettlesToTheSetpoint) {
   FtRegulatorGains g;
   g.force.ts = g.torque.ts = 1e-3;

@@ -276,33 +276,6 @@ TEST(StudyClaims, JudgedOnHandMadeRows) {
   EXPECT_NE(StudyReport(st, rows, false).find("**Holds**: 2 of 2 variants"), std::string::npos);
 }
 
-std::vector<std::map<std::string, std::string>> ReadCsv(const std::string& path) {
-  std::stringstream in(test::ReadFile(path));
-  auto split = [](const std::string& line) {  // the study's cells quote only messages and maps
-    std::vector<std::string> out;
-    std::string cell;
-    bool quoted = false;
-    for (char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) out.push_back(cell), cell.clear();
-      else cell += c;
-    }
-    out.push_back(cell);
-    return out;
-  };
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> r;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 // study.csv holds, for every variant, the metrics of `ftlab run` with the same overrides.
 TEST(StudyCli, CsvEqualsTheIndividualRunsOfItsVariants) {
   const std::string dir = test::TempDir("csv");
@@ -310,7 +283,7 @@ TEST(StudyCli, CsvEqualsTheIndividualRunsOfItsVariants) {
   const auto r = test::RunFtlab("study " + f + " --no-figures --jobs 2 --out " + dir + "/out");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("claim 1 holds: 2 of 2 variants meet every goal"), std::string::npos) << r.output;
-  const auto rows = ReadCsv(dir + "/out/study.csv");
+  const auto rows = test::ReadCsv(dir + "/out/study.csv");
   ASSERT_EQ(rows.size(), 4u);
   int compared = 0;
   for (const auto& row : rows) {
