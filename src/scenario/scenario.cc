@@ -344,6 +344,7 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
     p.approach = true;
     p.approach_speed = a.Number("speed", p.approach_speed, Range::Positive());
     p.touch_threshold = a.Number("touch_threshold", p.touch_threshold, Range::Positive());
+    p.tare = a.Bool("tare", false);
     p.regulate_after_touch = a.Has("regulate_after")
                                  ? a.Number("regulate_after", std::nullopt, Range::NonNegative())
                                  : -1.0;  // resolved with the reference time constant

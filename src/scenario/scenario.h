@@ -122,6 +122,9 @@ struct ForceTorquePhase {
   bool approach = false;            ///< start in free space: move along the force direction
   double approach_speed = 0.01;     ///< m/s
   double touch_threshold = 1.0;     ///< N: |F_r| at which contact is detected
+  /// Zero the feedback at the approach's first sample (in free space, as a real FT sensor is
+  /// tared before contact): the wrench it reads then is subtracted for the rest of the phase.
+  bool tare = false;
   /// s after first touch before the PIDs start (the feed-forward alone handles the impact);
   /// negative = ramp_time + 4 * response_time_constant.
   double regulate_after_touch = -1.0;

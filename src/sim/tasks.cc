@@ -104,6 +104,11 @@ class ForceTorqueTask : public Task {
     st->dir_F = dir_F_;
     st->dir_T = dir_T_;
     st->touched_now = false;
+    if (spec_.tare) {  // the reading in free space at the first sample is the zero
+      if (first_sample_) tare_ = in->feedback;
+      in->feedback.f -= tare_.f;
+      in->feedback.t -= tare_.t;
+    }
     const Wrench& W_r = in->feedback;
     // Touch detection: contact once |F_r| reaches the threshold; the force setpoint then ramps
     // from the measured force, so the transient cannot overshoot.
@@ -151,6 +156,7 @@ class ForceTorqueTask : public Task {
   Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX();
   Mat3 R_hold_ = Mat3::Identity();
   bool touched_ = false, first_sample_ = true;
+  Wrench tare_;  // approach.tare: the feedback at the first sample
   long k_contact_ = 0;
   double F0_ = 0.0;
   double F_now_ = 0.0, T_now_ = 0.0;  // this sample's programmed magnitudes

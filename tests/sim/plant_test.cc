@@ -143,6 +143,27 @@ TEST(Plant, AMotorConstantErrorScalesTheDeliveredTorque) {
   EXPECT_GE(checked, 3);  // the joints that carry gravity
 }
 
+// A tool 20% heavier than the model reads 0.2 m g in free space, above Fig. 4's 1 N touch
+// threshold: the approach takes it for a touch at once and drives the tool into the face
+// (overload). approach.tare zeroes the reading at the approach's first sample: the touch is
+// found at the face (later: the damping-only approach lets the 1.1 N of uncompensated weight
+// pull the tool down and slow it, 1.27 s against 1.20 s).
+TEST(Plant, ATaredApproachFindsTheFaceDespiteAPayloadError) {
+  const std::string dir = test::TempDir("tare");
+  nlohmann::json nominal, tared;
+  RunScen(dir + "/a", "scenarios/fig4_force.yaml", &nominal);
+  const auto heavy = test::RunFtlab("run scenarios/fig4_force.yaml --set plant.tool.mass_error_pct=20 --out " + dir + "/b");
+  EXPECT_EQ(heavy.exit_code, 3) << heavy.output;
+  EXPECT_NE(heavy.output.find("FT sensor overload"), std::string::npos) << heavy.output;
+  RunScen(dir + "/c", "scenarios/fig4_force.yaml --set plant.tool.mass_error_pct=20 --set phases.0.approach.tare=true", &tared);
+  const double t0 = nominal.at("force_phases").at(0).at("t_contact_s").get<double>();
+  const double t1 = tared.at("force_phases").at(0).at("t_contact_s").get<double>();
+  EXPECT_GT(t0, 1.0);
+  EXPECT_GT(t1, t0);
+  EXPECT_LT(t1, t0 + 0.1);
+  EXPECT_LT(tared.at("contact_force_steady_state_error_pct").get<double>(), 0.1);
+}
+
 TEST(Plant, ThePerturbationsAreInTheResolvedScenario) {
   const std::string dir = test::TempDir("resolved");
   RunScen(dir + "/a", "scenarios/hold.yaml --set plant.tool.mass_error_pct=-20 --set plant.joint_friction.coulomb=2");
