@@ -33,6 +33,10 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
   Vec3 U_F, U_T;
   if (!in.in_contact) {
     U_F = p_.translational_damping * (in.v_p - v);
+    if (p_.approach_stiffness > 0) {
+      approach_lag_ += (in.v_p - v) * in.dt;
+      U_F += p_.approach_stiffness * approach_lag_;
+    }
     U_T = -p_.rotational_damping * omega +
           p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
   } else if (!in.follow_path) {

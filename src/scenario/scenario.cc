@@ -332,6 +332,8 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
         g.Number("rotational_damping", def.rotational_damping, Range::NonNegative());
     law.orientation_stiffness =
         g.Number("orientation_stiffness", def.orientation_stiffness, Range::NonNegative());
+    law.approach_stiffness =
+        g.Number("approach_stiffness", def.approach_stiffness, Range::NonNegative());
     law.path_stiffness = g.Number("path_stiffness", def.path_stiffness, Range::NonNegative());
     law.path_integral = g.Number("path_integral", def.path_integral, Range::NonNegative());
     g.Done();

@@ -70,6 +70,26 @@ TEST(ForceTorquePidLaw, ApproachIsVelocityControlWithOrientationHold) {
   EXPECT_NEAR((out.value.tail<3>() - Vec3(0, -0.5, 10.0)).norm(), 0.0, 1e-12);
 }
 
+// With K_a, the lag behind the planned advance: stalled (v = 0) for 3 samples of 1 ms at
+// v_p = 0.01 m/s, the lag is 3e-5 m and U_F = D v_p + K_a 3e-5 = 2 + 0.15 N; a reset clears it.
+TEST(ForceTorquePidLaw, ApproachStiffnessPushesWithTheLagBehindThePlannedAdvance) {
+  FtLawParams p;
+  p.translational_damping = 200;
+  p.approach_stiffness = 5000;
+  ForceTorquePidLaw law(p);
+  LawInput in;
+  in.in_contact = false;
+  in.dt = 0.001;
+  in.v_p = Vec3(0.01, 0, 0);
+  in.twist.setZero();
+  law.Reset(in);
+  law.Update(in);
+  law.Update(in);
+  EXPECT_NEAR(law.Update(in).value[0], 2.0 + 5000 * 3e-5, 1e-12);
+  law.Reset(in);
+  EXPECT_NEAR(law.Update(in).value[0], 2.0 + 5000 * 1e-5, 1e-12);
+}
+
 TEST(ForceTorquePidLaw, InContactWithoutModelTheFeedForwardIsTheSetpoint) {
   FtLawParams p;
   p.gains.reference_time_constant = p.gains.response_time_constant = 0.0;

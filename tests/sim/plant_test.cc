@@ -164,6 +164,20 @@ TEST(Plant, ATaredApproachFindsTheFaceDespiteAPayloadError) {
   EXPECT_LT(tared.at("contact_force_steady_state_error_pct").get<double>(), 0.1);
 }
 
+// Dry friction of 1 N*m on every joint stalls Fig. 4's damping-only approach (0.4 N at 2 mm/s);
+// with gains.approach_stiffness the lag behind the planned advance pushes until it breaks away.
+TEST(Plant, AnApproachStiffnessBreaksTheJointsStiction) {
+  const std::string dir = test::TempDir("stiction");
+  const std::string base = "scenarios/fig4_force.yaml --set phases.0.approach.tare=true --set plant.joint_friction.coulomb=1";
+  const auto stalled = test::RunFtlab("run " + base + " --out " + dir + "/a");
+  EXPECT_EQ(stalled.exit_code, 1);
+  EXPECT_NE(stalled.output.find("never touched the surface"), std::string::npos) << stalled.output;
+  nlohmann::json m;
+  RunScen(dir + "/b", base + " --set phases.0.gains.approach_stiffness=5000", &m);
+  EXPECT_GT(m.at("force_phases").at(0).at("t_contact_s").get<double>(), 1.0);
+  EXPECT_LT(m.at("contact_force_steady_state_error_pct").get<double>(), 0.1);
+}
+
 TEST(Plant, ThePerturbationsAreInTheResolvedScenario) {
   const std::string dir = test::TempDir("resolved");
   RunScen(dir + "/a", "scenarios/hold.yaml --set plant.tool.mass_error_pct=-20 --set plant.joint_friction.coulomb=2");
