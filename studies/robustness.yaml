@@ -1,7 +1,12 @@
 # Figs. 4 and 5 on imperfect plants (issue 13, first cut): the simulated robot differs from the
 # controller's model in its payload (the tool's mass +-20%), its joints' dry friction (0, 1 and
 # 3 N*m on every joint, the controller's model knowing none) and a measurement delay of one
-# controller sample. Judged on the ground-truth contact wrench.
+# controller sample; and the contact's stiffness over 100x (time constant 1 to 100 ms). Judged
+# on the ground-truth contact wrench.
+#
+# The approach-speed rule: the touch's impact is about m_eff v / tau_c (README, the model), so
+# v = 2 mm/s * tau_c / 5 ms keeps it at Fig. 4's (about 5 N) on every surface; Fig. 4 starts 2 mm
+# before the face, so the run lasts 2 mm / v + 0.8 s (the approach's start, the touch, the load).
 name: robustness
 description: >-
   Figs. 4 and 5 with payload errors of -20, 0 and +20%, dry joint friction of 0, 1 and 3 N*m
@@ -52,6 +57,19 @@ operations:
         metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
                   contact_torque_settling_time_s]
         title: "Fig. 5 on imperfect plants: ground-truth contact torque"
+  - name: force_stiffness
+    scenario: ../scenarios/fig4_force.yaml
+    axes:
+      - keys: [environment.contact_time_constant, phases.0.approach.speed, duration]
+        label: "[tau_c (s), approach speed (m/s), duration (s)]"
+        values: [[0.001, 0.0004, 7], [0.002, 0.0008, 4], [0.005, 0.002, 1.8], [0.01, 0.004, 1.4],
+                 [0.02, 0.008, 1.1], [0.05, 0.02, 0.9], [0.1, 0.04, 0.8]]
+  - name: torque_stiffness
+    scenario: ../scenarios/fig5_torque.yaml
+    axes:
+      - key: environment.contact_time_constant
+        label: tau_c (s)
+        values: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
 claims:
   - statement: Fig. 4 keeps its goals on the contact force on every plant of the grid
     operation: force
@@ -74,7 +92,34 @@ claims:
       contact_torque_settling_time_s: {max: 0.05}
       contact_force_overshoot_pct: {max: 0.5}
       contact_force_steady_state_error_pct: {max: 0.1}
+  - statement: No overshoot above 0.5% on any surface from 1 to 100 ms (Fig. 4)
+    operation: force_stiffness
+    goals:
+      contact_force_overshoot_pct: {max: 0.5}
+  - statement: No overshoot above 0.5% on any surface from 1 to 100 ms (Fig. 5)
+    operation: torque_stiffness
+    goals:
+      contact_torque_overshoot_pct: {max: 0.5}
+      contact_force_overshoot_pct: {max: 0.5}
+  - statement: Fig. 4's settling and steady-state goals hold on every surface
+    operation: force_stiffness
+    goals:
+      contact_force_steady_state_error_pct: {max: 0.1}
+      contact_force_settling_time_s: {max: 0.05}
+  - statement: Fig. 5's settling and steady-state goals hold on every surface
+    operation: torque_stiffness
+    goals:
+      contact_torque_steady_state_error_pct: {max: 0.1}
+      contact_torque_settling_time_s: {max: 0.05}
 comparisons:
+  - operation: force_stiffness
+    by: environment.contact_time_constant+phases.0.approach.speed+duration
+    metrics: [contact_force_overshoot_pct, contact_force_steady_state_error_pct,
+              contact_force_settling_time_s, contact_force_disturbance_peak_N]
+  - operation: torque_stiffness
+    by: environment.contact_time_constant
+    metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
+              contact_torque_settling_time_s, contact_force_steady_state_error_pct]
   - operation: force
     by: plant.delay.measurement
     metrics: [contact_force_overshoot_pct, contact_force_steady_state_error_pct,

@@ -719,7 +719,7 @@ std::vector<std::string> ReadOverridesFile(const std::string& path) {
     const std::string key = kv.first.Scalar();
     if (key.empty()) throw ScenarioError(path + ": empty key");
     YAML::Emitter e;
-    e << YAML::Flow << kv.second;
+    e << YAML::Flow << kv.second;  // (a scalar too: as an override fragment states it)
     out.push_back(key + "=" + e.c_str());
   }
   return out;

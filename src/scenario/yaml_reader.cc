@@ -114,6 +114,13 @@ YAML::Node MapReader::Get(const std::string& key) const {
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
+std::string YamlFlowText(const YAML::Node& v) {
+  if (v.IsScalar()) return v.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << v;
+  return e.c_str();
+}
+
 YAML::Node MapReader::Raw(const std::string& key) {
   used_.push_back(key);
   const YAML::Node v = Get(key);

@@ -112,6 +112,10 @@ class MapReader {
 /// keys. Throws ScenarioError for a malformed assignment or an index past a list's end.
 void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* path_out);
 
+/// A YAML value as the right-hand side of an override: a scalar as written, anything else in
+/// flow style ("{form: cone, normal: [1, 0, 0]}").
+std::string YamlFlowText(const YAML::Node& v);
+
 /// The node at key path "a.b.0.c" in `root` (list indices as numbers), or an undefined node.
 YAML::Node NodeAt(const YAML::Node& root, const std::string& path);
 

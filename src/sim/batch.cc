@@ -1,5 +1,9 @@
 #include "sim/batch.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include "scenario/yaml_reader.h"
+
 #include "io/input_file.h"
 
 #include <algorithm>
@@ -133,6 +137,29 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
   return a;
 }
 
+std::vector<std::string> AxisAssignments(const std::string& key, const std::string& value) {
+  if (key.find('+') == std::string::npos) return {key + "=" + value};
+  std::vector<std::string> keys;
+  for (size_t a = 0, b; a <= key.size(); a = b + 1) {
+    b = std::min(key.find('+', a), key.size());
+    keys.push_back(key.substr(a, b - a));
+    if (keys.back().empty()) throw ScenarioError("axis " + key + ": an empty key in the pair");
+  }
+  YAML::Node v;
+  try {
+    v = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("axis " + key + ": value '" + value + "' is no YAML value: " + e.msg);
+  }
+  if (!v.IsSequence() || v.size() != keys.size()) {
+    throw ScenarioError("axis " + key + ": value '" + value + "': expected a list of " +
+                        std::to_string(keys.size()) + " values, one per key");
+  }
+  std::vector<std::string> out;
+  for (size_t i = 0; i < keys.size(); ++i) out.push_back(keys[i] + "=" + YamlFlowText(v[i]));
+  return out;
+}
+
 Shard ParseShard(const std::string& spec) {
   Shard sh;
   char extra = 0;
@@ -175,7 +202,15 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
   }
   ParallelFor(rows.size(), jobs, [&](size_t i) {
     std::vector<std::string> all = sets;
-    for (size_t k = 0; k < axes.size(); ++k) all.push_back(axes[k].key + "=" + rows[i].values[k]);
+    try {
+      for (size_t k = 0; k < axes.size(); ++k) {
+        for (auto& a : AxisAssignments(axes[k].key, rows[i].values[k])) all.push_back(a);
+      }
+    } catch (const ScenarioError& e) {
+      rows[i].exit_code = 2;
+      rows[i].message = e.what();
+      return;
+    }
     RunResult r;
     rows[i].exit_code = RunVariant(file, all, &r, &rows[i].message);
     rows[i].metrics = r.metrics;

@@ -43,6 +43,12 @@ struct SweepAxis {
 };
 SweepAxis ParseSweepAxis(const std::string& spec);  ///< throws ScenarioError
 
+/// The overrides ("key=value") one value of an axis sets. An axis whose key is "k1+k2+..." pairs
+/// keys: each of its values is a list [v1, v2, ...] with one value per key (e.g. a contact time
+/// constant with the approach speed its rule gives). Throws ScenarioError naming the axis for a
+/// value that is no list of that length.
+std::vector<std::string> AxisAssignments(const std::string& key, const std::string& value);
+
 struct SweepRow {
   size_t index = 0;                 ///< position in the full product (first axis fastest)
   std::vector<std::string> values;  ///< one per axis

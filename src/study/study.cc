@@ -18,14 +18,6 @@ namespace {
 
 constexpr size_t kMaxVariants = 100000;
 
-// A YAML value as a --set right-hand side: a scalar as written, anything else in flow style.
-std::string FlowText(const YAML::Node& v) {
-  if (v.IsScalar()) return v.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << v;
-  return e.c_str();
-}
-
 bool ParseNumber(const std::string& s, double* x) {
   if (s.empty()) return false;
   char* end = nullptr;
@@ -104,7 +96,7 @@ AxisFilter ReadFilter(MapReader& parent, const StudyOperation& op) {
     if (items.empty()) w.Fail(key, "expected a value of the axis or a non-empty list of them");
     std::vector<std::string> values;
     for (const auto& item : items) {
-      const std::string text = FlowText(item);
+      const std::string text = YamlFlowText(item);
       const auto& have = op.axes[a].values;
       if (std::none_of(have.begin(), have.end(), [&](const std::string& h) { return SameValue(h, text); })) {
         std::string list;
@@ -160,7 +152,7 @@ std::vector<std::string> ReadValues(MapReader& a) {
     a.FailAt("values", v, "expected a non-empty list of values or {from, to, step}");
   }
   for (size_t i = 0; i < v.size(); ++i) {
-    const std::string text = FlowText(v[i]);
+    const std::string text = YamlFlowText(v[i]);
     for (const auto& seen : out) {
       if (SameValue(seen, text)) a.FailAt("values", v[i], "'" + text + "' is given twice");
     }
@@ -201,7 +193,7 @@ StudyOperation ReadOperation(MapReader& r, const std::string& study_file,
   }
   {
     MapReader s = r.Map("set", true);
-    for (const std::string& key : s.Keys()) op.sets.push_back(key + "=" + FlowText(s.Raw(key)));
+    for (const std::string& key : s.Keys()) op.sets.push_back(key + "=" + YamlFlowText(s.Raw(key)));
     s.Done();
     CheckLoads(op, op.sets, [&](const std::string& msg) {
       r.Fail(op.sets.empty() ? "scenario" : "set", "the scenario does not load: " + msg);
@@ -212,23 +204,50 @@ StudyOperation ReadOperation(MapReader& r, const std::string& study_file,
   size_t variants = 1;
   for (auto& a : axes) {
     SweepAxis axis;
-    axis.key = a.String("key", std::nullopt);
-    if (axis.key.empty()) a.Fail("key", "expected a scenario key path (e.g. phases.0.feedback)");
-    for (const auto& b : op.axes) {
-      if (b.key == axis.key) a.Fail("key", "'" + axis.key + "' is an axis twice (put all values on one)");
+    // key: one scenario key; keys: [k1, k2, ...] paired (each value a list, one per key).
+    std::vector<std::string> keys;
+    const std::string which = a.Has("keys") ? "keys" : "key";
+    if (a.Has("keys")) {
+      if (a.Has("key")) a.Fail("key", "give either key or keys, not both");
+      keys = a.StringList("keys", std::nullopt);
+      if (keys.size() < 2) a.Fail("keys", "expected at least two keys to pair (else key:)");
+    } else {
+      keys.push_back(a.String("key", std::nullopt));
     }
-    for (const auto& s : op.sets) {
-      if (s.compare(0, axis.key.size() + 1, axis.key + "=") == 0) {
-        a.Fail("key", "'" + axis.key + "' is also in set: (an axis overrides it in every variant)");
+    for (size_t i = 0; i < keys.size(); ++i) {
+      const std::string& k = keys[i];
+      if (std::find(keys.begin(), keys.begin() + i, k) != keys.begin() + i) {
+        a.Fail(which, "'" + k + "' is an axis twice (put all values on one)");
       }
+      if (k.empty() || k.find('+') != std::string::npos) {
+        a.Fail(which, "expected scenario key paths (e.g. phases.0.feedback), got '" + k + "'");
+      }
+      for (const auto& b : op.axes) {
+        for (size_t x = 0, y; x <= b.key.size(); x = y + 1) {
+          y = std::min(b.key.find('+', x), b.key.size());
+          if (b.key.compare(x, y - x, k) == 0 && y - x == k.size()) {
+            a.Fail(which, "'" + k + "' is an axis twice (put all values on one)");
+          }
+        }
+      }
+      for (const auto& s : op.sets) {
+        if (s.compare(0, k.size() + 1, k + "=") == 0) {
+          a.Fail(which, "'" + k + "' is also in set: (an axis overrides it in every variant)");
+        }
+      }
+      axis.key += (axis.key.empty() ? "" : "+") + k;
     }
     op.labels.push_back(a.String("label", axis.key));
     axis.values = ReadValues(a);
-    a.Done();
+    a.Done({"key", "keys"});
     // Each value on its own, so a bad key or value is one line before any run.
     for (const auto& v : axis.values) {
       std::vector<std::string> sets = op.sets;
-      sets.push_back(axis.key + "=" + v);
+      try {
+        for (auto& x : AxisAssignments(axis.key, v)) sets.push_back(x);
+      } catch (const ScenarioError& e) {
+        a.Fail("values", e.what());
+      }
       CheckLoads(op, sets, [&](const std::string& msg) {
         a.Fail("values", "value '" + v + "' does not load: " + msg);
       });
@@ -546,7 +565,7 @@ std::string StudyReport(const Study& study, const StudyRows& rows, bool with_fig
     const int a = AxisIndex(op, cmp.by);
     md << "\n### `" << cmp.operation << "` by " << op.labels[a] << "\n\n"
        << "Over the variants of each value (failed runs left out): min / median / max, and "
-       << "where the max is.\n\n| metric |";
+       << "where the max is (the value alone where one variant has it).\n\n| metric |";
     for (const auto& v : op.axes[a].values) md << " " << v << " |";
     md << "\n|---|";
     for (size_t i = 0; i < op.axes[a].values.size(); ++i) md << "---|";
@@ -571,6 +590,10 @@ std::string StudyReport(const Study& study, const StudyRows& rows, bool with_fig
         const auto max = std::max_element(xs.begin(), xs.end(), [](const auto& p, const auto& q) {
           return p.first < q.first;
         });
+        if (n == 1) {  // one variant of this value: its number alone
+          md << " " << Num(sorted.front()) << " |";
+          continue;
+        }
         md << " " << Num(sorted.front()) << " / " << Num(median) << " / " << Num(sorted.back())
            << " (" << max->second << ") |";
       }

@@ -207,6 +207,65 @@ TEST(StudyLoad, EveryShippedStudyLoads) {
   EXPECT_GE(n, 1);
 }
 
+// A paired axis (keys: [...]) sets its keys together, one list per value.
+std::string PairedStudy(const std::string& values) {
+  return "name: paired\n"
+         "operations:\n"
+         "  - name: torque\n"
+         "    scenario: " + test::SourcePath("scenarios/fig5_torque.yaml") + "\n"
+         "    axes:\n"
+         "      - keys: [environment.contact_time_constant, duration]\n"
+         "        label: stiffness\n"
+         "        values: " + values + "\n";
+}
+
+TEST(StudyLoad, PairedAxesTakeOneListPerValue) {
+  const std::string dir = test::TempDir("paired");
+  const Study st = LoadStudy(test::WriteFile(dir + "/ok.yaml", PairedStudy("[[0.005, 0.3], [0.02, 0.25]]")));
+  EXPECT_EQ(st.operations[0].axes[0].key, "environment.contact_time_constant+duration");
+  EXPECT_EQ(st.operations[0].axes[0].values, (std::vector<std::string>{"[0.005, 0.3]", "[0.02, 0.25]"}));
+  EXPECT_EQ(AxisAssignments("a.b+c", "[1, {x: 2}]"), (std::vector<std::string>{"a.b=1", "c={x: 2}"}));
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {PairedStudy("[[0.005], [0.02, 0.25]]"), "expected a list of 2 values, one per key"},
+      {PairedStudy("[0.005, 0.02]"), "expected a list of 2 values, one per key"},
+      {PairedStudy("[[0.005, -1]]"), "value '[0.005, -1]' does not load"},
+      {Replace(PairedStudy("[[0.005, 0.3]]"), "keys: [environment.contact_time_constant, duration]", "keys: [duration]"),
+       "keys: expected at least two keys to pair"},
+      {Replace(PairedStudy("[[0.005, 0.3]]"), "keys: [environment.contact_time_constant, duration]",
+               "keys: [duration, duration]"), "'duration' is an axis twice"},
+      {Replace(PairedStudy("[[0.005, 0.3]]"), "      - keys:", "      - key: duration\n        keys:"),
+       "give either key or keys, not both"},
+  };
+  int n = 0;
+  for (const auto& [text, expect] : bad) {
+    const std::string f = test::WriteFile(dir + "/bad" + std::to_string(n++) + ".yaml", text);
+    try {
+      LoadStudy(f);
+      ADD_FAILURE() << "loaded: " << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(StudyCli, APairedAxisSetsBothKeysOfEachVariant) {
+  const std::string dir = test::TempDir("paired_run");
+  const std::string f = test::WriteFile(dir + "/s.yaml", PairedStudy("[[0.005, 0.3], [0.02, 0.25]]"));
+  ASSERT_EQ(test::RunFtlab("study " + f + " --no-figures --out " + dir + "/out").exit_code, 0);
+  const auto rows = test::ReadCsv(dir + "/out/study.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].at("environment.contact_time_constant+duration"), "[0.02, 0.25]");
+  const auto one = test::RunFtlab("run scenarios/fig5_torque.yaml --set environment.contact_time_constant=0.02 "
+                                  "--set duration=0.25 --out " + dir + "/one");
+  ASSERT_LE(one.exit_code, 1) << one.output;
+  const auto m = nlohmann::json::parse(test::ReadFile(dir + "/one/metrics.json")).at("metrics");
+  for (const char* k : {"torque_settling_time_s", "contact_torque_steady_state_error_pct", "torque_error_rms_Nm"}) {
+    ASSERT_TRUE(m.at(k).is_number()) << k;
+    EXPECT_NEAR(std::stod(rows[1].at(k)), m.at(k).get<double>(), 1e-9 * std::fabs(m.at(k).get<double>())) << k;
+  }
+  EXPECT_NE(rows[0].at("torque_error_rms_Nm"), rows[1].at("torque_error_rms_Nm"));
+}
+
 // The claim's verdict, worst case, nulls and failed runs, on rows made by hand.
 TEST(StudyClaims, JudgedOnHandMadeRows) {
   Study st;
