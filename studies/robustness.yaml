@@ -57,6 +57,25 @@ operations:
         metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
                   contact_torque_settling_time_s]
         title: "Fig. 5 on imperfect plants: ground-truth contact torque"
+  - name: torque_tuned
+    scenario: ../scenarios/fig5_torque.yaml
+    # gains tuned over {nominal, one sample of delay} (README, Automatic tuning):
+    # ftlab tune scenarios/fig5_torque.yaml --loop torque --plant plant.delay.measurement=1
+    #   --gain phases.0.gains.force.ki,phases.0.gains.torque.ki --gain phases.0.gains.response_time_constant
+    set:
+      phases.0.gains.force.ki: 424.264
+      phases.0.gains.torque.ki: 424.264
+      phases.0.gains.response_time_constant: 0.0035125
+    axes:
+      - key: plant.tool.mass_error_pct
+        label: payload error (%)
+        values: [-20, 0, 20]
+      - key: plant.joint_friction.coulomb
+        label: dry joint friction (N*m)
+        values: [0, 1, 3]
+      - key: plant.delay.measurement
+        label: measurement delay (samples)
+        values: [0, 1]
   - name: force_stiffness
     scenario: ../scenarios/fig4_force.yaml
     axes:
@@ -92,6 +111,15 @@ claims:
       contact_torque_settling_time_s: {max: 0.05}
       contact_force_overshoot_pct: {max: 0.5}
       contact_force_steady_state_error_pct: {max: 0.1}
+  - statement: >-
+      With gains tuned over the delayed plant, Fig. 5 keeps its torque goals on every plant of
+      the grid (payload, friction, delay)
+    operation: torque_tuned
+    goals:
+      contact_torque_overshoot_pct: {max: 0.5}
+      contact_torque_steady_state_error_pct: {max: 0.1}
+      contact_torque_settling_time_s: {max: 0.05}
+      contact_force_overshoot_pct: {max: 0.5}
   - statement: No overshoot above 0.5% on any surface from 1 to 100 ms (Fig. 4)
     operation: force_stiffness
     goals:
@@ -112,6 +140,10 @@ claims:
       contact_torque_steady_state_error_pct: {max: 0.1}
       contact_torque_settling_time_s: {max: 0.05}
 comparisons:
+  - operation: torque_tuned
+    by: plant.delay.measurement
+    metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
+              contact_torque_settling_time_s, contact_force_steady_state_error_pct]
   - operation: force_stiffness
     by: environment.contact_time_constant+phases.0.approach.speed+duration
     metrics: [contact_force_overshoot_pct, contact_force_steady_state_error_pct,

@@ -256,7 +256,7 @@ struct Cli {
   std::vector<std::string> vary;
   std::string shard_spec, merge_dir;
   std::string tune_path, tune_loop = "force", tune_out;
-  std::vector<std::string> tune_keys;
+  std::vector<std::string> tune_keys, tune_gains, tune_plants;
   double tune_span = 16.0;
   std::vector<std::string> set_files;
   std::string study_path;
@@ -366,6 +366,12 @@ struct Cli {
     tune->add_option("--key", tune_keys,
                      "Tune this scenario key instead of the loop's gain (repeatable: one gain "
                      "set to all; e.g. phases.0.law.params.force_ki)");
+    tune->add_option("--gain", tune_gains,
+                     "KEY[,KEY2...]: one gain of several tuned at once (repeatable; coordinate "
+                     "descent, the others held; not with --key)");
+    tune->add_option("--plant", tune_plants,
+                     "KEY=V[;KEY=V...]: also score every candidate on this plant (repeatable); "
+                     "the cost is the worst plant's");
     tune->add_option("--jobs", jobs, "Parallel runs (default: cores)")->check(kJobs);
     tune->add_option("--span", tune_span, "Search [v/SPAN, v*SPAN] around the scenario's gain")
         ->check(NumberIn(1.0, 1e6, false, false));
@@ -387,7 +393,41 @@ struct Cli {
     o.jobs = jobs;
     o.span = tune_span;
     o.progress = isatty(fileno(stderr));
+    auto split = [](const std::string& text, char sep) {
+      std::vector<std::string> out;
+      for (size_t a = 0, b; a <= text.size(); a = b + 1) {
+        b = std::min(text.find(sep, a), text.size());
+        if (b > a) out.push_back(text.substr(a, b - a));
+      }
+      return out;
+    };
+    for (const auto& p : tune_plants) {
+      o.plants.push_back(split(p, ';'));
+      if (o.plants.back().empty()) throw ftlab::ScenarioError("tune --plant '" + p + "': expected KEY=V[;KEY=V...]");
+      for (const auto& x : o.plants.back()) {
+        if (x.find('=') == std::string::npos) {
+          throw ftlab::ScenarioError("tune --plant '" + p + "': '" + x + "' is no KEY=VALUE");
+        }
+        ftlab::LoadScenario(tune_path, {x});  // a bad plant key is one line before any run
+      }
+    }
     const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
+    if (!tune_gains.empty()) {
+      if (!tune_keys.empty()) throw ftlab::ScenarioError("tune: give --key or --gain, not both");
+      std::vector<std::vector<std::string>> groups;
+      for (const auto& g : tune_gains) groups.push_back(split(g, ','));
+      const auto results = ftlab::TuneGains(tune_path, o, groups);
+      const std::string out = tune_out.empty()
+                                  ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
+                                  : tune_out;
+      ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
+      ftlab::WriteFileAtomic(out, ftlab::TuneGainsFragment(tune_path, o, results));
+      for (const auto& r : results) {
+        std::printf("gain %s:\n%s", r.keys.front().c_str(), ftlab::TuneSummary(r).c_str());
+      }
+      std::printf("results: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
+      return 0;
+    }
     const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
     const std::string out = tune_out.empty()
                                 ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"

@@ -39,24 +39,31 @@ struct Criteria {
   std::vector<const char*> spread;      // <= kMaxSpreadPct
   std::vector<const char*> sse;         // <= kMaxSsePct
   bool ratio = false;                   // force_torque_settling_ratio near 1 when it applies
+  const char* rms = "";                 // the loop's error RMS: grades what never settles
 };
+
+// A violation's penalty beyond its 1: linear in the excess (in units of the bound) up to 10,
+// then logarithmic, so it keeps growing with the size of the violation.
+double Graded(double excess) { return excess <= 10 ? excess : 10 + std::log10(excess / 10); }
 
 Criteria CriteriaFor(TuneLoop loop) {
   switch (loop) {
     case TuneLoop::kPosition:
       return {{{"settling_time_xyz_s", nullptr, "moves", "never_settles"}},
               {"position_overshoot_pct", "joint_overshoot_pct"},
-              {"settling_spread_xyz_pct"}, {}, false};
+              {"settling_spread_xyz_pct"}, {}, false, "joint_error_rms_rad"};
     case TuneLoop::kForce:
       return {{{"force_settling_time_s", nullptr, "force_phases", "force_never_settles"},
                {"force_recovery_time_s", "force_disturbance_peak_N", nullptr, nullptr}},
               {"force_overshoot_pct"},
-              {"force_axis_settling_spread_pct"}, {"force_steady_state_error_pct"}, true};
+              {"force_axis_settling_spread_pct"}, {"force_steady_state_error_pct"}, true,
+              "force_error_rms_N"};
     case TuneLoop::kTorque:
       return {{{"torque_settling_time_s", nullptr, "force_phases", "torque_never_settles"},
                {"torque_recovery_time_s", "torque_disturbance_peak_Nm", nullptr, nullptr}},
               {"torque_overshoot_pct"},
-              {"torque_axis_settling_spread_pct"}, {"torque_steady_state_error_pct"}, true};
+              {"torque_axis_settling_spread_pct"}, {"torque_steady_state_error_pct"}, true,
+              "torque_error_rms_Nm"};
   }
   return {};
 }
@@ -107,7 +114,9 @@ void Score(TuneLoop loop, TuneEval* e) {
       }
     }
     if (fails) {
-      cost += kNeverSettlesCost;
+      // Graded by the loop's error RMS, so of two that never settle the closer one ranks first.
+      const auto rms = Largest(e->metrics, c.rms);
+      cost += kNeverSettlesCost + (rms ? std::log10(1.0 + *rms) : 0.0);
       e->violations.push_back(std::string(p.name) + " null (never settles)");
     }
   }
@@ -115,7 +124,7 @@ void Score(TuneLoop loop, TuneEval* e) {
     for (const char* name : names) {
       const auto v = Largest(e->metrics, name);
       if (v && *v > max) {
-        cost += 1.0 + std::min(10.0, (*v - max) / max);
+        cost += 1.0 + Graded((*v - max) / max);
         char buf[160];
         std::snprintf(buf, sizeof(buf), "%s %.4g > %g", name, *v, max);
         e->violations.push_back(buf);
@@ -128,7 +137,7 @@ void Score(TuneLoop loop, TuneEval* e) {
   if (c.ratio) {
     const auto r = Largest(e->metrics, "force_torque_settling_ratio");
     if (r && std::abs(*r - 1.0) > kRatioTolerance) {
-      cost += 1.0 + std::min(10.0, std::abs(*r - 1.0));
+      cost += 1.0 + Graded(std::abs(*r - 1.0));
       char buf[160];
       std::snprintf(buf, sizeof(buf), "force_torque_settling_ratio %.4g outside 1 +- %g", *r, kRatioTolerance);
       e->violations.push_back(buf);
@@ -141,6 +150,23 @@ std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
   return buf;
+}
+
+// One candidate over its plants (n >= 1; the scenario's own first): the worst plant's evaluation,
+// its violations named by plant ("plant 2: ...").
+TuneEval Worst(const TuneEval* runs, size_t n) {
+  size_t w = 0;
+  for (size_t p = 1; p < n; ++p) {
+    if (runs[p].cost > runs[w].cost) w = p;
+  }
+  TuneEval out = runs[w];
+  if (n > 1) {
+    out.violations.clear();
+    for (size_t p = 0; p < n; ++p) {
+      for (const auto& v : runs[p].violations) out.violations.push_back("plant " + std::to_string(p) + ": " + v);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -231,9 +257,12 @@ TuneResult Tune(const std::string& file, const TuneOptions& o) {
   res.criteria_metrics = CriteriaMetrics(o.loop);
   const double x0 = std::log2(v0), half_span = std::log2(std::max(o.span, 1.0));
   std::map<double, TuneEval> cache;  // by log2 value (exact grid points)
+  // The scenario's own plant first, then the listed ones.
+  std::vector<std::vector<std::string>> plants{{}};
+  plants.insert(plants.end(), o.plants.begin(), o.plants.end());
   Progress progress(std::string("tune ") + TuneLoopName(o.loop),
-                    static_cast<long>(2 * half_span + 1 + 2 * o.refinements + 1), stderr,
-                    o.progress);
+                    static_cast<long>((2 * half_span + 1 + 2 * o.refinements) * (o.plants.size() + 1) + 1),
+                    stderr, o.progress);
   auto evaluate = [&](const std::vector<double>& xs) {
     std::vector<double> todo;
     for (double x : xs) {
@@ -243,10 +272,15 @@ TuneResult Tune(const std::string& file, const TuneOptions& o) {
       }
     }
     std::vector<TuneEval> out(todo.size());
-    ParallelFor(todo.size(), o.jobs, [&](size_t i) {
-      TuneEval& e = out[i];
-      e.value = std::exp2(todo[i]);
+    // Every candidate on every plant; a candidate's cost is its worst plant's.
+    const size_t n_plants = plants.size();
+    std::vector<TuneEval> runs(todo.size() * n_plants);
+    ParallelFor(runs.size(), o.jobs, [&](size_t i) {
+      TuneEval& e = runs[i];
+      e.value = std::exp2(todo[i / n_plants]);
       std::vector<std::string> sets = o.sets;
+      const auto& plant = plants[i % n_plants];
+      sets.insert(sets.end(), plant.begin(), plant.end());
       for (const auto& k : res.keys) sets.push_back(k + "=" + Num(e.value));
       RunResult r;
       e.exit_code = RunVariant(file, sets, &r, &e.message);
@@ -255,20 +289,26 @@ TuneResult Tune(const std::string& file, const TuneOptions& o) {
     }, &progress);
     if (InterruptRequested()) throw Interrupted("tune interrupted");
     for (size_t i = 0; i < todo.size(); ++i) {
+      out[i] = Worst(&runs[i * n_plants], n_plants);
       cache[todo[i]] = out[i];
       res.history.push_back(out[i]);
     }
   };
   // The scenario's own value, as "before" (its exact value, not rounded to the grid).
   {
-    TuneEval e;
-    e.value = v0;
-    RunResult r;
-    e.exit_code = RunVariant(file, o.sets, &r, &e.message);
-    if (e.exit_code == 2) throw ScenarioError(e.message);
-    e.metrics = r.metrics;
-    Score(o.loop, &e);
-    res.before = e;
+    std::vector<TuneEval> runs(plants.size());
+    for (size_t p = 0; p < plants.size(); ++p) {
+      TuneEval& e = runs[p];
+      e.value = v0;
+      std::vector<std::string> sets = o.sets;
+      sets.insert(sets.end(), plants[p].begin(), plants[p].end());
+      RunResult r;
+      e.exit_code = RunVariant(file, sets, &r, &e.message);
+      if (e.exit_code == 2) throw ScenarioError(e.message);
+      e.metrics = r.metrics;
+      Score(o.loop, &e);
+    }
+    res.before = Worst(runs.data(), runs.size());
     progress.Tick();
   }
   // Stage 1: the grid of factors of 2 over the span.
@@ -387,6 +427,58 @@ std::string TuneFragment(const std::string& file, const TuneOptions& o, const Tu
   }
   out << "\n";
   for (const auto& k : r.keys) out << k << ": " << Num(r.after.value) << "\n";
+  return out.str();
+}
+
+std::vector<TuneResult> TuneGains(const std::string& file, const TuneOptions& o,
+                                  const std::vector<std::vector<std::string>>& groups, int rounds) {
+  if (groups.empty()) throw ScenarioError("tune: no gain to tune");
+  // Each gain starts at the scenario's value of its first key.
+  std::vector<double> values(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) TuneKeys(file, o.sets, o.loop, &values[g], groups[g]);
+  std::vector<TuneResult> results(groups.size());
+  for (int round = 0; round < rounds; ++round) {
+    bool moved = false;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      TuneOptions sub = o;
+      sub.keys = groups[g];
+      for (size_t h = 0; h < groups.size(); ++h) {
+        if (h == g) continue;
+        for (const auto& k : groups[h]) sub.sets.push_back(k + "=" + Num(values[h]));
+      }
+      results[g] = Tune(file, sub);
+      if (results[g].after.value != values[g]) moved = true;
+      values[g] = results[g].after.value;
+    }
+    if (!moved) break;
+  }
+  return results;
+}
+
+std::string TuneGainsFragment(const std::string& file, const TuneOptions& o,
+                              const std::vector<TuneResult>& results) {
+  std::ostringstream out;
+  out << "# ftlab tune " << file << " --loop " << TuneLoopName(o.loop);
+  for (const auto& s : o.sets) out << " --set " << s;
+  for (const auto& r : results) {
+    std::string keys;
+    for (const auto& k : r.keys) keys += (keys.empty() ? "" : ",") + k;
+    out << " --gain " << keys;
+  }
+  for (const auto& p : o.plants) {
+    std::string sets;
+    for (const auto& x : p) sets += (sets.empty() ? "" : ";") + x;
+    out << " --plant '" << sets << "'";
+  }
+  out << "\n# Apply: ftlab run " << file << " --set-file THIS_FILE\n";
+  out << "# Each gain's last search (coordinate descent; cost = the worst plant's):\n";
+  for (const auto& r : results) {
+    std::istringstream summary(TuneSummary(r));
+    for (std::string line; std::getline(summary, line);) out << "#   " << line << "\n";
+  }
+  for (const auto& r : results) {
+    for (const auto& k : r.keys) out << k << ": " << Num(r.after.value) << "\n";
+  }
   return out.str();
 }
 

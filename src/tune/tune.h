@@ -22,6 +22,9 @@ struct TuneOptions {
   /// --key: the scenario keys set to the gain, instead of the loop's own (e.g. a law's
   /// `phases.0.law.params.force_ki`); the loop still chooses the criteria.
   std::vector<std::string> keys;
+  /// Plants each candidate is scored on (each a list of overrides, e.g. plant.tool.mass_error_pct=20),
+  /// beside the scenario's own: its cost is the worst of them. Empty = the scenario's alone.
+  std::vector<std::vector<std::string>> plants;
   int jobs = 1;
   double span = 16.0;             ///< search [v0 / span, v0 * span] around the scenario's value
   int refinements = 4;            ///< halving steps after the grid (step 2^-refinements at the end)
@@ -60,6 +63,19 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
 
 /// Runs the search. Deterministic: the same scenario gives the same gains.
 TuneResult Tune(const std::string& file, const TuneOptions& options);
+
+/// Several gains at once (each group of keys one gain, e.g. {gains.force.ki} and
+/// {gains.translational_damping}): coordinate descent, one Tune() per gain with the others held,
+/// round after round until no gain moves (at most `rounds`). `options.keys` is ignored. Returns
+/// each gain's last search, in `groups` order; the last one's `after` is the final evaluation.
+std::vector<TuneResult> TuneGains(const std::string& file, const TuneOptions& options,
+                                  const std::vector<std::vector<std::string>>& groups,
+                                  int rounds = 3);
+
+/// The tuned gains of TuneGains as one scenario fragment (every key: its gain), with each
+/// search's summary as comments.
+std::string TuneGainsFragment(const std::string& file, const TuneOptions& options,
+                              const std::vector<TuneResult>& results);
 
 /// The before/after table of the gain, the criteria's metrics and the cost, the violations left,
 /// and the equally-good range (what `ftlab tune` prints).

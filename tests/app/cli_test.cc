@@ -585,6 +585,39 @@ TEST(CliTune, KeyTunesTheNamedKeyAndAKeyWithoutANumberIsOneLine) {
       << zero.output;
 }
 
+// Robust tuning: one sample of measurement delay makes Fig. 5 unstable with its shipped gains;
+// tuned over {the scenario's plant, the delayed plant} for the worst of them, the tied integral
+// gains and the reference model's response time restore every shipped bound on the delayed
+// plant (judged by that run's own metrics) and keep them on the nominal one.
+TEST(CliTune, GainsTunedOverPlantsRestoreFig5UnderAOneSampleDelay) {
+  const std::string dir = test::TempDir("robust");
+  const std::string frag = dir + "/gains.yaml";
+  const auto t = test::RunFtlab("tune scenarios/fig5_torque.yaml --loop torque --plant plant.delay.measurement=1 "
+                                "--gain phases.0.gains.force.ki,phases.0.gains.torque.ki "
+                                "--gain phases.0.gains.response_time_constant --out " + frag);
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const auto keys = ReadOverridesFile(frag);
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_EQ(keys[0].substr(keys[0].find('=')), keys[1].substr(keys[1].find('=')));  // tied
+  const auto shipped = test::RunFtlab("run scenarios/fig5_torque.yaml --set plant.delay.measurement=1 --out " + dir + "/a");
+  EXPECT_NE(shipped.exit_code, 0) << shipped.output;
+  for (const char* delay : {"0", "1"}) {
+    const std::string out = dir + "/tuned" + delay;
+    const auto r = test::RunFtlab("run scenarios/fig5_torque.yaml --set-file " + frag +
+                                  " --set plant.delay.measurement=" + delay + " --out " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto m = nlohmann::json::parse(test::ReadFile(out + "/metrics.json"))["metrics"];
+    EXPECT_LE(m["contact_torque_overshoot_pct"].get<double>(), 0.5);
+    EXPECT_LE(m["contact_torque_settling_time_s"].get<double>(), 0.05);
+  }
+  const auto bad = test::RunFtlab("tune scenarios/fig5_torque.yaml --loop torque --plant 'plant.delay.measurement' --out " + dir + "/x.yaml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("is no KEY=VALUE"), std::string::npos) << bad.output;
+  const auto bad2 = test::RunFtlab("tune scenarios/fig5_torque.yaml --loop torque --plant plant.delay.measurment=1 --out " + dir + "/x.yaml");
+  EXPECT_EQ(bad2.exit_code, 2);
+  EXPECT_NE(bad2.output.find("did you mean 'measurement'"), std::string::npos) << bad2.output;
+}
+
 TEST(CliTune, DetunedForceLoopIsTunedBackWithinTheShippedBounds) {
   const std::string dir = test::TempDir("tune");
   const std::string frag = dir + "/force_gains.yaml";
