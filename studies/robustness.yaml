@@ -76,6 +76,17 @@ operations:
       - key: plant.delay.measurement
         label: measurement delay (samples)
         values: [0, 1]
+  - name: feedback_friction
+    # the seed's comparison under joint friction: sensor against computed feedback, Fig. 5 (in
+    # contact from the start, so the approach's stall does not interfere)
+    scenario: ../scenarios/fig5_torque.yaml
+    axes:
+      - key: plant.joint_friction.coulomb
+        label: dry joint friction (N*m)
+        values: [0, 0.5, 1, 3]
+      - key: phases.0.feedback
+        label: feedback
+        values: [sensor, computed]
   - name: force_stiffness
     scenario: ../scenarios/fig4_force.yaml
     axes:
@@ -144,6 +155,11 @@ comparisons:
     by: plant.delay.measurement
     metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
               contact_torque_settling_time_s, contact_force_steady_state_error_pct]
+  - operation: feedback_friction
+    by: phases.0.feedback
+    metrics: [feedback_error_computed_N, feedback_error_computed_Nm, contact_torque_overshoot_pct,
+              contact_torque_steady_state_error_pct, contact_force_steady_state_error_pct,
+              torque_steady_state_error_pct]
   - operation: force_stiffness
     by: environment.contact_time_constant+phases.0.approach.speed+duration
     metrics: [contact_force_overshoot_pct, contact_force_steady_state_error_pct,
