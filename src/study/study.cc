@@ -486,6 +486,128 @@ nlohmann::json StudySpecJson(const Study& study) {
   return {{"format", "ftlab-study/1"}, {"name", study.name}, {"file", study.file}, {"operations", ops}};
 }
 
+namespace {
+
+// report.md's sections, in order.
+void ReportOperations(const Study& study, std::ostream& md) {
+  md << "## Operations\n\n| operation | scenario | set | axes |\n|---|---|---|---|\n";
+  for (const auto& op : study.operations) {
+    std::string sets, axes;
+    for (const auto& s : op.sets) sets += (sets.empty() ? "" : "<br>") + ("`" + s + "`");
+    for (size_t i = 0; i < op.axes.size(); ++i) {
+      std::string vals;
+      for (const auto& v : op.axes[i].values) vals += (vals.empty() ? "" : ", ") + v;
+      axes += (axes.empty() ? "" : "<br>") + ("`" + op.axes[i].key + "`: " + vals);
+    }
+    md << "| " << op.name << " | `" << op.scenario << "` | " << (sets.empty() ? "—" : sets)
+       << " | " << axes << " |\n";
+  }
+
+}
+
+void ReportClaim(const Study& study, const StudyRows& rows, size_t c, std::ostream& md) {
+  const StudyClaim& claim = study.claims[c];
+  const ClaimOutcome out = JudgeClaim(study, claim, rows);
+  md << "\n### " << c + 1 << ". " << claim.statement << "\n\n";
+  std::string where;
+  for (const auto& [k, v] : claim.where) {
+    std::string vals;
+    for (const auto& x : v) vals += (vals.empty() ? "" : " or ") + x;
+    where += (where.empty() ? "" : ", ") + ("`" + k + "` = " + vals);
+  }
+  md << "**" << (out.holds() ? "Holds" : "Does not hold") << "**: " << out.passing << " of "
+     << out.variants << " variants of `" << claim.operation << "`"
+     << (where.empty() ? "" : " where " + where) << " meet every goal.\n\n";
+  md << "| goal | bound | worst | at | margin to the bound | variants within |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const GoalOutcome& g : out.goals) {
+    std::string worst = "—", margin = "—";
+    if (g.has_worst) {
+      worst = Num(g.worst);
+      const double bound = g.goal.max ? *g.goal.max : *g.goal.min;
+      const double m = g.goal.max ? bound - g.worst : g.worst - bound;
+      margin = Num(m) + (bound != 0 ? " (" + Num(100 * m / std::fabs(bound)) + "% of it)" : "");
+      if (m < 0) margin = "**" + margin + ": beyond**";
+    }
+    md << "| `" << g.goal.metric << "` | " << BoundText(g.goal) << " | " << worst << " | "
+       << (g.has_worst ? g.worst_at : "—") << " | " << margin << " | " << g.within << " / "
+       << out.variants << (g.missing.empty() ? "" : " (" + std::to_string(g.missing.size()) + " null)")
+       << " |\n";
+  }
+  const size_t shown = std::min<size_t>(out.failed_runs.size(), 10);
+  if (shown > 0) {
+    md << "\nRuns that failed (" << out.failed_runs.size() << "):\n\n";
+    for (size_t i = 0; i < shown; ++i) md << "- " << out.failed_runs[i] << "\n";
+    if (out.failed_runs.size() > shown) md << "- … (study.csv lists every one)\n";
+  }
+  for (const GoalOutcome& g : out.goals) {
+    if (g.missing.empty() || !out.failed_runs.empty()) continue;
+    md << "\n`" << g.goal.metric << "` is null (does not apply, or never settled) in "
+       << g.missing.size() << " variants, e.g. " << g.missing.front() << ".\n";
+  }
+}
+
+void ReportComparison(const Study& study, const StudyRows& rows, const StudyComparison& cmp,
+                      std::ostream& md) {
+  size_t index = 0;
+  const StudyOperation& op = *FindOperation(study, cmp.operation, &index);
+  const int a = AxisIndex(op, cmp.by);
+  md << "\n### `" << cmp.operation << "` by " << op.labels[a] << "\n\n"
+     << "Over the variants of each value (failed runs left out): min / median / max, and "
+     << "where the max is (the value alone where one variant has it).\n\n| metric |";
+  for (const auto& v : op.axes[a].values) md << " " << v << " |";
+  md << "\n|---|";
+  for (size_t i = 0; i < op.axes[a].values.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::string& m : cmp.metrics) {
+    md << "| `" << m << "` |";
+    for (const auto& v : op.axes[a].values) {
+      std::vector<std::pair<double, std::string>> xs;
+      for (const SweepRow& r : rows[index]) {
+        if (!SameValue(r.values[a], v) || FailedRun(r)) continue;
+        if (const auto x = MetricOf(r, m)) xs.push_back({*x, RowLabel(op, r)});
+      }
+      if (xs.empty()) {
+        md << " — |";
+        continue;
+      }
+      std::vector<double> sorted;
+      for (const auto& x : xs) sorted.push_back(x.first);
+      std::sort(sorted.begin(), sorted.end());
+      const size_t n = sorted.size();
+      const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+      const auto max = std::max_element(xs.begin(), xs.end(), [](const auto& p, const auto& q) {
+        return p.first < q.first;
+      });
+      if (n == 1) {  // one variant of this value: its number alone
+        md << " " << Num(sorted.front()) << " |";
+        continue;
+      }
+      md << " " << Num(sorted.front()) << " / " << Num(median) << " / " << Num(sorted.back())
+         << " (" << max->second << ") |";
+    }
+    md << "\n";
+  }
+}
+
+void ReportFigures(const Study& study, std::ostream& md) {
+  if (!StudyFigureFiles(study).empty()) {
+    md << "\n## Figures\n\n";
+    const auto files = StudyFigureFiles(study);
+    size_t file = 0;
+    for (const auto& op : study.operations) {
+      for (const auto& f : op.figures) {
+        std::string metrics;
+        for (const auto& m : f.metrics) metrics += (metrics.empty() ? "" : ", ") + m;
+        md << "![" << (f.title.empty() ? op.name + ": " + metrics : f.title) << "]("
+           << files[file++] << ")\n\n";
+      }
+    }
+  }
+}
+
+}  // namespace
+
 std::string StudyReport(const Study& study, const StudyRows& rows, bool with_figures) {
   std::ostringstream md;
   md << "# Study " << study.name << "\n\n";
@@ -502,118 +624,12 @@ std::string StudyReport(const Study& study, const StudyRows& rows, bool with_fig
      << "wrench from the physics, the others the regulated feedback. The full table is "
      << "study.csv.\n\n";
 
-  md << "## Operations\n\n| operation | scenario | set | axes |\n|---|---|---|---|\n";
-  for (const auto& op : study.operations) {
-    std::string sets, axes;
-    for (const auto& s : op.sets) sets += (sets.empty() ? "" : "<br>") + ("`" + s + "`");
-    for (size_t i = 0; i < op.axes.size(); ++i) {
-      std::string vals;
-      for (const auto& v : op.axes[i].values) vals += (vals.empty() ? "" : ", ") + v;
-      axes += (axes.empty() ? "" : "<br>") + ("`" + op.axes[i].key + "`: " + vals);
-    }
-    md << "| " << op.name << " | `" << op.scenario << "` | " << (sets.empty() ? "—" : sets)
-       << " | " << axes << " |\n";
-  }
-
+  ReportOperations(study, md);
   if (!study.claims.empty()) md << "\n## Claims\n";
-  for (size_t c = 0; c < study.claims.size(); ++c) {
-    const StudyClaim& claim = study.claims[c];
-    const ClaimOutcome out = JudgeClaim(study, claim, rows);
-    md << "\n### " << c + 1 << ". " << claim.statement << "\n\n";
-    std::string where;
-    for (const auto& [k, v] : claim.where) {
-      std::string vals;
-      for (const auto& x : v) vals += (vals.empty() ? "" : " or ") + x;
-      where += (where.empty() ? "" : ", ") + ("`" + k + "` = " + vals);
-    }
-    md << "**" << (out.holds() ? "Holds" : "Does not hold") << "**: " << out.passing << " of "
-       << out.variants << " variants of `" << claim.operation << "`"
-       << (where.empty() ? "" : " where " + where) << " meet every goal.\n\n";
-    md << "| goal | bound | worst | at | margin to the bound | variants within |\n"
-       << "|---|---|---|---|---|---|\n";
-    for (const GoalOutcome& g : out.goals) {
-      std::string worst = "—", margin = "—";
-      if (g.has_worst) {
-        worst = Num(g.worst);
-        const double bound = g.goal.max ? *g.goal.max : *g.goal.min;
-        const double m = g.goal.max ? bound - g.worst : g.worst - bound;
-        margin = Num(m) + (bound != 0 ? " (" + Num(100 * m / std::fabs(bound)) + "% of it)" : "");
-        if (m < 0) margin = "**" + margin + ": beyond**";
-      }
-      md << "| `" << g.goal.metric << "` | " << BoundText(g.goal) << " | " << worst << " | "
-         << (g.has_worst ? g.worst_at : "—") << " | " << margin << " | " << g.within << " / "
-         << out.variants << (g.missing.empty() ? "" : " (" + std::to_string(g.missing.size()) + " null)")
-         << " |\n";
-    }
-    const size_t shown = std::min<size_t>(out.failed_runs.size(), 10);
-    if (shown > 0) {
-      md << "\nRuns that failed (" << out.failed_runs.size() << "):\n\n";
-      for (size_t i = 0; i < shown; ++i) md << "- " << out.failed_runs[i] << "\n";
-      if (out.failed_runs.size() > shown) md << "- … (study.csv lists every one)\n";
-    }
-    for (const GoalOutcome& g : out.goals) {
-      if (g.missing.empty() || !out.failed_runs.empty()) continue;
-      md << "\n`" << g.goal.metric << "` is null (does not apply, or never settled) in "
-         << g.missing.size() << " variants, e.g. " << g.missing.front() << ".\n";
-    }
-  }
-
+  for (size_t c = 0; c < study.claims.size(); ++c) ReportClaim(study, rows, c, md);
   if (!study.comparisons.empty()) md << "\n## Comparisons\n";
-  for (const StudyComparison& cmp : study.comparisons) {
-    size_t index = 0;
-    const StudyOperation& op = *FindOperation(study, cmp.operation, &index);
-    const int a = AxisIndex(op, cmp.by);
-    md << "\n### `" << cmp.operation << "` by " << op.labels[a] << "\n\n"
-       << "Over the variants of each value (failed runs left out): min / median / max, and "
-       << "where the max is (the value alone where one variant has it).\n\n| metric |";
-    for (const auto& v : op.axes[a].values) md << " " << v << " |";
-    md << "\n|---|";
-    for (size_t i = 0; i < op.axes[a].values.size(); ++i) md << "---|";
-    md << "\n";
-    for (const std::string& m : cmp.metrics) {
-      md << "| `" << m << "` |";
-      for (const auto& v : op.axes[a].values) {
-        std::vector<std::pair<double, std::string>> xs;
-        for (const SweepRow& r : rows[index]) {
-          if (!SameValue(r.values[a], v) || FailedRun(r)) continue;
-          if (const auto x = MetricOf(r, m)) xs.push_back({*x, RowLabel(op, r)});
-        }
-        if (xs.empty()) {
-          md << " — |";
-          continue;
-        }
-        std::vector<double> sorted;
-        for (const auto& x : xs) sorted.push_back(x.first);
-        std::sort(sorted.begin(), sorted.end());
-        const size_t n = sorted.size();
-        const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
-        const auto max = std::max_element(xs.begin(), xs.end(), [](const auto& p, const auto& q) {
-          return p.first < q.first;
-        });
-        if (n == 1) {  // one variant of this value: its number alone
-          md << " " << Num(sorted.front()) << " |";
-          continue;
-        }
-        md << " " << Num(sorted.front()) << " / " << Num(median) << " / " << Num(sorted.back())
-           << " (" << max->second << ") |";
-      }
-      md << "\n";
-    }
-  }
-
-  if (with_figures && !StudyFigureFiles(study).empty()) {
-    md << "\n## Figures\n\n";
-    const auto files = StudyFigureFiles(study);
-    size_t file = 0;
-    for (const auto& op : study.operations) {
-      for (const auto& f : op.figures) {
-        std::string metrics;
-        for (const auto& m : f.metrics) metrics += (metrics.empty() ? "" : ", ") + m;
-        md << "![" << (f.title.empty() ? op.name + ": " + metrics : f.title) << "]("
-           << files[file++] << ")\n\n";
-      }
-    }
-  }
+  for (const StudyComparison& cmp : study.comparisons) ReportComparison(study, rows, cmp, md);
+  if (with_figures) ReportFigures(study, md);
   return md.str();
 }
 

@@ -250,6 +250,39 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
   return keys;
 }
 
+namespace {
+
+// The search's pick: the scenario's own value unless a candidate beats it; of the contiguous
+// range of gains that score the same as the best (the plateau), the one nearest its middle.
+void PickFromPlateau(TuneResult* r) {
+  TuneResult& res = *r;
+  // Keep the scenario's value when no candidate beats it.
+  if (res.after.cost >= res.before.cost - 1e-12) res.after = res.before;
+  std::vector<const TuneEval*> sorted = {&res.before};
+  for (const auto& e : res.history) sorted.push_back(&e);
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->value < b->value; });
+  size_t at = 0;
+  while (at < sorted.size() && sorted[at]->value != res.after.value) ++at;
+  size_t lo = at, hi = at;
+  auto same = [&](size_t i) { return std::abs(sorted[i]->cost - res.after.cost) <= 1e-9; };
+  while (lo > 0 && same(lo - 1)) --lo;
+  while (hi + 1 < sorted.size() && same(hi + 1)) ++hi;
+  res.plateau_lo = sorted[lo]->value;
+  res.plateau_hi = sorted[hi]->value;
+  // Of equally good gains, the one nearest the plateau's middle (in log): the largest margin to
+  // the criteria's edges on both sides (e.g. a sensor overload above, slow recovery below).
+  if (res.after.cost < res.before.cost - 1e-12 || hi > lo) {
+    const double mid = 0.5 * (std::log2(res.plateau_lo) + std::log2(res.plateau_hi));
+    size_t pick = at;
+    for (size_t i = lo; i <= hi; ++i) {
+      if (std::abs(std::log2(sorted[i]->value) - mid) < std::abs(std::log2(sorted[pick]->value) - mid)) pick = i;
+    }
+    res.after = *sorted[pick];
+  }
+}
+
+}  // namespace
+
 TuneResult Tune(const std::string& file, const TuneOptions& o) {
   TuneResult res;
   double v0 = 0;
@@ -335,29 +368,7 @@ TuneResult Tune(const std::string& file, const TuneOptions& o) {
     x = best_x();
   }
   res.after = cache[x];
-  // Keep the scenario's value when no candidate beats it.
-  if (res.after.cost >= res.before.cost - 1e-12) res.after = res.before;
-  std::vector<const TuneEval*> sorted = {&res.before};
-  for (const auto& e : res.history) sorted.push_back(&e);
-  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->value < b->value; });
-  size_t at = 0;
-  while (at < sorted.size() && sorted[at]->value != res.after.value) ++at;
-  size_t lo = at, hi = at;
-  auto same = [&](size_t i) { return std::abs(sorted[i]->cost - res.after.cost) <= 1e-9; };
-  while (lo > 0 && same(lo - 1)) --lo;
-  while (hi + 1 < sorted.size() && same(hi + 1)) ++hi;
-  res.plateau_lo = sorted[lo]->value;
-  res.plateau_hi = sorted[hi]->value;
-  // Of equally good gains, the one nearest the plateau's middle (in log): the largest margin to
-  // the criteria's edges on both sides (e.g. a sensor overload above, slow recovery below).
-  if (res.after.cost < res.before.cost - 1e-12 || hi > lo) {
-    const double mid = 0.5 * (std::log2(res.plateau_lo) + std::log2(res.plateau_hi));
-    size_t pick = at;
-    for (size_t i = lo; i <= hi; ++i) {
-      if (std::abs(std::log2(sorted[i]->value) - mid) < std::abs(std::log2(sorted[pick]->value) - mid)) pick = i;
-    }
-    res.after = *sorted[pick];
-  }
+  PickFromPlateau(&res);
   progress.Done();
   return res;
 }

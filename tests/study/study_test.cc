@@ -172,6 +172,21 @@ TEST(StudyLoad, BadInputIsOneLineNamingFileKeyAndExpectation) {
   }
 }
 
+// Each (study text, expected part of the message): written to DIR and refused with that message.
+void ExpectEachFailsToLoad(const std::string& dir,
+                           const std::vector<std::pair<std::string, std::string>>& cases) {
+  int n = 0;
+  for (const auto& [text, expect] : cases) {
+    const std::string f = test::WriteFile(dir + "/case" + std::to_string(n++) + ".yaml", text);
+    try {
+      LoadStudy(f);
+      ADD_FAILURE() << "loaded: " << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Files that are no study at all: the same guards as scenario files (shared reader).
 TEST(StudyLoad, NonStudyFilesAreOneLine) {
   const std::string dir = test::TempDir("nonstudy");
@@ -182,16 +197,7 @@ TEST(StudyLoad, NonStudyFilesAreOneLine) {
       {"name: x\n", "operations: missing; expected a list"},
       {"name: x\noperations: []\n", "operations: expected at least one entry"},
   };
-  int n = 0;
-  for (const auto& [text, expect] : cases) {
-    const std::string f = test::WriteFile(dir + "/f" + std::to_string(n++) + ".yaml", text);
-    try {
-      LoadStudy(f);
-      ADD_FAILURE() << "loaded: " << text;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
-    }
-  }
+  ExpectEachFailsToLoad(dir, cases);
   EXPECT_THROW(LoadStudy(dir + "/no_such.yaml"), ScenarioError);
 }
 
@@ -236,16 +242,7 @@ TEST(StudyLoad, PairedAxesTakeOneListPerValue) {
       {Replace(PairedStudy("[[0.005, 0.3]]"), "      - keys:", "      - key: duration\n        keys:"),
        "give either key or keys, not both"},
   };
-  int n = 0;
-  for (const auto& [text, expect] : bad) {
-    const std::string f = test::WriteFile(dir + "/bad" + std::to_string(n++) + ".yaml", text);
-    try {
-      LoadStudy(f);
-      ADD_FAILURE() << "loaded: " << text;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
-    }
-  }
+  ExpectEachFailsToLoad(dir, bad);
 }
 
 TEST(StudyCli, APairedAxisSetsBothKeysOfEachVariant) {
