@@ -8,7 +8,9 @@ Reads STUDY_DIR/study.json (the study's operations, axes and figures) and STUDY_
 one row of panels per metric, one column per value of the figure's `by` axis (e.g. sensor and
 computed feedback side by side, on one colour scale per metric). A `polar` figure puts its
 `radius` axis (e.g. the vector's inclination from the surface normal, deg) on the radius and its
-`angle` axis (the azimuth, deg) on the angle; a `map` figure puts `x` and `y` on a grid. Variants
+`angle` axis (the azimuth, deg) on the angle; a `map` figure puts `x` and `y` on a grid; a
+`lines` figure draws each metric over `x`, one line per `by` value (a paired axis: over its
+first element; a logarithmic x when it spans 20x or more). Variants
 that failed to run or where the metric is null are hatched grey; the worst value of each panel is
 marked with a red cross. Needs numpy and matplotlib (Debian: python3-numpy python3-matplotlib;
 run with /usr/bin/python3 where another python3 comes first on PATH).
@@ -63,6 +65,53 @@ def failed(row):
     return code >= 2 or (code != 0 and row.get("message", "") != "")
 
 
+def coord(v):
+    """A figure coordinate: the number, or a paired axis's first element ("[0.01, 4]")."""
+    v = v.strip()
+    if v.startswith("["):
+        v = v[1:].split(",")[0].split("]")[0]
+    return float(v)
+
+
+def lines_figure(op, fig, keep, out_path):
+    """One panel per metric: the metric over x, one line per value of `by`."""
+    axes = {a["key"]: a for a in op["axes"]}
+    xs = sorted({coord(v) for v in axes[fig["x"]]["values"]})
+    bys = axes[fig["by"]]["values"] if fig["by"] else [None]
+    metrics = fig["metrics"]
+    f, panels = plt.subplots(len(metrics), 1, figsize=(6.5, 2.6 * len(metrics)), squeeze=False)
+    if fig.get("title"):
+        f.suptitle(fig["title"], fontsize=11)
+    log_x = xs[0] > 0 and xs[-1] / xs[0] >= 20
+    for m_i, m in enumerate(metrics):
+        ax = panels[m_i][0]
+        for b in bys:
+            pts = []
+            for r in keep:
+                if b is not None and not same(r[fig["by"]], b):
+                    continue
+                y = math.nan if failed(r) else metric_value(r, m)
+                pts.append((coord(r[fig["x"]]), y))
+            pts.sort()
+            label = None if b is None else f"{axes[fig['by']]['label']} = {b}"
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=label)
+            for x, y in pts:
+                if not math.isfinite(y):
+                    ax.axvline(x, color="grey", ls=":", lw=1)  # null or failed: marked, not drawn
+        if log_x:
+            ax.set_xscale("log")
+        ax.set_ylabel(m, fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, alpha=0.3)
+        if bys[0] is not None:
+            ax.legend(fontsize=7)
+    panels[-1][0].set_xlabel(axes[fig["x"]]["label"] + "  (dotted: null or failed)", fontsize=8)
+    f.tight_layout(rect=(0, 0, 1, 0.96))
+    os.makedirs(os.path.dirname(out_path), exist_ok=True)
+    f.savefig(out_path, dpi=90)
+    plt.close(f)
+
+
 def figure(op, fig, rows, out_path):
     axes = {a["key"]: a for a in op["axes"]}
     keep = []
@@ -72,8 +121,11 @@ def figure(op, fig, rows, out_path):
         if any(not any(same(r[k], v) for v in vs) for k, vs in fig["where"].items()):
             continue
         keep.append(r)
-    xs = sorted({float(v) for v in axes[fig["x"]]["values"]})
-    ys = sorted({float(v) for v in axes[fig["y"]]["values"]})
+    if fig["kind"] == "lines":
+        lines_figure(op, fig, keep, out_path)
+        return
+    xs = sorted({coord(v) for v in axes[fig["x"]]["values"]})
+    ys = sorted({coord(v) for v in axes[fig["y"]]["values"]})
     bys = axes[fig["by"]]["values"] if fig["by"] else [None]
     polar = fig["kind"] == "polar"
     metrics = fig["metrics"]
@@ -90,8 +142,8 @@ def figure(op, fig, rows, out_path):
             for r in keep:
                 if b is not None and not same(r[fig["by"]], b):
                     continue
-                i = ys.index(float(r[fig["y"]]))
-                j = xs.index(float(r[fig["x"]]))
+                i = ys.index(coord(r[fig["y"]]))
+                j = xs.index(coord(r[fig["x"]]))
                 if failed(r):
                     bad[i, j] = True
                 else:

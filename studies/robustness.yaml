@@ -94,12 +94,24 @@ operations:
         label: "[tau_c (s), approach speed (m/s), duration (s)]"
         values: [[0.001, 0.0004, 7], [0.002, 0.0008, 4], [0.005, 0.002, 1.8], [0.01, 0.004, 1.4],
                  [0.02, 0.008, 1.1], [0.05, 0.02, 0.9], [0.1, 0.04, 0.8]]
+    figures:
+      - kind: lines
+        x: environment.contact_time_constant+phases.0.approach.speed+duration
+        metrics: [contact_force_overshoot_pct, contact_force_steady_state_error_pct,
+                  contact_force_settling_time_s]
+        title: "Fig. 4 over the contact's time constant tau_c (s), approach speed by the rule"
   - name: torque_stiffness
     scenario: ../scenarios/fig5_torque.yaml
     axes:
       - key: environment.contact_time_constant
         label: tau_c (s)
         values: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1]
+    figures:
+      - kind: lines
+        x: environment.contact_time_constant
+        metrics: [contact_torque_overshoot_pct, contact_torque_steady_state_error_pct,
+                  contact_torque_settling_time_s]
+        title: "Fig. 5 over the contact's time constant tau_c (s)"
 claims:
   - statement: Fig. 4 keeps its goals on the contact force on every plant of the grid
     operation: force

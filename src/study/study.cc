@@ -259,25 +259,44 @@ StudyOperation ReadOperation(MapReader& r, const std::string& study_file,
   return op;
 }
 
+// A figure coordinate: the value itself, or for a paired axis its first element ("[0.01, 4]").
+bool Coordinate(const std::string& v, double* x) {
+  if (ParseNumber(v, x)) return true;
+  if (v.size() < 3 || v.front() != '[') return false;
+  const size_t end = v.find_first_of(",]");
+  std::string first = v.substr(1, end - 1);
+  first.erase(0, first.find_first_not_of(' '));
+  first.erase(first.find_last_not_of(' ') + 1);
+  return ParseNumber(first, x);
+}
+
 StudyFigure ReadFigure(MapReader& f, const StudyOperation& op) {
   StudyFigure fig;
-  fig.kind = f.String("kind", std::nullopt, {"polar", "map"});
-  const bool polar = fig.kind == "polar";
-  fig.x = AxisKey(f, polar ? "radius" : "x", op, false);
-  fig.y = AxisKey(f, polar ? "angle" : "y", op, false);
-  if (fig.x == fig.y) f.Fail(polar ? "angle" : "y", "expected another axis than '" + fig.x + "'");
+  fig.kind = f.String("kind", std::nullopt, {"polar", "map", "lines"});
+  const bool polar = fig.kind == "polar", lines = fig.kind == "lines";
+  const char* x_key = polar ? "radius" : "x";
+  const char* y_key = polar ? "angle" : "y";
+  fig.x = AxisKey(f, x_key, op, false);
+  if (!lines) {
+    fig.y = AxisKey(f, y_key, op, false);
+    if (fig.x == fig.y) f.Fail(y_key, "expected another axis than '" + fig.x + "'");
+  }
   fig.by = AxisKey(f, "by", op, true);
-  if (fig.by == fig.x || fig.by == fig.y) f.Fail("by", "expected an axis other than the figure's two");
+  if (fig.by == fig.x || (!lines && fig.by == fig.y)) {
+    f.Fail("by", "expected an axis other than the figure's own");
+  }
   fig.metrics = MetricList(f, "metrics");
   fig.where = ReadFilter(f, op);
   fig.title = f.String("title", std::string());
   f.Done();
   for (const std::string& key : {fig.x, fig.y}) {
+    if (key.empty()) continue;
     for (const auto& v : op.axes[AxisIndex(op, key)].values) {
       double x = 0;
-      if (!ParseNumber(v, &x)) {
-        f.Fail(key == fig.x ? (polar ? "radius" : "x") : (polar ? "angle" : "y"),
-               "axis '" + key + "' has the value '" + v + "'; expected numbers only");
+      if (!Coordinate(v, &x)) {
+        f.Fail(key == fig.x ? x_key : y_key,
+               "axis '" + key + "' has the value '" + v + "'; expected numbers only (or lists "
+               "whose first element is one)");
       }
     }
   }

@@ -21,8 +21,9 @@ using AxisFilter = std::vector<std::pair<std::string, std::vector<std::string>>>
 
 /// One figure of an operation: `metrics` over two numeric axes, one panel per value of `by`.
 struct StudyFigure {
-  std::string kind;   ///< "polar" (x = radius, y = angle in degrees) or "map" (x, y)
-  std::string x, y;   ///< axis keys
+  std::string kind;   ///< "polar" (x = radius, y = angle in degrees), "map" (x, y), or "lines"
+                      ///< (metric over x, one line per `by` value)
+  std::string x, y;   ///< axis keys (y: "" for lines); a paired axis plots its first element
   std::string by;     ///< axis key ("" = one panel)
   std::vector<std::string> metrics;
   AxisFilter where;   ///< fixes the operation's other axes

@@ -245,6 +245,26 @@ TEST(StudyLoad, PairedAxesTakeOneListPerValue) {
   ExpectEachFailsToLoad(dir, bad);
 }
 
+// A lines figure plots a metric over one axis (a paired one over its first element).
+TEST(StudyCli, ALinesFigureOverAPairedAxisIsDrawn) {
+  const std::string dir = test::TempDir("lines");
+  const std::string text = PairedStudy("[[0.005, 0.3], [0.02, 0.25]]") +
+                           "    figures:\n"
+                           "      - kind: lines\n"
+                           "        x: environment.contact_time_constant+duration\n"
+                           "        metrics: [torque_settling_time_s, contact_torque_overshoot_pct]\n";
+  const std::string f = test::WriteFile(dir + "/s.yaml", text);
+  const auto r = test::RunFtlab("study " + f + " --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string png = test::ReadFile(dir + "/out/figures/torque_1.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // A lines figure has no second axis, and a non-numeric x is refused.
+  ExpectEachFailsToLoad(dir, {{text + "        y: duration\n", "figures.0.y: unknown key"},
+                              {Replace(text, "x: environment.contact_time_constant+duration", "x: name"),
+                               "'name' is no axis"}});
+}
+
 TEST(StudyCli, APairedAxisSetsBothKeysOfEachVariant) {
   const std::string dir = test::TempDir("paired_run");
   const std::string f = test::WriteFile(dir + "/s.yaml", PairedStudy("[[0.005, 0.3], [0.02, 0.25]]"));
