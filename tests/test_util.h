@@ -95,6 +95,17 @@ inline std::vector<double> CsvColumn(const std::vector<std::map<std::string, std
   return out;
 }
 
+/// True while an output folder's staging folder (".NAME.staging-*" beside it) exists: a run or
+/// study is writing its result set.
+inline bool StagingExists(const std::string& out) {
+  const std::filesystem::path p(out);
+  const std::string prefix = "." + p.filename().string() + ".staging-";
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path())) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  ///< stdout and stderr together

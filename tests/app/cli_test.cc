@@ -477,14 +477,7 @@ namespace {
 // SIGINT / SIGTERM during a run: exit 128 + signal, and the folder's earlier complete set
 // untouched - no file of the interrupted run under a final name (that would look complete),
 // no staging folder or .partial litter beside it.
-bool StagingExists(const std::string& out) {
-  const fs::path p(out);
-  const std::string prefix = "." + p.filename().string() + ".staging-";
-  for (const auto& e : fs::directory_iterator(p.parent_path())) {
-    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
-  }
-  return false;
-}
+using test::StagingExists;
 
 int InterruptRun(int sig, const std::string& out) {
   const pid_t pid = fork();

@@ -1,7 +1,11 @@
 // Study files: strict loading (one line per bad input, before any run), the claims judged on
 // hand-made rows, and `ftlab study` end to end — its CSV against the individual runs of its
 // variants, shards merged against the whole, figures and an all-or-nothing result set.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -473,6 +477,38 @@ TEST(StudyCli, FiguresArePublishedWithTheTablesAndBadInputWritesNothing) {
   EXPECT_EQ(p.exit_code, 2) << p.output;
   EXPECT_EQ(test::ReadFile(dir + "/out/study.csv"), before);
   EXPECT_EQ(VerifyManifest(dir + "/out"), "");
+}
+
+// A study being written holds its folder: a second one into it is one line, exit 2. SIGINT
+// stops the first with exit 130 and leaves the folder's earlier complete set as it was.
+TEST(StudyCli, AFolderInUseIsRefusedAndAnInterruptLeavesTheEarlierSet) {
+  const std::string dir = test::TempDir("hostile");
+  const std::string out = dir + "/out";
+  const std::string f = test::WriteFile(dir + "/s.yaml", ValidStudy());
+  ASSERT_EQ(test::RunFtlab("study " + f + " --no-figures --out " + out).exit_code, 0);
+  const std::string before = test::ReadFile(out + "/manifest.json");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_RDWR);
+    dup2(null, 0), dup2(null, 1), dup2(null, 2);
+    if (chdir(FTLAB_SOURCE_DIR) != 0) _exit(99);
+    execl(FTLAB_BINARY, FTLAB_BINARY, "study", "studies/seed_orientations.yaml", "--jobs", "1",
+          "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  for (int i = 0; i < 3000 && !test::StagingExists(out); ++i) usleep(10000);
+  EXPECT_TRUE(test::StagingExists(out));
+  const auto second = test::RunFtlab("study " + f + " --no-figures --out " + out);
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("is in use by another ftlab"), std::string::npos) << second.output;
+  EXPECT_EQ(std::count(second.output.begin(), second.output.end(), '\n'), 1) << second.output;
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << status;
+  EXPECT_EQ(test::ReadFile(out + "/manifest.json"), before);
+  EXPECT_EQ(VerifyManifest(out), "");
+  EXPECT_FALSE(test::StagingExists(out));
 }
 
 }  // namespace
