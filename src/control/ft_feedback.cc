@@ -53,18 +53,22 @@ Wrench WrenchMap::Damped(const Vec6& Q) const {
   return {W.head<3>(), W.tail<3>()};
 }
 
-FtSensorModel::FtSensorModel(const FtSensorSpec& spec) : spec_(spec), rng_(spec.seed) {}
+FtSensorModel::FtSensorModel(const FtSensorSpec& spec) : spec_(spec), rng_(spec.seed) {
+  axes_exact_ = spec.misalignment.isZero(0) && spec.scale_error_pct == 0;
+  if (!axes_exact_) {
+    const double angle = spec.misalignment.norm();
+    const Mat3 R = angle > 0 ? Mat3(Eigen::AngleAxisd(angle, spec.misalignment / angle))
+                             : Mat3::Identity();
+    axes_ = R;
+    gain_ = 1.0 + 0.01 * spec.scale_error_pct;
+  }
+}
 
 Wrench FtSensorModel::Measure(const Wrench& raw, double t, double dt) {
   Wrench x = raw;
-  if (!spec_.misalignment.isZero(0) || spec_.scale_error_pct != 0) {
-    // The sensing axes are turned by the misalignment and scaled by the gain error.
-    const double angle = spec_.misalignment.norm();
-    const Mat3 R = angle > 0 ? Mat3(Eigen::AngleAxisd(angle, spec_.misalignment / angle))
-                             : Mat3::Identity();
-    const double gain = 1.0 + 0.01 * spec_.scale_error_pct;
-    x.f = gain * (R.transpose() * raw.f);
-    x.t = gain * (R.transpose() * raw.t);
+  if (!axes_exact_) {  // the sensing axes turned by the misalignment, scaled by the gain error
+    x.f = gain_ * (axes_.transpose() * raw.f);
+    x.t = gain_ * (axes_.transpose() * raw.t);
   }
   x.f += spec_.force_bias + t * spec_.force_drift;
   x.t += spec_.torque_bias + t * spec_.torque_drift;

@@ -84,6 +84,10 @@ class FtSensorModel {
 
  private:
   FtSensorSpec spec_;
+  // The sensing axes' misalignment R and gain (1 + e), made once; `axes_exact_`: neither applies.
+  Mat3 axes_ = Mat3::Identity();
+  double gain_ = 1.0;
+  bool axes_exact_ = true;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Wrench filtered_, held_;
