@@ -104,7 +104,8 @@ void ForceTorqueRegulator::Reset(const Vec3& F, const Vec3& T) {
 }
 
 void ForceTorqueRegulator::Update(const Vec3& F_p, const Vec3& T_p, const Vec3& F_r,
-                                  const Vec3& T_r, Vec3* U_F, Vec3* U_T, bool regulate) {
+                                  const Vec3& T_r, Vec3* U_F, Vec3* U_T, bool regulate,
+                                  const Mat3* force_directions) {
   const double tau_c = gains_.reference_time_constant;
   const double tau_d = gains_.response_time_constant > 0 ? gains_.response_time_constant : tau_c;
   const double ff = gains_.feedforward ? 1.0 : 0.0;
@@ -131,8 +132,10 @@ void ForceTorqueRegulator::Update(const Vec3& F_p, const Vec3& T_p, const Vec3& 
     *U_T = ff * ff_T;
     return;
   }
+  // The measurement whose error from F_m is P (F_m - F_r).
+  const Vec3 y_F = force_directions ? Vec3(mf_[1] - *force_directions * (mf_[1] - F_r)) : F_r;
   for (int i = 0; i < 3; ++i) {
-    (*U_F)[i] = pid_f_[i].Update(mf_[1][i], F_r[i], ff * ff_F[i]);
+    (*U_F)[i] = pid_f_[i].Update(mf_[1][i], y_F[i], ff * ff_F[i]);
     (*U_T)[i] = pid_t_[i].Update(mt_[1][i], T_r[i], ff * ff_T[i]);
   }
 }

@@ -129,8 +129,13 @@ class ForceTorqueRegulator {
   ForceTorqueRegulator() = default;
   explicit ForceTorqueRegulator(const FtRegulatorGains& gains);
   /// With regulate = false only the feed-forward acts (the PIDs neither run nor integrate).
+  /// With force_directions = P (a projector, e.g. n n^T for a force regulated along n only), the
+  /// force PIDs act on P (F_m - F_r): the error normal to the regulated directions is zero, so no
+  /// integrator winds up there. That matters when the axis turns (a sensed, curved surface): the
+  /// model's F_m lags the turning F_p, and an integral wound up across the old axis would turn
+  /// into the new one as a bias.
   void Update(const Vec3& F_p, const Vec3& T_p, const Vec3& F_r, const Vec3& T_r, Vec3* U_F,
-              Vec3* U_T, bool regulate = true);
+              Vec3* U_T, bool regulate = true, const Mat3* force_directions = nullptr);
   /// Clears the integrators and starts the reference model at (F, T) (e.g. the wrench at touch).
   void Reset(const Vec3& F = Vec3::Zero(), const Vec3& T = Vec3::Zero());
   const Vec3& F_model() const { return mf_[1]; }

@@ -63,7 +63,7 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
   } else {
     const Vec3& n = in.force_axis;
     const Mat3 P_n = n * n.transpose(), P_t = Mat3::Identity() - P_n;
-    regulator_.Update(in.F_p, in.T_p, P_n * in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate);
+    regulator_.Update(in.F_p, in.T_p, in.feedback.f, in.feedback.t, &U_F, &U_T, in.regulate, &P_n);
     const Vec3 e = P_t * (in.p_p - in.p_BT);
     // The integral acts across the path only while it moves: a lag along it is no path error,
     // and integrating the friction's lag would push the tool past the path's end when it stops.

@@ -65,10 +65,11 @@ struct FtLawParams {
 ///                      (U_F; U_T) += J^-T K_q int (J^-1 (v_p; 0) - qd)   (the joints' lag)
 ///   in contact:        (U_F, U_T) = ForceTorqueRegulator(F_p, T_p, F_r, T_r) + (-D_t v, -D_r w + K_o e_R)
 ///   with motion (follow_path; n the force axis, P_n = n n^T, P_t = I - P_n, e = P_t (p_p - p)):
-///     U_F = P_n [Reg_F(F_p, P_n F_r) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
+///     U_F = P_n [Reg_F(F_p, F_r; P_n) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
 ///     (e_x: e across the path while it moves, all of e at rest):
-///     the force is regulated along n by the same 3-D regulator, which sees no tangential
-///     error; the motion directions are position controlled, complementary to it (friction is
+///     the force is regulated along n by the same 3-D regulator, whose PIDs act on
+///     P_n (F_m - F_r) only (no integral winds up across n, where it would turn into a bias as
+///     a sensed axis turns); the motion directions are position controlled, complementary to it (friction is
 ///     a disturbance there: feeding the measured tangential force forward is positive feedback
 ///     while the contact sticks, so it is not done).
 /// The run adds Q_p = J^T (U_F; U_T) + bias.

@@ -185,5 +185,35 @@ TEST(FtRegulator, FeedforwardInvertsTheModelAndSettlesToTheSetpoint) {
   EXPECT_EQ(U_T, Vec3(4, 5, 6));
 }
 
+// With force_directions = n n^T only the error along n is integrated, by hand: k samples of a
+// constant error e give ki ts k (n . e) n on top of the feed-forward, and nothing across n.
+// Without it the error across n winds up too (the case that became a bias on a turning axis).
+TEST(FtRegulator, ForceDirectionsIntegrateOnlyTheErrorAlongTheAxis) {
+  FtRegulatorGains g;
+  g.force.ts = g.torque.ts = 1e-3;
+  g.force.ki = 500.0;
+  g.torque.ki = 0.0;
+  g.reference_time_constant = g.response_time_constant = 0.0;  // F_m = F_p
+  const Vec3 n = Vec3(1, 0, 1).normalized();
+  const Mat3 P = n * n.transpose();
+  const Vec3 F_p = 20.0 * n;
+  const Vec3 F_r = F_p - 0.3 * n + Vec3(0, 0.7, 0) + 0.2 * Vec3(1, 0, -1).normalized();
+  ForceTorqueRegulator along(g), full(g);
+  Vec3 U_F, U_T, U_full;
+  const int k = 40;
+  for (int i = 0; i < k; ++i) {
+    along.Update(F_p, Vec3::Zero(), F_r, Vec3::Zero(), &U_F, &U_T, true, &P);
+    full.Update(F_p, Vec3::Zero(), F_r, Vec3::Zero(), &U_full, &U_T, true);
+  }
+  const double I = 500.0 * 1e-3 * k;  // ki ts k
+  const Vec3 want = F_p + I * 0.3 * n;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(U_F[i], want[i], 1e-12) << i;
+  const Vec3 want_full = F_p + I * (F_p - F_r);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(U_full[i], want_full[i], 1e-12) << i;
+  // Along n both agree: the projection removes only what lies across it.
+  EXPECT_NEAR(n.dot(U_F), n.dot(U_full), 1e-12);
+  EXPECT_GT((U_full - U_F).norm(), 0.5 * I * 0.7);
+}
+
 }  // namespace
 }  // namespace ftlab
