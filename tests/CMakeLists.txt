@@ -89,6 +89,7 @@ add_test(NAME metrics_recomputed_from_timeseries
                  scenarios/pose_targets.yaml scenarios/fig4_admittance.yaml
                  scenarios/follow_line.yaml scenarios/follow_curve.yaml scenarios/screw.yaml
                  examples/scenarios/follow_line_program.yaml
+                 examples/scenarios/follow_line_then_move.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The Python package (pytest from Debian's python3-pytest), against the CLI's outputs and the CSV

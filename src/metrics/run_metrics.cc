@@ -52,6 +52,20 @@ RunMetrics::RunMetrics(RunMetricsSetup setup) : setup_(std::move(setup)) {
   }
 }
 
+void RunMetrics::ReplanMove(int phase, const std::vector<Vec6>* q_program,
+                            const std::vector<Vec3>* p_program, double duration) {
+  auto& ph = setup_.phases.at(static_cast<size_t>(phase));
+  ph.q_program = q_program;
+  ph.p_program = p_program;
+  ph.program_duration = duration;
+  planned_path_.clear();
+  for (const auto& p : setup_.phases) {
+    if (p.kind == TaskKind::kMove) {
+      planned_path_.insert(planned_path_.end(), p.p_program->begin(), p.p_program->end());
+    }
+  }
+}
+
 long RunMetrics::Snap(double t) const {
   if (!std::isfinite(t)) return kNever;
   return std::lround(t / setup_.ts);

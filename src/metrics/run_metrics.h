@@ -70,6 +70,11 @@ class RunMetrics : public SampleObserver {
   /// around it: `ftlab tune` ranks candidates by them so that gains tying at the controller
   /// period stop tying. Never written to metrics.json (reported metrics keep sample resolution).
   nlohmann::json Ranking() const;
+  /// Move phase `phase` runs `program` instead of the plan's (re-planned at its start from where
+  /// a force phase left the arm): its positioning and contour metrics judge that one. Call
+  /// before the phase's first sample; the vectors must outlive this object.
+  void ReplanMove(int phase, const std::vector<Vec6>* q_program, const std::vector<Vec3>* p_program,
+                  double duration);
   /// Reasons the run failed that are no bound (a force phase that never touched), one line each.
   std::vector<std::string> Failures() const;
 

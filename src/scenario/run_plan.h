@@ -46,4 +46,10 @@ struct RunPlan {
 /// ScenarioError (an unreachable pose names its key and the best pose's errors).
 RunPlan PlanScenario(const Scenario& s);
 
+/// Plans move phase k from q_start, as PlanScenario does from the previous target. The run
+/// re-plans a move that follows a force phase this way at its start, from where the contact (the
+/// touch, the slip, a lift-off) left the arm. Throws ScenarioError naming the phase's key.
+std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
+                                                  const Vec6& q_start);
+
 }  // namespace ftlab

@@ -271,7 +271,7 @@ bool RunSession::ControllerSample() {
     if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
     Delay();
     while (phase_ + 1 < static_cast<int>(s_.phases.size()) && k_ >= phase_start_k_[phase_ + 1]) {
-      StartPhase(phase_ + 1);
+      if (!StartPhase(phase_ + 1)) return false;
     }
     Regulate();
   } catch (const std::exception& e) {
@@ -327,12 +327,40 @@ void RunSession::Delay() {
   seen_fb_ = &seen_now_;
 }
 
-void RunSession::StartPhase(int k) {
+bool RunSession::StartPhase(int k) {
   const Phase* prev = phase_ >= 0 ? &s_.phases[phase_] : nullptr;
   const bool after_force = prev && std::holds_alternative<ForceTorquePhase>(prev->spec);
   phase_ = k;
   const Phase& ph = s_.phases[k];
-  task_ = MakeTask(s_, plan_, k, after_force);
+  // The plan's move starts at the previous target; after a force phase the arm is elsewhere (the
+  // touch's place, the slip, a lift-off), so the move is planned again from the joints seen.
+  std::shared_ptr<const JointProgram> program;
+  if (after_force && std::holds_alternative<MovePhase>(ph.spec)) {
+    if (!replanner_) replanner_ = std::make_unique<IkSolver>(arm_);
+    try {
+      program = PlanMovePhase(s_, *replanner_, static_cast<size_t>(k), seen_->q);
+    } catch (const std::exception& e) {
+      Stop(RunStatus::kDiverged,
+           "phases." + std::to_string(k) + " '" + ph.name +
+               "': the move cannot be planned from where the force phase left the arm: " +
+               FoldLines(e.what()),
+           k_ * s_.controller_period);
+      return false;
+    }
+    if (ph.duration && program->duration() > *ph.duration + 1e-9) {
+      char took[160];
+      std::snprintf(took, sizeof(took),
+                    "': the move planned from where the force phase left the arm takes %.6f s "
+                    "within its limits; expected a phase at least that long (duration %g s)",
+                    program->duration(), *ph.duration);
+      Stop(RunStatus::kDiverged, "phases." + std::to_string(k) + " '" + ph.name + took,
+           k_ * s_.controller_period);
+      return false;
+    }
+    replanned_.push_back(program);
+    metrics_.ReplanMove(k, &program->q, &program->p_BT, program->duration());
+  }
+  task_ = MakeTask(s_, plan_, k, after_force, program);
   in_.q = seen_->q;
   in_.R_BT = seen_->R_BT;
   task_->Start(*seen_, &in_);
@@ -340,6 +368,7 @@ void RunSession::StartPhase(int k) {
     law_ = MakeLaw(ph, s_.controller_period);
     law_->Reset(in_);
   }
+  return true;
 }
 
 void RunSession::Regulate() {

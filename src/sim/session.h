@@ -74,7 +74,7 @@ class RunSession {
 
  private:
   bool ControllerSample();  // false: stopped
-  void StartPhase(int k);
+  bool StartPhase(int k);  // false: the run stopped (a move that cannot be re-planned)
   void Regulate();
   // The controller's model data at the plant's joint state: its M, bias and passive torques.
   // "" or a MuJoCo error.
@@ -107,6 +107,10 @@ class RunSession {
   std::unique_ptr<FaultMonitor> faults_;
   std::unique_ptr<Task> task_;
   std::unique_ptr<ControlLaw> law_;
+  // Moves after a force phase, re-planned at their start from where the contact left the arm
+  // (the metrics point into them), and the IK that plans them (made on first need).
+  std::vector<std::shared_ptr<const JointProgram>> replanned_;
+  std::unique_ptr<IkSolver> replanner_;
   // Observers.
   RunMetrics metrics_;
   std::vector<SampleObserver*> observers_;

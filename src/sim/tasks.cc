@@ -347,13 +347,16 @@ double QuinticRamp(double m0, double m1, long n, long N) {
   return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
 }
 
-std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force) {
+std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force,
+                               std::shared_ptr<const JointProgram> program) {
   const Phase& ph = s.phases[k];
   const PhasePlan& pp = plan.phases[k];
   if (std::holds_alternative<JointPdPhase>(ph.spec)) {
     return std::make_unique<FixedJointTask>(TaskKind::kJointPd, pp.target_q);
   }
-  if (std::holds_alternative<MovePhase>(ph.spec)) return std::make_unique<MoveTask>(pp.program);
+  if (std::holds_alternative<MovePhase>(ph.spec)) {
+    return std::make_unique<MoveTask>(program ? std::move(program) : pp.program);
+  }
   if (std::holds_alternative<HoldPhase>(ph.spec)) {
     return std::make_unique<FixedJointTask>(
         TaskKind::kHold, after_force ? std::nullopt : std::optional<Vec6>(pp.q_hold));

@@ -49,7 +49,8 @@ class Task {
 
 /// The task of scenario phase `k` (after_force: the previous phase was a force phase, so a hold
 /// holds where the contact left the arm).
-std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force);
+std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force,
+                               std::shared_ptr<const JointProgram> program = nullptr);
 
 /// The control law the phase names (`law:`), with its parameters from the phase's gains.
 std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period);

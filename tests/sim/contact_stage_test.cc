@@ -214,6 +214,50 @@ TEST(ForceWithMotion, LiftOffReleasesTheForceAndLeavesAlongTheNormal) {
   EXPECT_TRUE(r.metrics.at("lift_off_release_time_s").is_null());
 }
 
+// A move after a lift-off starts where the lift-off left the arm: its first reference is the
+// joints of that sample, the tool then goes on the straight line from that place to the target
+// (0.50, 0.05, 0.30) written in the scenario, never touches the face again, and ends there. The
+// same move planned from the previous target (the initial pose, 10 cm back along the line)
+// drove the tool into the face (FT overload, 2850 N). A re-planned move longer than its phase
+// stops the run with one line.
+TEST(ForceWithMotion, AMoveAfterTheLiftOffStartsWhereTheArmIs) {
+  const Table tab = RunTable("examples/scenarios/follow_line_then_move.yaml");
+  size_t k0 = 0;
+  while (k0 < tab.t.rows() && tab.At(k0, "phase") < 1) ++k0;
+  ASSERT_LT(k0 + 100, tab.t.rows());
+  for (int j = 1; j <= 6; ++j) {
+    const std::string i = std::to_string(j);
+    EXPECT_NEAR(tab.At(k0, "q_ref" + i), tab.At(k0, "q" + i), 1e-9) << "joint " << j;
+  }
+  const Vec3 p0 = tab.At3(k0, "tcp_x", "tcp_y", "tcp_z"), p1(0.50, 0.05, 0.30);
+  EXPECT_GT((p1 - p0).norm(), 0.03);  // the move does go somewhere (measured 0.040 m)
+  const Vec3 u = (p1 - p0).normalized();
+  double off_line = 0, force = 0;
+  for (size_t i = k0; i < tab.t.rows(); ++i) {
+    const Vec3 d = tab.At3(i, "tcp_x", "tcp_y", "tcp_z") - p0;
+    off_line = std::max(off_line, (d - d.dot(u) * u).norm());
+    force = std::max(force, tab.At(i, "F_contact_n"));
+  }
+  EXPECT_LT(off_line, 1e-4);  // m
+  EXPECT_LT(force, 0.1);      // N: no contact after the lift-off
+  EXPECT_LT((tab.At3(tab.t.rows() - 1, "tcp_x", "tcp_y", "tcp_z") - p1).norm(), 1e-4);
+  // Back to the line's start: planned at load from the initial pose it fits in 1.2 s; planned
+  // from where the lift-off left the arm it takes 2.03 s.
+  Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_then_move.yaml"),
+                            {"phases.1.target_pose.position=[0.50, -0.05, 0.30]",
+                             "phases.1.duration=1.2"});
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.write_outputs = false;
+  const RunResult r = RunScenario(s, plan, o);
+  EXPECT_EQ(r.status, RunResult::Status::kDiverged);
+  EXPECT_NE(r.diagnostic.find("phases.1 'move_away': the move planned from where the force phase "
+                              "left the arm takes"),
+            std::string::npos)
+      << r.diagnostic;
+  EXPECT_EQ(r.diagnostic.find('\n'), std::string::npos);
+}
+
 // Force control with motion on the dome, the controller told nothing of its geometry
 // (motion.surface: sensed), against the MJCF's sphere: centre c = (0.65, 0.15, 0.2), radius
 // 0.15 m, with the TCP on the tip's surface. While it moves the TCP stays on the sphere and in
