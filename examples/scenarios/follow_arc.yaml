@@ -35,7 +35,7 @@ phases:
       ramp_time: 0.015
     torque: {magnitude: 0}
     gains:
-      force: {ki: 800}
+      force: {ki: 1405}   # as tuned on Fig. 4: ftlab tune scenarios/fig4_force.yaml --loop force
       torque: {ki: 0}
       translational_damping: 200
       rotational_damping: 5

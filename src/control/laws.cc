@@ -75,6 +75,21 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
     U_F = P_n * (U_F - p_.translational_damping * v) + P_t * U_t;
     U_T += -p_.rotational_damping * omega +
            p_.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
+    // Only while the surface holds the tool (the sensed push at least half the setpoint's): it
+    // is what the decoupling assumes, and a contact that opens and closes (chatter) would feed
+    // its jumping sensed wrench back through it.
+    if (p_.inertial_decoupling && in.feedback.f.dot(n) >= 0.5 * in.F_p.norm()) {
+      // The net wrench on the arm outside the force axis, the command less the contact's sensed
+      // share, accelerates it there; through the arm's inertia that pushes along n too. Against
+      // a surface that holds n still the push is c^T L W / c^T L c (L = J M^-1 J^T, the inverse
+      // operational inertia; c = (n; 0)); the command takes it away.
+      Vec6 c, W;
+      c << n, Vec3::Zero();
+      W << P_t * (U_F - in.feedback.f), U_T - in.feedback.t;
+      const Vec6 L_c = in.J * in.M.ldlt().solve(in.J.transpose() * c);  // L is symmetric
+      const double L_nn = L_c.dot(c);  // 0 only if the arm cannot move along n at all
+      if (L_nn > 1e-12) U_F -= (L_c.dot(W) / L_nn) * n;
+    }
   }
   LawOutput out{LawOutput::Kind::kTcpWrench, Vec6::Zero()};
   out.value << U_F, U_T;

@@ -51,6 +51,8 @@ struct FtLawParams {
   double path_stiffness = 20000.0;       ///< N/m, K_p on the path error in the motion directions
   double path_integral = 20.0;           ///< 1/s, K_i: U += K_p K_i * integral of the error
                                          ///< across the path (all of it at rest)
+  /// The force axis decoupled from the motion through the arm's inertia (see the law's formula).
+  bool inertial_decoupling = true;
   /// N/m, K_a: before the touch U_F += K_a * integral of (v_p - v), the lag behind the approach's
   /// planned advance (0 = damping only: a dry joint friction above D_t |v_p| then stalls it).
   double approach_stiffness = 0.0;
@@ -69,7 +71,11 @@ struct FtLawParams {
 ///     (e_x: e across the path while it moves, all of e at rest):
 ///     the force is regulated along n by the same 3-D regulator, whose PIDs act on
 ///     P_n (F_m - F_r) only (no integral winds up across n, where it would turn into a bias as
-///     a sensed axis turns); the motion directions are position controlled, complementary to it (friction is
+///     a sensed axis turns); with inertial_decoupling, U_F -= n (c^T L W)/(c^T L c), with
+///     W = (P_t (U_F - F_r); U_T - T_r) the net wrench outside the axis, L = J M^-1 J^T and
+///     c = (n; 0): the normal push that wrench's acceleration gives against the surface (only
+///     while the sensed push n . F_r is at least |F_p| / 2, i.e. the surface holds the tool); the
+///     motion directions are position controlled, complementary to it (friction is
 ///     a disturbance there: feeding the measured tangential force forward is positive feedback
 ///     while the contact sticks, so it is not done).
 /// The run adds Q_p = J^T (U_F; U_T) + bias.

@@ -338,6 +338,7 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
                                             Range::NonNegative());
     law.path_stiffness = g.Number("path_stiffness", def.path_stiffness, Range::NonNegative());
     law.path_integral = g.Number("path_integral", def.path_integral, Range::NonNegative());
+    law.inertial_decoupling = g.Bool("inertial_decoupling", def.inertial_decoupling);
     g.Done();
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);

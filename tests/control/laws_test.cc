@@ -173,6 +173,7 @@ TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplemen
   p.rotational_damping = 0;
   p.path_stiffness = 1e4;
   p.path_integral = 10;
+  p.inertial_decoupling = false;  // the next test's
   ForceTorquePidLaw law(p);
   LawInput in;
   in.dt = 1e-3;
@@ -217,6 +218,69 @@ TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplemen
   r.Reset(still);
   const Vec3 Ur = r.Update(still).value.head<3>();
   EXPECT_NEAR(Ur.x(), 1e4 * (ex + 10 * 1e-3 * ex) + 200 * (0 - 0.019), 1e-9);
+}
+
+// The inertial decoupling, against the constrained dynamics solved on their own: an arm (random
+// J, random inertia M) whose TCP a surface holds still along n, driven by J^T of the law's
+// command less the contact's sensed share outside n (friction, torque), presses the surface with
+// the Lagrange multiplier of that constraint. With the decoupling that push is the regulator's
+// own normal command (the command without it, along n), whatever the motion directions command;
+// without it the motion's acceleration adds to it. The decoupling changes U along n only.
+TEST(ForceTorquePidLaw, InertialDecouplingLeavesTheSurfaceTheRegulatorsNormalCommand) {
+  FtLawParams p;
+  p.gains.reference_time_constant = p.gains.response_time_constant = 0.0;
+  p.gains.force.ki = 100;
+  p.gains.force.ts = 1e-3;
+  p.path_stiffness = 1e4;
+  p.orientation_stiffness = 300;
+  LawInput in;
+  in.dt = 1e-3;
+  in.in_contact = in.regulate = in.follow_path = true;
+  const Vec3 n = Vec3(0.1, -0.2, -1).normalized();
+  in.force_axis = n;
+  in.F_p = 20 * n;
+  in.feedback.f = 19 * n + Vec3(6, 3, 0).cross(n);  // 1 N short, friction across n
+  in.feedback.t = Vec3(0.05, -0.02, 0.01);
+  in.p_p = Vec3(0.6, 0.1, 0.45);
+  in.p_BT = in.p_p + Vec3(-3e-4, 2e-4, 1e-4);
+  in.v_p = Vec3(0.02, 0, 0);
+  in.twist << 0.015, 0.002, -0.001, 0.01, -0.02, 0.0;
+  in.R_hold = Eigen::AngleAxisd(0.02, Vec3::UnitY()).toRotationMatrix();
+  std::srand(7);
+  in.J = Mat6::Identity() + 0.3 * Mat6::Random();
+  const Mat6 A = Mat6::Random();
+  in.M = A * A.transpose() + 0.5 * Mat6::Identity();
+  ForceTorquePidLaw on(p), off([&] { FtLawParams q = p; q.inertial_decoupling = false; return q; }());
+  on.Reset(in);
+  off.Reset(in);
+  const Vec6 U_on = on.Update(in).value, U_off = off.Update(in).value;
+  const Vec3 dU = U_on.head<3>() - U_off.head<3>();
+  EXPECT_NEAR((dU - dU.dot(n) * n).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((U_on.tail<3>() - U_off.tail<3>()).norm(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(dU.dot(n)), 1e-3);  // it does act here
+  // KKT: M qdd - J^T c lambda = J^T (U - W_t),  c^T J qdd = 0, c = (n; 0), W_t the sensed wrench
+  // outside n. lambda is the surface's push back on the tool along -n: the tool presses with it.
+  auto press = [&](const Vec6& U) {
+    Vec6 c, W_t;
+    c << n, Vec3::Zero();
+    W_t << in.feedback.f - in.feedback.f.dot(n) * n, in.feedback.t;
+    Eigen::Matrix<double, 7, 7> K = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> rhs = Eigen::Matrix<double, 7, 1>::Zero();
+    K.topLeftCorner<6, 6>() = in.M;
+    K.topRightCorner<6, 1>() = in.J.transpose() * c;
+    K.bottomLeftCorner<1, 6>() = c.transpose() * in.J;
+    rhs.head<6>() = in.J.transpose() * (U - W_t);
+    return Eigen::Matrix<double, 7, 1>(K.fullPivLu().solve(rhs))(6);
+  };
+  EXPECT_NEAR(press(U_on), U_off.head<3>().dot(n), 1e-9);
+  EXPECT_GT(std::abs(press(U_off) - U_off.head<3>().dot(n)), 1e-3);
+  // A contact that barely holds (sensed push below |F_p| / 2 = 10 N): no decoupling.
+  LawInput loose = in;
+  loose.feedback.f = 9.9 * n + Vec3(6, 3, 0).cross(n);
+  ForceTorquePidLaw on2(p), off2([&] { FtLawParams q = p; q.inertial_decoupling = false; return q; }());
+  on2.Reset(loose);
+  off2.Reset(loose);
+  EXPECT_EQ(on2.Update(loose).value, off2.Update(loose).value);
 }
 
 TEST(Laws, NamesAreTheScenarioKeys) {
