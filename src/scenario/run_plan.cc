@@ -55,16 +55,6 @@ std::shared_ptr<const JointProgram> PlanMove(const Scenario& s, IkSolver& solver
   return program;
 }
 
-}  // namespace
-
-std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
-                                                  const Vec6& q_start) {
-  return PlanMove(s, solver, "phases." + std::to_string(k), q_start,
-                  &std::get<MovePhase>(s.phases.at(k).spec));
-}
-
-namespace {
-
 // The drive's reflected rotor inertia is the MJCF armature; they must agree.
 void CheckDrivesAgainstModel(const Scenario& s, const ArmModel& arm) {
   for (int i = 0; i < kArmDof; ++i) {
@@ -141,6 +131,12 @@ void ResolveScrewJoint(const Scenario& s, const ArmModel& arm, size_t k, const S
 }
 
 }  // namespace
+
+std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
+                                                  const Vec6& q_start) {
+  return PlanMove(s, solver, "phases." + std::to_string(k), q_start,
+                  &std::get<MovePhase>(s.phases.at(k).spec));
+}
 
 RunPlan PlanScenario(const Scenario& s) {
   RunPlan plan(ArmModel::Load(s.model));

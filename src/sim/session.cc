@@ -348,7 +348,7 @@ bool RunSession::StartPhase(int k) {
       return false;
     }
     if (ph.duration && program->duration() > *ph.duration + 1e-9) {
-      char took[160];
+      char took[320];
       std::snprintf(took, sizeof(took),
                     "': the move planned from where the force phase left the arm takes %.6f s "
                     "within its limits; expected a phase at least that long (duration %g s)",

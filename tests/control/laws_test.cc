@@ -173,7 +173,7 @@ TEST(ForceTorquePidLaw, WithMotionTheForceAxisAndTheMotionDirectionsAreComplemen
   p.rotational_damping = 0;
   p.path_stiffness = 1e4;
   p.path_integral = 10;
-  p.inertial_decoupling = false;  // the next test's
+  p.inertial_decoupling = false;  // the hand formulas below are without it (the next test's)
   ForceTorquePidLaw law(p);
   LawInput in;
   in.dt = 1e-3;
@@ -250,7 +250,9 @@ TEST(ForceTorquePidLaw, InertialDecouplingLeavesTheSurfaceTheRegulatorsNormalCom
   in.J = Mat6::Identity() + 0.3 * Mat6::Random();
   const Mat6 A = Mat6::Random();
   in.M = A * A.transpose() + 0.5 * Mat6::Identity();
-  ForceTorquePidLaw on(p), off([&] { FtLawParams q = p; q.inertial_decoupling = false; return q; }());
+  FtLawParams p_off = p;
+  p_off.inertial_decoupling = false;
+  ForceTorquePidLaw on(p), off(p_off);
   on.Reset(in);
   off.Reset(in);
   const Vec6 U_on = on.Update(in).value, U_off = off.Update(in).value;
@@ -277,7 +279,7 @@ TEST(ForceTorquePidLaw, InertialDecouplingLeavesTheSurfaceTheRegulatorsNormalCom
   // A contact that barely holds (sensed push below |F_p| / 2 = 10 N): no decoupling.
   LawInput loose = in;
   loose.feedback.f = 9.9 * n + Vec3(6, 3, 0).cross(n);
-  ForceTorquePidLaw on2(p), off2([&] { FtLawParams q = p; q.inertial_decoupling = false; return q; }());
+  ForceTorquePidLaw on2(p), off2(p_off);
   on2.Reset(loose);
   off2.Reset(loose);
   EXPECT_EQ(on2.Update(loose).value, off2.Update(loose).value);
