@@ -48,7 +48,17 @@ RunMetrics::RunMetrics(RunMetricsSetup setup) : setup_(std::move(setup)) {
       if (load_start_[l] >= ph.k_start) k_end = std::min(k_end, load_start_[l]);
     }
     moves_.push_back({static_cast<int>(p), ph.k_start, k_end, {}});
-    planned_path_.insert(planned_path_.end(), ph.p_program->begin(), ph.p_program->end());
+  }
+  JoinPlannedPath();
+}
+
+// The contour's reference: every move's planned TCP positions, in phase order.
+void RunMetrics::JoinPlannedPath() {
+  planned_path_.clear();
+  for (const auto& ph : setup_.phases) {
+    if (ph.kind == TaskKind::kMove) {
+      planned_path_.insert(planned_path_.end(), ph.p_program->begin(), ph.p_program->end());
+    }
   }
 }
 
@@ -58,12 +68,7 @@ void RunMetrics::ReplanMove(int phase, const std::vector<Vec6>* q_program,
   ph.q_program = q_program;
   ph.p_program = p_program;
   ph.program_duration = duration;
-  planned_path_.clear();
-  for (const auto& p : setup_.phases) {
-    if (p.kind == TaskKind::kMove) {
-      planned_path_.insert(planned_path_.end(), p.p_program->begin(), p.p_program->end());
-    }
-  }
+  JoinPlannedPath();
 }
 
 long RunMetrics::Snap(double t) const {

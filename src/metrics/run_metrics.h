@@ -100,6 +100,7 @@ class RunMetrics : public SampleObserver {
     double approach_peak_f = 0, approach_peak_t = 0;  // closest approach: max |F_r| and when
   };
   long Snap(double t) const;
+  void JoinPlannedPath();  // planned_path_ from every move's p_program
   void ResolveLoadWindow();
   long PhaseEnd(int phase) const;
   void StartForceLog(const Sample& s);

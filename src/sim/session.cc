@@ -337,24 +337,24 @@ bool RunSession::StartPhase(int k) {
   std::shared_ptr<const JointProgram> program;
   if (after_force && std::holds_alternative<MovePhase>(ph.spec)) {
     if (!replanner_) replanner_ = std::make_unique<IkSolver>(arm_);
+    const std::string phase = "phases." + std::to_string(k) + " '" + ph.name + "': the move ";
+    const double t = k_ * s_.controller_period;
     try {
       program = PlanMovePhase(s_, *replanner_, static_cast<size_t>(k), seen_->q);
     } catch (const std::exception& e) {
       Stop(RunStatus::kDiverged,
-           "phases." + std::to_string(k) + " '" + ph.name +
-               "': the move cannot be planned from where the force phase left the arm: " +
+           phase + "cannot be planned from where the force phase left the arm: " +
                FoldLines(e.what()),
-           k_ * s_.controller_period);
+           t);
       return false;
     }
     if (ph.duration && program->duration() > *ph.duration + 1e-9) {
-      char took[320];
+      char took[200];
       std::snprintf(took, sizeof(took),
-                    "': the move planned from where the force phase left the arm takes %.6f s "
-                    "within its limits; expected a phase at least that long (duration %g s)",
+                    "planned from where the force phase left the arm takes %.6f s within its "
+                    "limits; expected a phase at least that long (duration %g s)",
                     program->duration(), *ph.duration);
-      Stop(RunStatus::kDiverged, "phases." + std::to_string(k) + " '" + ph.name + took,
-           k_ * s_.controller_period);
+      Stop(RunStatus::kDiverged, phase + took, t);
       return false;
     }
     replanned_.push_back(program);
