@@ -24,6 +24,7 @@
 #include "ik/ik_solver.h"
 #include "io/atomic_file.h"
 #include "io/input_file.h"
+#include "io/output_path.h"
 #include "io/run_folder.h"
 #include "metrics/baseline.h"
 #include "orientation/orientation_json.h"
@@ -192,6 +193,19 @@ std::string JunitXml(const std::vector<ftlab::CheckOutcome>& outcomes,
   return x;
 }
 
+// What was printed has reached stdout and stderr, or IoError (exit 2): called before a result
+// set is published, so a full disk or a closed pipe never publishes a set the user was not told of.
+void CheckStandardStreams() {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    throw ftlab::IoError(std::string("stdout: write failed: ") + std::strerror(errno) +
+                         " (nothing published)");
+  }
+  if (std::fflush(stderr) != 0 || std::ferror(stderr)) {
+    throw ftlab::IoError(std::string("stderr: write failed: ") + std::strerror(errno) +
+                         " (nothing published)");
+  }
+}
+
 void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
   std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
               r.sim_time_s, r.steps, r.wall_time_s, r.sim_time_s / std::max(r.wall_time_s, 1e-9));
@@ -281,8 +295,10 @@ struct Cli {
     render = app.add_subcommand("render", "Re-render a finished run from its saved states");
     render->add_option("run_dir", render_dir, "Run folder (with scenario.yaml, timeseries.csv)")->required();
     render->add_option("--camera", render_camera, "A camera preset (side, oblique, path, cell, free, track) or an MJCF camera (default: the scenario's)");
-    render->add_option("--fps", render_fps, "Frames per second")->check(kPositive);
-    render->add_option("--slowmo", render_slowmo, "Slow-motion factor")->check(kPositive);
+    render->add_option("--fps", render_fps, "Frames per second (at most 1000, as render.fps)")
+        ->check(NumberIn(0, 1000, true, false));
+    render->add_option("--slowmo", render_slowmo, "Slow-motion factor (at most 1e4, as render.slow_motion)")
+        ->check(NumberIn(0, 1e4, true, false));
     render->add_option("--width", render_w, "Width (pixels)")->check(kPixels);
     render->add_option("--height", render_h, "Height (pixels)")->check(kPixels);
     render->add_flag("--no-msaa", no_msaa, "Disable 4x multisampling");
@@ -417,33 +433,33 @@ struct Cli {
       }
     }
     const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
+    const std::string out = tune_out.empty()
+                                ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
+                                : tune_out;
+    ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // before any run
     if (!tune_gains.empty()) {
       if (!tune_keys.empty()) throw ftlab::ScenarioError("tune: give --key or --gain, not both");
       std::vector<std::vector<std::string>> groups;
       for (const auto& g : tune_gains) groups.push_back(split(g, ','));
       const auto results = ftlab::TuneGains(tune_path, o, groups);
-      const std::string out = tune_out.empty()
-                                  ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
-                                  : tune_out;
-      ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
-      ftlab::WriteFileAtomic(out, ftlab::TuneGainsFragment(tune_path, o, results));
       for (const auto& r : results) {
         std::printf("gain %s:\n%s", r.keys.front().c_str(), ftlab::TuneSummary(r).c_str());
       }
       std::printf("results: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
+      CheckStandardStreams();
+      ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // again
+      ftlab::WriteFileAtomic(out, ftlab::TuneGainsFragment(tune_path, o, results));
       return 0;
     }
     const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
-    const std::string out = tune_out.empty()
-                                ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
-                                : tune_out;
-    ftlab::MakeDirectories(std::filesystem::path(out).parent_path().string());
     const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
-    ftlab::WriteFileAtomic(out, fragment);
     std::printf("%s", ftlab::TuneSummary(r).c_str());
     std::printf("%zu runs; keys: ", r.history.size() + 1);
     for (const auto& k : r.keys) std::printf("%s ", k.c_str());
     std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
+    CheckStandardStreams();
+    ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // again
+    ftlab::WriteFileAtomic(out, fragment);
     return 0;
   }
 
@@ -458,6 +474,7 @@ struct Cli {
     // Without --out: a new folder per run, runs/<name>/<timestamp>/, and runs/<name>/latest
     // pointing at it; a re-run never replaces an earlier result unless --out says so.
     const bool history = out_dir.empty();
+    if (history) ftlab::CheckLatest(s.out_dir);  // a user's own 'latest' is refused, not replaced
     options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
     options.what = "ftlab run";
     options.progress = true;  // on a terminal, for runs longer than a second
@@ -480,31 +497,41 @@ struct Cli {
         if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
       };
     }
-    const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
-    if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
-    PrintSummary(s, r);
-    if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
-    if (r.status == ftlab::RunResult::Status::kInterrupted) {
-      std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
-                   r.diagnostic.c_str());
-      return r.ExitCode();
-    }
-    if (r.status == ftlab::RunResult::Status::kDiverged) {
-      std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
-                           "up to the fault, metrics.json with status diverged})\n",
-                   scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
-    } else {
-      std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
-                  r.out_dir.c_str());
-      for (const auto& c : r.checks) {
-        if (!c.pass) {
-          std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
-                       c.bound.where.c_str(), c.bound.metric.c_str(),
-                       c.value ? Num(*c.value).c_str() : "null (does not apply)",
-                       BoundText(c.bound).c_str());
+    if (video) options.extra_outputs.push_back("video.mp4");
+    if (frames) options.extra_outputs.push_back("frames");
+    if (plots) options.extra_outputs.push_back("plots");
+    // The report goes out before the set is published: a failed write to stdout publishes
+    // nothing (the earlier set stays).
+    bool reported = false;
+    auto report = [&](const ftlab::RunResult& r) {
+      reported = true;
+      PrintSummary(s, r);
+      if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
+      if (r.status == ftlab::RunResult::Status::kInterrupted) {
+        std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
+                     r.diagnostic.c_str());
+      } else if (r.status == ftlab::RunResult::Status::kDiverged) {
+        std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
+                             "up to the fault, metrics.json with status diverged})\n",
+                     scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
+      } else {
+        std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
+                    r.out_dir.c_str());
+        for (const auto& c : r.checks) {
+          if (!c.pass) {
+            std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
+                         c.bound.where.c_str(), c.bound.metric.c_str(),
+                         c.value ? Num(*c.value).c_str() : "null (does not apply)",
+                         BoundText(c.bound).c_str());
+          }
         }
       }
-    }
+      CheckStandardStreams();
+    };
+    options.before_commit = report;
+    const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
+    if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
+    if (!reported) report(r);
     return r.ExitCode();
   }
 
@@ -578,6 +605,7 @@ struct Cli {
     if (update_baseline && baseline_dir.empty()) {
       throw ftlab::ScenarioError("check: --update-baseline needs --baseline DIR");
     }
+    if (!junit_path.empty()) ftlab::ClaimOutputFile(junit_path, ftlab::MadeFile::kJunit, "check --junit");
     ftlab::Progress progress("check", static_cast<long>(files.size()));
     auto outcomes = ftlab::RunChecks(files, sets, jobs, &progress);
     progress.Done();
@@ -609,7 +637,7 @@ struct Cli {
         }
       }
       if (update_baseline) {
-        ftlab::MakeDirectories(baseline_dir);
+        ftlab::ClaimOutputFile(file, ftlab::MadeFile::kBaseline, "check --update-baseline");
         ftlab::WriteFileAtomic(file, ftlab::MakeBaseline(o.scenario, o.file, o.metrics, previous).dump(2) + "\n");
         baseline_notes[i] = "baseline written: " + file;
         continue;
@@ -637,13 +665,15 @@ struct Cli {
     }
     worst = 0;
     for (const auto& o : outcomes) worst = std::max(worst, o.exit_code);
-    if (!junit_path.empty()) {
-      ftlab::WriteFileAtomic(junit_path, JunitXml(outcomes, diffs, baseline_notes));
-    }
     int failed = 0;
     for (const auto& o : outcomes) failed += o.exit_code != 0;
     std::printf("%zu scenarios: %zu passed, %d failed\n", outcomes.size(),
                 outcomes.size() - failed, failed);
+    if (!junit_path.empty()) {
+      CheckStandardStreams();
+      ftlab::ClaimOutputFile(junit_path, ftlab::MadeFile::kJunit, "check --junit");  // again
+      ftlab::WriteFileAtomic(junit_path, JunitXml(outcomes, diffs, baseline_notes));
+    }
     return worst;
   }
 
@@ -663,13 +693,15 @@ struct Cli {
       if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
         throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
       }
+      ftlab::ClaimOutputFolder(merge_dir, {"sweep.csv", "manifest.json"}, "sweep --merge");
       const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
       const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
+      const int worst = print_rows(t.axes, t.rows);
+      std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
+      CheckStandardStreams();
       ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
       ftlab::UpdateManifest(merge_dir, {"sweep.csv"},
                             {{"kind", "sweep"}, {"status", "merged"}, {"scenario", t.scenario}});
-      const int worst = print_rows(t.axes, t.rows);
-      std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
       return worst;
     }
     if (sweep_path.empty()) throw ftlab::ScenarioError("sweep: a scenario file is required (or --merge DIR)");
@@ -685,7 +717,14 @@ struct Cli {
     // An unsharded sweep holds its folder; the shards of one sweep share theirs (each writes
     // its own part).
     std::unique_ptr<ftlab::FolderLock> lock;
-    if (shard_spec.empty()) lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
+    const std::string part = dir + "/" + ftlab::SweepPartName(shard);
+    if (shard_spec.empty()) {
+      ftlab::ClaimOutputFolder(dir, {"sweep.csv", "manifest.json"}, "sweep --out");
+      lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
+    } else {
+      ftlab::ClaimOutputFolder(dir, {ftlab::SweepPartName(shard)}, "sweep --out");
+      ftlab::ClaimOutputFile(part, ftlab::MadeFile::kSweepPart, "sweep --shard");
+    }
     ftlab::Progress progress("sweep", mine);
     const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
     progress.Done();
@@ -693,16 +732,17 @@ struct Cli {
     ftlab::MakeDirectories(dir);
     const int worst = print_rows(axes, rows);
     if (shard_spec.empty()) {
+      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
+      CheckStandardStreams();
       ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
       ftlab::UpdateManifest(dir, {"sweep.csv"},
                             {{"kind", "sweep"}, {"status", "complete"}, {"scenario", base.name},
                              {"scenario_file", sweep_path}});
-      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
     } else {
-      const std::string part = dir + "/" + ftlab::SweepPartName(shard);
-      ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
       std::printf("results: %s (%zu of %zu variants; join the parts with ftlab sweep --merge %s)\n",
                   part.c_str(), rows.size(), total, dir.c_str());
+      CheckStandardStreams();
+      ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
     }
     return worst;
   }
@@ -718,7 +758,18 @@ struct Cli {
                                                : out_dir;
     // An unsharded study (or a merge) publishes one result set: its folder is held from now.
     std::unique_ptr<ftlab::RunFolderTransaction> tx;
-    if (shard_spec.empty()) tx = std::make_unique<ftlab::RunFolderTransaction>(dir, "ftlab study " + study_path);
+    if (shard_spec.empty()) {
+      tx = std::make_unique<ftlab::RunFolderTransaction>(
+          dir, "ftlab study " + study_path,
+          std::vector<std::string>{"study.csv", "report.md", "study.json", "study.yaml", "figures",
+                                   "manifest.json"});
+    } else {
+      ftlab::ClaimOutputFolder(dir, {"parts"}, "study --out");
+      for (const auto& op : st.operations) {  // each shard's part, before any run
+        ftlab::ClaimOutputFile(ftlab::StudyPartsDir(dir, op.name) + "/" + ftlab::SweepPartName(shard),
+                               ftlab::MadeFile::kSweepPart, "study --shard");
+      }
+    }
     ftlab::StudyRows rows;
     if (!merge_dir.empty()) {
       rows = ftlab::MergeStudyParts(st, merge_dir);
@@ -767,8 +818,6 @@ struct Cli {
     if (!no_figures && RunPlotScript("plot_study.py", "FTLAB_STUDY_PLOT_SCRIPT", staging) != 0) {
       throw ftlab::IoError("plotting the study failed: no results published");
     }
-    tx->Publish({{"kind", "study"}, {"name", st.name}, {"study_file", study_path},
-                 {"status", merge_dir.empty() ? "complete" : "merged"}});
     bool all_hold = true;
     for (size_t c = 0; c < st.claims.size(); ++c) {
       const ftlab::ClaimOutcome out = ftlab::JudgeClaim(st, st.claims[c], rows);
@@ -781,6 +830,11 @@ struct Cli {
     for (const auto& r : rows) total += r.size();
     std::printf("results: %s/{report.md,study.csv%s} (%zu variants, %zu failed to run)\n", dir.c_str(),
                 no_figures ? "" : ",figures/", total, failed);
+    CheckStandardStreams();  // the report reached its reader, or nothing is published
+    // A merge keeps the parts it joined (they are ftlab's and listed with the results).
+    tx->Publish({{"kind", "study"}, {"name", st.name}, {"study_file", study_path},
+                 {"status", merge_dir.empty() ? "complete" : "merged"}},
+                merge_dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{"parts"});
     return all_hold && failed == 0 ? 0 : 1;
   }
 
@@ -848,6 +902,18 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  // An empty value ("--out ''") names nothing: refused, never read as "not given".
+  for (const CLI::App* sub : c.app.get_subcommands()) {
+    for (const CLI::Option* opt : sub->get_options()) {
+      for (const std::string& r : opt->results()) {
+        if (r.empty() && opt->get_expected_min() > 0 && !opt->get_name().empty()) {
+          std::fprintf(stderr, "ftlab: %s %s '': expected a value (ftlab %s --help)\n",
+                       sub->get_name().c_str(), opt->get_name().c_str(), sub->get_name().c_str());
+          return kExitBadInput;
+        }
+      }
+    }
+  }
   try {
     if (!c.set_files.empty()) {
       std::vector<std::string> all;
@@ -895,9 +961,12 @@ int main(int argc, char** argv) {
   const int code = Main(argc, argv);
   // What was printed must have reached stdout: a failed write (full disk, closed pipe) is an
   // error, never exit 0.
+  errno = 0;
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "ftlab: cannot write to standard output: %s\n", std::strerror(errno));
-    return code == 0 || code == 1 ? kExitBadInput : code;
+    if (code != 0 && code != 1) return code;  // already failed, and said why
+    std::fprintf(stderr, "ftlab: cannot write to standard output%s%s\n", errno ? ": " : "",
+                 errno ? std::strerror(errno) : "");
+    return kExitBadInput;
   }
   return code;
 }

@@ -1,5 +1,6 @@
 #include "io/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -48,6 +49,13 @@ void AtomicFile::Commit() {
   if (!ok) {
     std::remove(tmp_path_.c_str());
     throw IoError(tmp_path_ + ": write failed: " + std::strerror(err));
+  }
+  // The last guard: a device, FIFO, socket, folder or link at the path is never replaced.
+  struct stat st {};
+  if (lstat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    std::remove(tmp_path_.c_str());
+    throw IoError(path_ + ": is no regular file (a link, folder, device, FIFO or socket); ftlab "
+                  "replaces only regular files it made");
   }
   if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
     const int rename_err = errno;

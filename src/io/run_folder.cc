@@ -1,5 +1,8 @@
 #include "io/run_folder.h"
 
+#include <signal.h>
+#include <sys/stat.h>
+
 #include <fcntl.h>
 #include <openssl/evp.h>
 #include <stdio.h>
@@ -14,6 +17,11 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
+#include <set>
+
+#include "io/input_file.h"
+#include "io/output_path.h"
 
 namespace ftlab {
 namespace {
@@ -139,22 +147,50 @@ nlohmann::json ManifestFiles(const std::string& dir) {
   return out;
 }
 
-bool IsFtlabArtifact(const std::string& name) {
-  static const char* kNames[] = {"timeseries.csv", "metrics.json", "scenario.yaml",
-                                 "manifest.json",  "video.mp4",    "frames",
-                                 "plots",          "sweep.csv",    "study.csv",
-                                 "report.md",      "study.json",   "study.yaml",
-                                 "figures"};
-  for (const char* n : kNames) {
-    if (name == n) return true;
+namespace {
+
+// The manifest entries of top-level entry `top` of `dir` (a file, or a folder's files), paths
+// relative to `dir`; nothing for a link or a special file.
+nlohmann::json EntriesOf(const std::string& dir, const std::string& top) {
+  const std::string path = dir + "/" + top;
+  std::error_code ec;
+  const auto st = fs::symlink_status(path, ec);
+  nlohmann::json out = nlohmann::json::array();
+  if (fs::is_directory(st)) {
+    for (auto f : ManifestFiles(path)) {
+      f["path"] = top + "/" + f["path"].get<std::string>();
+      out.push_back(f);
+    }
+  } else if (fs::is_regular_file(st)) {
+    out.push_back({{"path", top},
+                   {"size", static_cast<long long>(fs::file_size(path))},
+                   {"sha256", Sha256File(path)}});
   }
-  auto ends = [&](const char* suffix) {
-    const size_t n = std::strlen(suffix);
-    return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
-  };
-  return ends(".partial") || ends(".partial.mp4") ||
-         (name.rfind("part-", 0) == 0 && ends(".json"));
+  return out;
 }
+
+void SortByPath(nlohmann::json* files) {
+  std::sort(files->begin(), files->end(), [](const nlohmann::json& x, const nlohmann::json& y) {
+    return x["path"].get<std::string>() < y["path"].get<std::string>();
+  });
+}
+
+// DIR/manifest.json as JSON, null if absent or no JSON; IoError if it is no regular file (a
+// FIFO would block) or over 64 MiB.
+nlohmann::json ReadManifestJson(const std::string& dir) {
+  const std::string path = dir + "/manifest.json";
+  std::error_code ec;
+  const auto st = fs::symlink_status(path, ec);
+  if (!fs::exists(st)) return nullptr;
+  if (!fs::is_regular_file(st)) throw IoError(path + ": is no regular file (expected ftlab's manifest)");
+  try {
+    return nlohmann::json::parse(ReadInputFile(path, 64 * kMiB, "manifest"));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
+}  // namespace
 
 std::string VerifyManifest(const std::string& dir) {
   nlohmann::json m;
@@ -166,12 +202,18 @@ std::string VerifyManifest(const std::string& dir) {
     return dir + "/manifest.json: not JSON: " + e.what();
   }
   try {
-    // The artifacts on disk (a user's own files beside them are not the run's).
-    nlohmann::json now = nlohmann::json::array();
-    for (const auto& f : ManifestFiles(dir)) {
-      const std::string path = f["path"];
-      if (IsFtlabArtifact(path.substr(0, path.find('/')))) now.push_back(f);
+    // The files on disk under the listed entries (a user's own entries beside them are not
+    // the set's; a file added inside a listed folder is).
+    std::set<std::string> tops;
+    for (const auto& f : m.at("files")) {
+      const std::string path = f.at("path");
+      tops.insert(path.substr(0, path.find('/')));
     }
+    nlohmann::json now = nlohmann::json::array();
+    for (const std::string& top : tops) {
+      for (const auto& f : EntriesOf(dir, top)) now.push_back(f);
+    }
+    SortByPath(&now);
     if (now != m.at("files")) {
       return dir + ": the files differ from manifest.json (" + std::to_string(now.size()) +
              " files on disk, " + std::to_string(m.at("files").size()) + " listed)";
@@ -182,77 +224,175 @@ std::string VerifyManifest(const std::string& dir) {
   return "";
 }
 
-RunFolderTransaction::RunFolderTransaction(const std::string& dir, const std::string& what)
-    : dir_(fs::path(dir).lexically_normal().string()), lock_(dir, what) {
-  static std::atomic<unsigned long> counter{0};
-  staging_ = Parent(dir_) + "/." + Base(dir_) + ".staging-" + std::to_string(getpid()) + "-" +
-             std::to_string(counter++);
-  RemoveAll(staging_);
-  std::error_code ec;
-  fs::create_directory(staging_, ec);
-  if (ec) throw IoError(staging_ + ": cannot create the staging folder: " + ec.message());
+namespace {
+
+// A staging folder of this output whose writer is gone (SIGKILL): ".NAME.staging-PID-K[.old]".
+bool StaleStaging(const std::string& entry, const std::string& base) {
+  const std::string prefix = "." + base + ".staging-";
+  if (entry.rfind(prefix, 0) != 0) return false;
+  const std::string rest = entry.substr(prefix.size());
+  const size_t dash = rest.find('-');
+  if (dash == 0 || dash == std::string::npos || dash > 9) return false;
+  const std::string pid = rest.substr(0, dash);
+  if (pid.find_first_not_of("0123456789") != std::string::npos) return false;
+  return kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH;
 }
 
-RunFolderTransaction::~RunFolderTransaction() { RemoveAll(staging_); }
+std::vector<std::string> Entries(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
-void RunFolderTransaction::Publish(nlohmann::json info) {
+}  // namespace
+
+namespace {
+std::mutex g_staging_mu;
+std::set<std::string>& LiveStaging() {
+  static auto* s = new std::set<std::string>();  // never destroyed: used at an emergency stop
+  return *s;
+}
+}  // namespace
+
+void RemoveStagingFolders() {
+  std::lock_guard<std::mutex> lock(g_staging_mu);
+  for (const std::string& s : LiveStaging()) RemoveAll(s);
+}
+
+RunFolderTransaction::RunFolderTransaction(const std::string& dir, const std::string& what,
+                                           const std::vector<std::string>& writes)
+    : dir_(fs::path(dir).lexically_normal().string()),
+      lock_((ClaimOutputFolder(dir, writes, "output folder"), dir), what) {
+  static std::atomic<unsigned long> counter{0};
+  const std::string parent = Parent(dir_), base = Base(dir_);
+  // Under the lock: the staging folders of killed writers of this folder are removed.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (StaleStaging(name, base)) RemoveAll(e.path().string());
+  }
+  staging_ = parent + "/." + base + ".staging-" + std::to_string(getpid()) + "-" +
+             std::to_string(counter++);
+  RemoveAll(staging_);
+  fs::create_directory(staging_, ec);
+  if (ec) throw IoError(staging_ + ": cannot create the staging folder: " + ec.message());
+  std::lock_guard<std::mutex> lock(g_staging_mu);
+  LiveStaging().insert(staging_);
+}
+
+RunFolderTransaction::~RunFolderTransaction() {
+  std::lock_guard<std::mutex> lock(g_staging_mu);
+  LiveStaging().erase(staging_);
+  if (!staging_.empty()) RemoveAll(staging_);  // only the new set's files: never published
+}
+
+void RunFolderTransaction::Publish(nlohmann::json info, const std::vector<std::string>& keep) {
   if (published_) throw IoError(dir_ + ": published twice");
   info["format"] = "ftlab-manifest/1";
   info["created"] = NowUtc();
   info["files"] = ManifestFiles(staging_);
-  WriteFileAtomic(staging_ + "/manifest.json", info.dump(2) + "\n");
-  std::error_code ec;
-  const bool exists = fs::exists(dir_, ec);
-  if (exists && !fs::is_directory(dir_, ec)) {
-    throw IoError(dir_ + ": exists and is no folder (expected an output folder)");
-  }
-  if (!exists) {
+  const std::vector<std::string> fresh = Entries(staging_);
+  // Again now, under the lock: the folder may have changed since the run began.
+  const FolderClaim claim = ClaimOutputFolder(dir_, fresh, "output folder");
+  auto kept = [&](const std::string& name) {
+    return std::find(keep.begin(), keep.end(), name) != keep.end() &&
+           std::find(fresh.begin(), fresh.end(), name) == fresh.end();
+  };
+  if (!claim.exists) {
+    WriteFileAtomic(staging_ + "/manifest.json", info.dump(2) + "\n");
     if (std::rename(staging_.c_str(), dir_.c_str()) != 0) {
       throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
     }
     published_ = true;
     return;
   }
-  // One rename swaps the two folders: no moment shows a mixed or missing set.
-  if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
-    if (errno != EINVAL && errno != ENOSYS) {
-      throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
+  if (claim.foreign.empty()) {
+    // Only ftlab's files: one rename swaps the two folders, so no moment shows a mixed or
+    // missing set. The new folder takes the old one's mode, owner and group.
+    WriteFileAtomic(staging_ + "/manifest.json", info.dump(2) + "\n");
+    if (chmod(staging_.c_str(), claim.mode) != 0 ||
+        ((claim.uid != geteuid() || claim.gid != getegid()) &&
+         chown(staging_.c_str(), claim.uid, claim.gid) != 0)) {
+      throw IoError(dir_ + ": cannot give the new set the folder's mode and owner: " + std::strerror(errno));
     }
-    // A file system without the exchange: two renames (the old set is kept until the new one
-    // is in place).
-    const std::string old = staging_ + ".old";
-    if (std::rename(dir_.c_str(), old.c_str()) != 0 ||
-        std::rename(staging_.c_str(), dir_.c_str()) != 0) {
-      throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
+    for (const std::string& name : claim.ours) {
+      if (!kept(name)) continue;
+      if (std::rename((dir_ + "/" + name).c_str(), (staging_ + "/" + name).c_str()) != 0) {
+        throw IoError(dir_ + "/" + name + ": cannot carry it over: " + std::strerror(errno));
+      }
     }
-    fs::rename(old, staging_, ec);
+    if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
+      if (errno != EINVAL && errno != ENOSYS) {
+        throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
+      }
+      // A file system without the exchange (NFS): two renames; the old set is kept until the
+      // new one is in place.
+      const std::string old = staging_ + ".old";
+      if (std::rename(dir_.c_str(), old.c_str()) != 0) {
+        throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
+      }
+      if (std::rename(staging_.c_str(), dir_.c_str()) != 0) {
+        const int err = errno;
+        std::rename(old.c_str(), dir_.c_str());
+        throw IoError(dir_ + ": cannot publish: " + std::strerror(err));
+      }
+      std::rename(old.c_str(), staging_.c_str());
+    }
+    published_ = true;
+    // staging_ holds the old set now: remove only what ftlab made; anything that appeared
+    // meanwhile goes back beside the new set, or stays where it is, named in a warning.
+    for (const std::string& name : Entries(staging_)) {
+      if (std::binary_search(claim.ours.begin(), claim.ours.end(), name)) {
+        RemoveOurs(staging_ + "/" + name);
+      } else if (std::rename((staging_ + "/" + name).c_str(), (dir_ + "/" + name).c_str()) != 0) {
+        std::fprintf(stderr, "ftlab: %s: %s appeared during the run; kept in %s\n", dir_.c_str(),
+                     name.c_str(), staging_.c_str());
+      }
+    }
+    // What is left (if anything) is not ours to remove: the destructor leaves the folder.
+    rmdir(staging_.c_str());
+    {
+      std::lock_guard<std::mutex> lock(g_staging_mu);
+      LiveStaging().erase(staging_);
+    }
+    staging_.clear();
+    return;
   }
+  // The user's own files are here: they stay as they are (same inode, bytes, mode, time), and
+  // so does the folder. The old set's manifest goes first (the folder does not verify while
+  // the artifacts are replaced one rename each), the new manifest last.
+  std::remove((dir_ + "/manifest.json").c_str());
+  for (const std::string& name : fresh) {
+    const std::string from = staging_ + "/" + name, to = dir_ + "/" + name;
+    struct stat st {};
+    if (lstat(to.c_str(), &st) == 0) {
+      if (renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) != 0) {
+        throw IoError(to + ": cannot publish: " + std::strerror(errno));
+      }
+      RemoveOurs(from);  // the old artifact
+    } else if (std::rename(from.c_str(), to.c_str()) != 0) {
+      throw IoError(to + ": cannot publish: " + std::strerror(errno));
+    }
+  }
+  for (const std::string& name : claim.ours) {
+    if (name == "manifest.json" || kept(name)) continue;
+    if (std::find(fresh.begin(), fresh.end(), name) == fresh.end()) RemoveOurs(dir_ + "/" + name);
+  }
+  WriteFileAtomic(dir_ + "/manifest.json", info.dump(2) + "\n");
   published_ = true;
-  // staging_ now holds the old folder: keep what is not ours, drop the old artifacts.
-  for (const auto& e : fs::directory_iterator(staging_, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!IsFtlabArtifact(name)) fs::rename(e.path(), fs::path(dir_) / name, ec);
-  }
-  RemoveAll(staging_);
 }
 
 void UpdateManifest(const std::string& dir, const std::vector<std::string>& changed,
                     const nlohmann::json& info) {
-  nlohmann::json m;
-  {
-    std::ifstream in(dir + "/manifest.json");
-    if (in) {
-      try {
-        in >> m;
-      } catch (const std::exception&) {
-        m = nlohmann::json();
-      }
-    }
-  }
-  if (!m.is_object() || !m.contains("files")) {
+  nlohmann::json m = ReadManifestJson(dir);
+  if (!m.is_object() || !m.contains("files") || m.value("format", "") != "ftlab-manifest/1") {
+    // No manifest before: it lists what ftlab just wrote, never a user's file beside it.
     m = {{"format", "ftlab-manifest/1"}, {"status", "unknown (no manifest before)"}};
-    m["files"] = ManifestFiles(dir);
-  } else {
+    m["files"] = nlohmann::json::array();
+  }
+  {
     auto is_changed = [&](const std::string& path) {
       for (const std::string& c : changed) {
         if (path == c || path.rfind(c + "/", 0) == 0) return true;
@@ -263,12 +403,10 @@ void UpdateManifest(const std::string& dir, const std::vector<std::string>& chan
     for (const auto& f : m["files"]) {
       if (!is_changed(f.value("path", ""))) files.push_back(f);
     }
-    for (const auto& f : ManifestFiles(dir)) {
-      if (is_changed(f["path"].get<std::string>())) files.push_back(f);
+    for (const std::string& c : changed) {
+      for (const auto& f : EntriesOf(dir, c)) files.push_back(f);
     }
-    std::sort(files.begin(), files.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-      return a["path"].get<std::string>() < b["path"].get<std::string>();
-    });
+    SortByPath(&files);
     m["files"] = files;
   }
   for (const auto& [k, v] : info.items()) m[k] = v;
@@ -298,7 +436,21 @@ std::string ReserveTimestampedFolder(const std::string& base) {
   throw IoError(base + ": no free run folder name for " + stamp);
 }
 
+void CheckLatest(const std::string& base) {
+  const std::string link = base + "/latest";
+  std::error_code ec;
+  const auto st = fs::symlink_status(link, ec);
+  if (!fs::exists(st)) return;
+  const fs::path target = fs::is_symlink(st) ? fs::read_symlink(link, ec) : fs::path();
+  // ftlab's link names a sibling run folder, one component.
+  if (!fs::is_symlink(st) || ec || target.has_parent_path() || target.empty()) {
+    throw IoError(link + ": exists and is not ftlab's 'latest' link (expected a link to a run "
+                  "folder beside it); ftlab does not replace it: move it away or give --out");
+  }
+}
+
 void PointLatest(const std::string& base, const std::string& dir) {
+  CheckLatest(base);
   const std::string link = base + "/latest";
   const std::string tmp = base + "/.latest." + std::to_string(getpid());
   std::error_code ec;
@@ -315,12 +467,18 @@ void PointLatest(const std::string& base, const std::string& dir) {
 void ReplaceArtifact(const std::string& dir, const std::string& name, const std::string& fresh) {
   const std::string target = dir + "/" + name;
   std::error_code ec;
-  if (fs::exists(target, ec) &&
-      renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
-    RemoveAll(fresh);  // now the old one
+  if (fs::exists(fs::symlink_status(target, ec))) {
+    // Only what ftlab made is replaced: listed in the folder's manifest.
+    if (!ListedInManifest(dir, name)) {
+      throw IoError(target + ": exists and was not made by ftlab (not in " + dir +
+                    "/manifest.json); ftlab does not replace it");
+    }
+    if (renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+      throw IoError(target + ": cannot replace: " + std::strerror(errno));
+    }
+    RemoveOurs(fresh);  // now the old one
     return;
   }
-  if (fs::is_directory(target, ec)) RemoveAll(target);
   if (std::rename(fresh.c_str(), target.c_str()) != 0) {
     throw IoError(target + ": cannot replace: " + std::strerror(errno));
   }

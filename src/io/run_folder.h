@@ -29,6 +29,10 @@ class FolderLock {
   int fd_ = -1;
 };
 
+/// Removes the staging folders of this process's transactions in flight (nothing published):
+/// for a stop that cannot unwind (the law watchdog ending the process).
+void RemoveStagingFolders();
+
 /// The SHA-256 of a file, lower-case hex; throws IoError naming it.
 std::string Sha256File(const std::string& path);
 
@@ -43,8 +47,11 @@ std::string VerifyManifest(const std::string& dir);
 /// A whole new result set for `dir` (a run): written into Staging(), published by Publish().
 class RunFolderTransaction {
  public:
-  /// Takes the folder's lock and makes a staging folder beside it (same file system).
-  RunFolderTransaction(const std::string& dir, const std::string& what);
+  /// Claims `dir` (ClaimOutputFolder: refused if it is a link, no folder, or holds a user's
+  /// entry of one of the names in `writes`), takes its lock, removes the staging folders of
+  /// killed writers of it, and makes a staging folder beside it (same file system).
+  RunFolderTransaction(const std::string& dir, const std::string& what,
+                       const std::vector<std::string>& writes = {});
   /// Without Publish(): the staging folder is removed; `dir` is untouched.
   ~RunFolderTransaction();
   RunFolderTransaction(const RunFolderTransaction&) = delete;
@@ -52,21 +59,22 @@ class RunFolderTransaction {
 
   const std::string& dir() const { return dir_; }
   const std::string& staging() const { return staging_; }
-  /// Writes staging/manifest.json (`info` plus the files) and swaps the staging folder with
-  /// `dir` in one rename (RENAME_EXCHANGE): readers see the whole old set or the whole new one.
-  /// Entries of the old folder that are no ftlab artifacts (a user's notes) are moved into the
-  /// new one; the old artifacts are removed. Throws IoError.
-  void Publish(nlohmann::json info);
+  /// Writes the manifest (`info` plus the files) and publishes the staged set. The folder's
+  /// entries are claimed again (ClaimOutputFolder): a user's entry where the set writes is
+  /// refused, nothing published. If `dir` holds only ftlab's files, the staging folder (given
+  /// the old folder's mode, owner and group) is swapped with it in one rename (RENAME_EXCHANGE):
+  /// readers see the whole old set or the whole new one; the old set's files are removed. If it
+  /// holds a user's files, they and the folder stay untouched (inode, bytes, mode) and the
+  /// artifacts are replaced one rename each, the old manifest removed first and the new one
+  /// written last. ftlab's entries named in `keep` (a study's parts/, the merge's input) are carried
+  /// over, not listed (they are no part of the result set). Throws IoError.
+  void Publish(nlohmann::json info, const std::vector<std::string>& keep = {});
 
  private:
   std::string dir_, staging_;
   FolderLock lock_;
   bool published_ = false;
 };
-
-/// True for the names ftlab writes into output folders (timeseries.csv, metrics.json, ...,
-/// video.mp4, frames, plots, sweep.csv, part-K-of-N.json, and temporary files).
-bool IsFtlabArtifact(const std::string& name);
 
 /// Rewrites DIR/manifest.json after some of its artifacts were replaced in place (render,
 /// plots): the entries of `changed` (top-level names; a folder's files under it) are recomputed
@@ -80,11 +88,16 @@ void UpdateManifest(const std::string& dir, const std::vector<std::string>& chan
 /// same second get two folders. Returns the path (not yet created: the run publishes it).
 std::string ReserveTimestampedFolder(const std::string& base);
 
-/// Points BASE/latest at `dir` (a folder in BASE), replacing the link in one rename.
+/// Throws IoError unless BASE/latest is absent or ftlab's link (to a sibling folder): a user's
+/// file, folder or other link of that name is never replaced. Checked before a run.
+void CheckLatest(const std::string& base);
+
+/// Points BASE/latest at `dir` (a folder in BASE), replacing ftlab's link in one rename.
 void PointLatest(const std::string& base, const std::string& dir);
 
 /// Replaces DIR/NAME (a file or a folder, e.g. frames/) by `fresh` (beside it, same file
-/// system) in one rename where possible; removes what was there.
+/// system) in one rename; removes what was there, which must be listed in DIR's manifest
+/// (IoError otherwise: a user's file of that name is never replaced).
 void ReplaceArtifact(const std::string& dir, const std::string& name, const std::string& fresh);
 
 }  // namespace ftlab

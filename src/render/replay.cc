@@ -1,6 +1,10 @@
 #include "render/replay.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cmath>
@@ -13,6 +17,7 @@
 #include "common/progress.h"
 #include "io/atomic_file.h"
 #include "io/input_file.h"
+#include "io/output_path.h"
 #include "io/run_folder.h"
 #include "render/framing.h"
 #include "render/overlays.h"
@@ -135,7 +140,8 @@ void ReplayRow(const ArmModel& arm, const JointColumns& c, const std::vector<dou
 }
 
 RunSeries ReadRunSeries(const std::string& csv_path) {
-  CheckInputFile(csv_path, 8192 * kMiB, "run's timeseries.csv (is this a finished run folder?)");
+  // Read whole (about 2.2x its size resident): 1 GiB is hours of a run at the default logging.
+  CheckInputFile(csv_path, 1024 * kMiB, "run's timeseries.csv (is this a finished run folder?)");
   std::ifstream in(csv_path);
   if (!in) throw IoError(csv_path + ": cannot open (is this a finished run folder?)");
   RunSeries s;
@@ -179,7 +185,14 @@ RenderStats RenderRun(const std::string& run_dir, const RenderSpec& spec,
                                             spec.width, spec.height, spec.fps);
   }
   RenderStats st;
-  const long n = std::lround(rp.duration() * spec.fps * spec.slow_motion);
+  const double frames_wanted = rp.duration() * spec.fps * spec.slow_motion;
+  if (!(frames_wanted <= kMaxFrames)) {
+    throw RenderError("render: " + std::to_string(rp.duration()) + " s at " + std::to_string(spec.fps) +
+                      " fps and slow motion " + std::to_string(spec.slow_motion) + " is " +
+                      std::to_string(frames_wanted) + " frames; expected at most " +
+                      std::to_string(kMaxFrames) + " (lower fps or slow_motion)");
+  }
+  const long n = std::lround(frames_wanted);
   const int tcol = rp.series().Col("t");
   size_t row = 0;
   Progress progress("video", n);  // on a terminal only
@@ -230,6 +243,17 @@ void SelectCamera(const mjModel* m, const std::string& name, CameraSpec* camera)
 
 RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o, bool frames,
                             const std::string& out, std::string* written) {
+  // The overrides' bounds, for every caller (the CLI's options, Python's render()): 0 = unset.
+  auto check = [](const char* name, double v, double hi) {
+    if (!(v == 0 || (v > 0 && v <= hi))) {
+      throw RenderError(std::string("render ") + name + " " + std::to_string(v) +
+                        ": expected a number in (0, " + std::to_string(hi) + "] (or 0: the scenario's)");
+    }
+  };
+  check("fps", o.fps, 1000);
+  check("slow motion", o.slow_motion, 1e4);
+  check("width", o.width, 16384);
+  check("height", o.height, 16384);
   const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
   RenderSpec spec = s.render;
   const ArmModel arm = ArmModel::Load(s.model);  // once, for the camera and the size checks
@@ -241,14 +265,26 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   if (o.no_msaa) spec.multisample = false;
   CheckFfmpeg();
   CheckRenderSpec(arm.model(), spec, !frames);
-  // The output is made under a temporary name beside its place and appears whole.
+  // The output is made under a temporary name beside its place and appears whole; it replaces
+  // only what ftlab made (ClaimOutputFile, the run folder's manifest), decided before rendering.
   std::unique_ptr<FolderLock> lock;
   std::string target = out, fresh;
   if (out.empty()) {
+    ClaimOutputFolder(run_dir, {}, "render");  // a real folder, not a link
     lock = std::make_unique<FolderLock>(run_dir, "ftlab render");
     target = run_dir + "/" + (frames ? "frames" : "video.mp4");
-  } else if (frames && std::filesystem::exists(out)) {
-    throw IoError(out + ": exists; frames written with --out need a new folder");
+    struct stat st {};
+    if (lstat(target.c_str(), &st) == 0 && !ListedInManifest(run_dir, frames ? "frames" : "video.mp4")) {
+      throw IoError(target + ": exists and was not made by ftlab (not in " + run_dir +
+                    "/manifest.json); ftlab does not replace it: move it away or give --out");
+    }
+  } else if (frames) {
+    struct stat st {};
+    if (lstat(out.c_str(), &st) == 0) {
+      throw IoError("render --out " + out + ": exists; frames written with --out need a new folder");
+    }
+  } else {
+    ClaimOutputFile(out, MadeFile::kVideo, "render --out");
   }
   const std::filesystem::path t(target);
   const std::string dir = t.parent_path().empty() ? "." : t.parent_path().string();
@@ -260,7 +296,18 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   RenderStats st;
   try {
     st = RenderRun(run_dir, spec, ro);
-    ReplaceArtifact(dir, t.filename().string(), fresh);
+    if (out.empty()) {
+      ReplaceArtifact(dir, t.filename().string(), fresh);
+    } else if (frames) {
+      if (std::rename(fresh.c_str(), target.c_str()) != 0) {  // checked absent above
+        throw IoError(target + ": cannot write: " + std::strerror(errno));
+      }
+    } else {
+      ClaimOutputFile(out, MadeFile::kVideo, "render --out");  // again: it may have changed
+      if (std::rename(fresh.c_str(), target.c_str()) != 0) {
+        throw IoError(target + ": cannot write: " + std::strerror(errno));
+      }
+    }
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove_all(fresh, ec);

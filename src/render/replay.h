@@ -42,6 +42,9 @@ struct RenderOutputs {
   std::string frames_dir;  ///< "" = no PNG frames
 };
 
+/// The most frames one render makes (9 h at 30 fps): a larger request is refused at once.
+constexpr double kMaxFrames = 1e6;
+
 struct RenderStats {
   long frames = 0;
   double render_s = 0.0;  ///< wall time inside the renderer

@@ -127,8 +127,11 @@ ScenarioRun::ScenarioRun(const Scenario& s, const RunPlan& plan, const RunOption
   if (options.write_outputs) {
     // The folder's lock at once (a second writer fails before simulating), the artifacts into
     // a staging folder beside it.
+    std::vector<std::string> writes = {"timeseries.csv", "metrics.json", "scenario.yaml",
+                                       "manifest.json"};
+    writes.insert(writes.end(), options.extra_outputs.begin(), options.extra_outputs.end());
     folder_ = std::make_unique<RunFolderTransaction>(result_.out_dir,
-                                                     options.what + " " + s.file);
+                                                     options.what + " " + s.file, writes);
     csv = (fs::path(folder_->staging()) / "timeseries.csv").string();
   }
   if (!csv.empty() || options.table) {
@@ -173,8 +176,11 @@ RunResult ScenarioRun::Finish() {
                                   std::to_string(s_.duration) + " s, before the run was done"
                             : session.diagnostic();
     result.wall_time_s = Seconds(wall_start_);
-    if (result.status == RunResult::Status::kDiverged && folder_) {
+    if (result.status == RunResult::Status::kDiverged) {
+      // The evidence (metrics.json with status diverged), published or kept for the caller.
       result.metrics_document = MetricsDocument(s_, plan_, result, session.data());
+    }
+    if (result.status == RunResult::Status::kDiverged && folder_) {
       Publish(false);
     } else {
       result.out_dir.clear();
@@ -207,6 +213,7 @@ void ScenarioRun::Publish(bool completed) {
   WriteFileAtomic(staging + "/scenario.yaml", ResolvedYaml(s_));
   WriteFileAtomic(staging + "/metrics.json", result_.metrics_document);
   if (completed && options_.before_publish) options_.before_publish(staging);
+  if (options_.before_commit) options_.before_commit(result_);
   folder_->Publish(RunManifestInfo(s_.name, s_.file, result_, staging));
 }
 

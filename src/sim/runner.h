@@ -20,6 +20,8 @@
 
 namespace ftlab {
 
+struct RunResult;
+
 struct RunOptions {
   std::string out_dir;              ///< "" = the scenario's outputs.dir
   bool write_outputs = true;        ///< false: simulate and compute metrics only
@@ -30,6 +32,13 @@ struct RunOptions {
   /// Called with the staging folder before a completed run is published: more artifacts of
   /// the same set (video, frames, plots) go there.
   std::function<void(const std::string& staging)> before_publish;
+  /// Top-level names before_publish adds (video.mp4, frames, plots): a user's entry of one of
+  /// these names in the output folder is refused before the run starts.
+  std::vector<std::string> extra_outputs;
+  /// Called with the run's result just before its set is published (completed or diverged):
+  /// the command's report goes out here, so a failed write to stdout (a full disk, a closed
+  /// pipe) throws IoError and nothing is published.
+  std::function<void(const RunResult&)> before_commit;
 };
 
 struct CheckResult {
@@ -55,7 +64,8 @@ struct RunResult {
   double wall_time_s = 0.0;     ///< not deterministic; kept out of `metrics`
   double loop_time_s = 0.0;     ///< of wall_time_s: the stepping loop (the rest is set-up,
                                 ///< metrics and committing the outputs)
-  std::string metrics_document; ///< metrics.json's text ("" when diverged or interrupted)
+  std::string metrics_document; ///< metrics.json's text (status diverged when it diverged; ""
+                                ///< when interrupted)
 
   /// 0 ok, 1 an expect bound or a failure, 3 diverged, 128 + signal when interrupted (130
   /// SIGINT, 143 SIGTERM).
