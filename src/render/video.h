@@ -1,6 +1,8 @@
 // Frame sinks: H.264/yuv420p MP4 or PNG frames, encoded by the ffmpeg program on its own thread.
 #pragma once
 
+#include <sys/types.h>
+
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -15,6 +17,10 @@ namespace ftlab {
 std::string FindProgram(const std::string& program);
 /// Throws IoError unless ffmpeg is on PATH (video and frames need it): checked before a run.
 void CheckFfmpeg();
+
+/// "" if `path` is a complete MP4 (an ftyp box first, a moov and an mdat, boxes ending exactly at
+/// the end of the file), else what is wrong (one line naming the file).
+std::string CheckMp4File(const std::string& path);
 
 /// Streams RGB frames to `ffmpeg`, which writes `path` (an .mp4: libx264, yuv420p, constant frame
 /// rate; or a folder: frame_00000.png, ...). Frames are queued (bounded) and written by a worker
@@ -34,10 +40,13 @@ class FfmpegWriter {
 
  private:
   void Worker();
+  int Close();  ///< closes the pipe, waits for ffmpeg; its wait status
   Kind kind_;
   std::string path_, tmp_path_;
   size_t frame_bytes_;
   std::FILE* pipe_ = nullptr;
+  pid_t pid_ = -1;
+  int log_fd_ = -1;
   std::thread worker_;
   std::mutex mu_;
   std::condition_variable cv_;
