@@ -67,6 +67,7 @@ target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 add_library(ftlab_lib STATIC
   src/io/atomic_file.cc
   src/io/run_folder.cc
+  src/io/output_path.cc
   src/io/input_file.cc
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
@@ -78,6 +79,7 @@ add_library(ftlab_lib STATIC
   src/model/arm_model.cc
   src/model/arm_state.cc
   src/sim/session.cc
+  src/sim/law_watchdog.cc
   src/sim/contact_stage.cc
   src/sim/physics_recorder.cc
   src/sim/feedback.cc

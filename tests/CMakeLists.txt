@@ -76,7 +76,7 @@ else()
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
-ftlab_add_test(render_tests render/render_test.cc LIBS ftlab_render)
+ftlab_add_test(render_tests render/render_test.cc io/output_path_test.cc LIBS ftlab_render)
 add_dependencies(render_tests ftlab)
 
 # Every scalar metric of the shipped scenarios recomputed from timeseries.csv and scenario.yaml by
@@ -109,6 +109,16 @@ if(NOT FTLAB_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:ftlab>)
   set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# Law libraries that misbehave on purpose (throw, crash, hang, bad parameters), for the hostile
+# tests: build/laws/libftlab_hostile.so and libftlab_throwing_registration.so; never installed.
+foreach(lib hostile throwing_registration)
+  add_library(ftlab_${lib} MODULE hostile/laws/${lib}.cc)
+  target_include_directories(ftlab_${lib} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(ftlab_${lib} PRIVATE Eigen3::Eigen)
+  set_target_properties(ftlab_${lib} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/laws)
+  add_dependencies(ftlab ftlab_${lib})
+endforeach()
 
 # Hostile input by class, against the binary (both builds: under ASan/UBSan too).
 add_test(NAME hostile_tests

@@ -1,16 +1,22 @@
 #include "scenario/law_library.h"
 
 #include <dlfcn.h>
+#include <elf.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <sstream>
 
+#include "common/errors.h"
 #include "control/compliance_law.h"
+#include "io/input_file.h"
 
 namespace ftlab {
 namespace {
@@ -74,9 +80,69 @@ std::string FindLawLibrary(const std::string& library, const std::string& scenar
   return "";
 }
 
+namespace {
+
+// "" if `path` is a whole ELF shared object of this machine's class: its header, and every
+// segment the loader maps lies inside the file (a truncated library would be mapped past its
+// end and crash the process with SIGBUS at the first touch), else what is wrong.
+std::string CheckElf(const std::string& path) {
+  std::string bytes;
+  try {
+    bytes = ReadInputFile(path, 1024 * kMiB, "law library");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (bytes.size() < sizeof(Elf64_Ehdr) || std::memcmp(bytes.data(), ELFMAG, SELFMAG) != 0) {
+    return "'" + path + "' is no ELF shared library";
+  }
+  Elf64_Ehdr eh;
+  std::memcpy(&eh, bytes.data(), sizeof(eh));
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_type != ET_DYN) {
+    return "'" + path + "' is no 64-bit ELF shared library (type " + std::to_string(eh.e_type) + ")";
+  }
+  const uint64_t size = bytes.size();
+  if (eh.e_phentsize != sizeof(Elf64_Phdr) || eh.e_phoff > size ||
+      eh.e_phnum * uint64_t{sizeof(Elf64_Phdr)} > size - eh.e_phoff) {
+    return "'" + path + "' is truncated or damaged (its program headers lie outside the file)";
+  }
+  for (int i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph;
+    std::memcpy(&ph, bytes.data() + eh.e_phoff + i * sizeof(Elf64_Phdr), sizeof(ph));
+    if ((ph.p_type == PT_LOAD || ph.p_type == PT_DYNAMIC) &&
+        (ph.p_offset > size || ph.p_filesz > size - ph.p_offset)) {
+      return "'" + path + "' is truncated (" + std::to_string(size) + " bytes; a segment ends at " +
+             std::to_string(ph.p_offset + ph.p_filesz) + "): rebuild it";
+    }
+  }
+  return "";
+}
+
+// The law's declared parameters are well formed: one line naming the first bad one.
+std::string CheckParams(const std::string& path, const LawFactory& f) {
+  for (const LawParam& p : f.params) {
+    const std::string where = "'" + path + "': law '" + f.name + "', parameter '" + p.name + "': ";
+    if (p.name.empty()) return where + "has no name";
+    if (std::isnan(p.min) || std::isnan(p.max) || p.min > p.max) {
+      return where + "range [" + std::to_string(p.min) + ", " + std::to_string(p.max) +
+             "] is empty (expected min <= max)";
+    }
+    if (!std::isfinite(p.def) || p.def < p.min || p.def > p.max) {
+      return where + "default " + std::to_string(p.def) + " is not a finite number in [" +
+             std::to_string(p.min) + ", " + std::to_string(p.max) + "]";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 UserLaw LoadUserLaw(const std::string& path, const std::string& name, std::string* error) {
   UserLaw out;
   out.library = path;
+  if (const std::string bad = CheckElf(path); !bad.empty()) {
+    *error = "cannot load law library: " + bad;
+    return out;
+  }
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     *error = "cannot load law library '" + path + "': " + dlerror();
@@ -97,7 +163,15 @@ UserLaw LoadUserLaw(const std::string& path, const std::string& name, std::strin
     return out;
   }
   auto registry = std::make_shared<LawRegistry>();
-  reg(registry.get());
+  try {
+    reg(registry.get());
+  } catch (const std::exception& e) {
+    *error = "'" + path + "': registering its laws threw: " + e.what();
+    return out;
+  } catch (...) {
+    *error = "'" + path + "': registering its laws threw an exception that is no std::exception";
+    return out;
+  }
   out.factory = registry->Find(name);
   out.registry = registry;
   if (!out.factory) {
@@ -105,6 +179,11 @@ UserLaw LoadUserLaw(const std::string& path, const std::string& name, std::strin
     for (const std::string& n : registry->Names()) names += (names.empty() ? "'" : ", '") + n + "'";
     *error = "'" + path + "' has no law '" + name + "' (it has " +
              (names.empty() ? std::string("none") : names) + ")";
+    return out;
+  }
+  if (const std::string bad = CheckParams(path, *out.factory); !bad.empty()) {
+    *error = bad;
+    out.factory = nullptr;
   }
   return out;
 }
@@ -130,6 +209,11 @@ void AddLawSearchDir(const std::string& dir) {
 }
 
 void RegisterHostLaw(LawFactory factory) {
+  if (BuiltInLaws()->Find(factory.name)) {
+    throw InputError("register_law('" + factory.name + "'): the name of a built-in law (" +
+                     BuiltInNames() + "); choose another name");
+  }
+  if (const std::string bad = CheckParams("register_law", factory); !bad.empty()) throw InputError(bad);
   auto registry = std::make_shared<LawRegistry>();
   const std::string name = factory.name;
   registry->Add(std::move(factory));

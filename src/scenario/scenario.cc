@@ -381,6 +381,9 @@ void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
     if (!law.factory) {
       l.Fail(error.find("has no law") != std::string::npos ? "name" : "library", error);
     }
+    // One call of the law (make, reset, update) may take this long before the watchdog stops
+    // the run; generous: the controller period is a millisecond.
+    ph->law_timeout_s = l.Number("update_timeout_s", 5.0, Range{0.0, 3600.0, true});
   }
   const auto& tasks = law.factory->tasks;
   if (std::find(tasks.begin(), tasks.end(), ph->controller) == tasks.end()) {

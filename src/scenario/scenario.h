@@ -145,6 +145,7 @@ struct Phase {
   std::string law;                  ///< the control law (`law:`; default by task, see laws.h)
   std::shared_ptr<const UserLaw> user_law;  ///< a users' law from a library (`law: {name, library}`)
   LawParams law_params;             ///< its validated parameters (`law.params`)
+  double law_timeout_s = 5.0;       ///< `law.update_timeout_s`: a library law's call budget (s)
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
   std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller
   double start = 0.0;               ///< s, from the phase durations

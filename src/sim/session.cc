@@ -274,9 +274,18 @@ bool RunSession::ControllerSample() {
       if (!StartPhase(phase_ + 1)) return false;
     }
     Regulate();
+  } catch (const Interrupted&) {
+    throw;  // the user's interrupt (a Python law's KeyboardInterrupt), not the law's failure
   } catch (const std::exception& e) {
     Stop(RunStatus::kDiverged,
          "control law '" + s_.phases[std::max(phase_, 0)].law + "' failed: " + FoldLines(e.what()),
+         t);
+    return false;
+  } catch (...) {
+    // A law's own exception type (throw 42): the run's failure, never std::terminate.
+    Stop(RunStatus::kDiverged,
+         "control law '" + s_.phases[std::max(phase_, 0)].law +
+             "' failed: it threw an exception that is no std::exception",
          t);
     return false;
   }
@@ -365,7 +374,20 @@ bool RunSession::StartPhase(int k) {
   in_.R_BT = seen_->R_BT;
   task_->Start(*seen_, &in_);
   if (!(prev && law_ && KeepsLaw(*prev, ph))) {
-    law_ = MakeLaw(ph, s_.controller_period);
+    // A law from a library runs under the watchdog (law.update_timeout_s per call).
+    law_.reset();
+    watch_.reset();
+    if (ph.user_law && !ph.user_law->library.empty()) {
+      watch_ = std::make_unique<LawWatch>("'" + ph.law + "' (" + ph.user_law->library + ")",
+                                          ph.law_timeout_s);
+    }
+    const double t = k_ * s_.controller_period;
+    {
+      const LawWatch::Call call(watch_.get(), t);
+      law_ = MakeLaw(ph, s_.controller_period);
+    }
+    if (!law_) throw std::runtime_error("its factory made no law (make returned null)");
+    const LawWatch::Call call(watch_.get(), t);
     law_->Reset(in_);
   }
   return true;
@@ -395,12 +417,21 @@ void RunSession::Regulate() {
     LawInput restart = in_;
     restart.F_p = task_status_.reset.f;
     restart.T_p = task_status_.reset.t;
+    const LawWatch::Call call(watch_.get(), in_.t);
     law_->Reset(restart);
   }
   // Regulator, then (15) Q_p = J^T (U_F; U_T) plus gravity/Coriolis compensation.
-  const LawOutput out = law_->Update(in_);
+  LawOutput out;
+  {
+    const LawWatch::Call call(watch_.get(), in_.t);
+    out = law_->Update(in_);
+  }
   if (out.kind == LawOutput::Kind::kJointTorque) {
     tau_cmd_ = out.value;
+  } else if (out.kind != LawOutput::Kind::kTcpWrench) {
+    throw std::runtime_error("it returned a LawOutput of kind " +
+                             std::to_string(static_cast<int>(out.kind)) +
+                             " (expected kJointTorque or kTcpWrench)");
   } else {
     const Vec6 tau = fb.J.transpose() * out.value + seen.bias;
     tau_cmd_ = tau.cwiseMax(-arm_.torque_limit()).cwiseMin(arm_.torque_limit());

@@ -14,6 +14,7 @@
 
 #include "common/sample.h"
 #include "control/control_law.h"
+#include "sim/law_watchdog.h"
 #include "metrics/run_metrics.h"
 #include "model/arm_model.h"
 #include "model/arm_state.h"
@@ -106,6 +107,7 @@ class RunSession {
   ContactStage contacts_;
   std::unique_ptr<FaultMonitor> faults_;
   std::unique_ptr<Task> task_;
+  std::unique_ptr<LawWatch> watch_;  // a library law's calls, under the watchdog
   std::unique_ptr<ControlLaw> law_;
   // Moves after a force phase, re-planned at their start from where the contact left the arm
   // (the metrics point into them), and the IK that plans them (made on first need).
