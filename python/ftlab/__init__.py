@@ -22,10 +22,13 @@ A control law of your own, in Python, for the phases whose scenario says
 Bad input raises ftlab.InputError (a ValueError) with the CLI's one-line message.
 """
 
+import json
 import math
 import numbers
 import os
+import signal
 import tempfile
+import threading
 
 from . import _ftlab
 from ._ftlab import InputError, LawInput, LawOutput, LawParam, joint_torque, wrench
@@ -53,7 +56,8 @@ def _yaml_value(v):
             return ".inf" if x > 0 else "-.inf"
         return repr(x)
     if isinstance(v, str):
-        return v
+        # A string is that string ("run #2" stays whole): quoted, as JSON strings are YAML.
+        return json.dumps(v)
     if isinstance(v, (list, tuple)) or hasattr(v, "tolist"):
         items = v.tolist() if hasattr(v, "tolist") else v
         return "[" + ", ".join(_yaml_value(x) for x in items) + "]"
@@ -135,6 +139,8 @@ class Session:
         self._core = _ftlab.Session(str(path), _sets(set), "" if out is None else str(out))
 
     def step(self, n=1):
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 0:
+            raise InputError(f"Session.step(n={n!r}): expected a whole number of steps >= 0")
         return self._core.step(int(n))
 
     def state(self):
@@ -178,29 +184,51 @@ def sweep(path, vary, set=None, jobs=2, shard=(1, 1), processes=None):
         raise InputError("sweep: shard with processes: give each shard its own process "
                          "(scripts/sweep_slurm.sh), or jobs=1")
     _ftlab.validate(str(path), sets)  # bad input fails here, once
-    with tempfile.TemporaryDirectory(prefix="ftlab-sweep-") as d:
-        pids = []
-        for j in range(int(jobs)):
-            pid = os.fork()
-            if pid == 0:  # the child: one shard, then out without the parent's clean-up
-                code = 0
-                try:
-                    _ftlab.sweep_part(str(path), axes, sets, j + 1, int(jobs), d)
-                except BaseException as e:  # noqa: B902 (reported by the parent)
-                    with open(os.path.join(d, f"error-{j + 1}.txt"), "w") as f:
-                        f.write(str(e))
-                    code = 2
-                finally:
-                    os._exit(code)
-            pids.append(pid)
-        codes = [os.waitpid(pid, 0)[1] for pid in pids]
-        errors = sorted(n for n in os.listdir(d) if n.startswith("error-"))
-        if errors:
-            with open(os.path.join(d, errors[0])) as f:
-                raise InputError(f.read())
-        if any(codes):
-            raise InputError(f"sweep: a worker process ended abnormally (wait status {codes})")
-        return _ftlab.sweep_merge(d)
+    # SIGTERM ends the sweep as Ctrl-C does: the workers are stopped and the temporary folder
+    # removed (Python's default would end this process alone and leave both behind).
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        def _terminate(signum, frame):
+            raise SystemExit(128 + signum)
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    pids = []
+    try:
+        with tempfile.TemporaryDirectory(prefix="ftlab-sweep-") as d:
+            for j in range(int(jobs)):
+                pid = os.fork()
+                if pid == 0:  # the child: one shard, then out without the parent's clean-up
+                    code = 0
+                    try:
+                        _ftlab.die_with_parent()
+                        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+                        _ftlab.sweep_part(str(path), axes, sets, j + 1, int(jobs), d)
+                    except BaseException as e:  # noqa: B902 (reported by the parent)
+                        with open(os.path.join(d, f"error-{j + 1}.txt"), "w") as f:
+                            f.write(str(e))
+                        code = 2
+                    finally:
+                        os._exit(code)
+                pids.append(pid)
+            codes = []
+            for pid in list(pids):
+                codes.append(os.waitpid(pid, 0)[1])
+                pids.remove(pid)
+            errors = sorted(n for n in os.listdir(d) if n.startswith("error-"))
+            if errors:
+                with open(os.path.join(d, errors[0])) as f:
+                    raise InputError(f.read())
+            if any(codes):
+                raise InputError(f"sweep: a worker process ended abnormally (wait status {codes})")
+            return _ftlab.sweep_merge(d)
+    finally:
+        for pid in pids:  # interrupted: the workers go first, then the folder with them
+            try:
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 def orient(from_form, values, degrees=False, extrinsic=False, to=""):

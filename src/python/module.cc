@@ -2,6 +2,8 @@
 // The package python/ftlab/__init__.py wraps it into the documented API (README: "Python").
 // The GIL is released around every simulation loop; a Python control law takes it for each of
 // its calls only, so runs on several threads (ftlab.sweep) share the cores.
+#include <sys/prctl.h>
+#include <csignal>
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -234,14 +236,20 @@ class PythonLaw : public ControlLaw {
     if (py::hasattr(*law_, "reset")) reset_ = Hold(law_->attr("reset"));
   }
   const std::string& name() const override { return name_; }
+  // The law gets its own copy of each sample's input: what it keeps (self.prev = inp.q) stays
+  // that sample's, and stays valid after the run.
   void Reset(const LawInput& in) override {
     if (!reset_) return;
     py::gil_scoped_acquire gil;
-    (*reset_)(py::cast(&in, py::return_value_policy::reference));
+    Call(*reset_, in);
   }
   LawOutput Update(const LawInput& in) override {
     py::gil_scoped_acquire gil;
-    py::object out = (*update_)(py::cast(&in, py::return_value_policy::reference));
+    py::object out = Call(*update_, in);
+    if (out.is_none()) {
+      throw InputError("law '" + name_ + "': update() returned None, expected ftlab.LawOutput "
+                       "(ftlab.joint_torque(tau) or ftlab.wrench(F, T))");
+    }
     try {
       return out.cast<LawOutput>();
     } catch (const py::cast_error&) {
@@ -253,6 +261,15 @@ class PythonLaw : public ControlLaw {
   }
 
  private:
+  // Ctrl-C inside the law is the user's interrupt (KeyboardInterrupt), not the law's failure.
+  py::object Call(const py::object& f, const LawInput& in) {
+    try {
+      return f(py::cast(in, py::return_value_policy::copy));
+    } catch (py::error_already_set& e) {
+      if (e.matches(PyExc_KeyboardInterrupt)) throw Interrupted("interrupted in law '" + name_ + "'");
+      throw;
+    }
+  }
   std::string name_;
   PyRef law_, update_, reset_;
 };
@@ -306,6 +323,16 @@ py::object Ik(const std::string& model, const std::string& site, const std::vect
   if (!seed.empty() && seed.size() != 6) throw InputError("ik: seed needs 6 joint values");
   for (double x : pos) {
     if (!std::isfinite(x)) throw InputError("ik: pos has a non-finite value");
+  }
+  // The CLI's checks (ftlab ik --seed, --orient values, --budget-ms), here too.
+  for (double x : seed) {
+    if (!std::isfinite(x)) throw InputError("ik: seed has a non-finite value (expected 6 finite joint values)");
+  }
+  for (double x : values) {
+    if (!std::isfinite(x)) throw InputError("ik: orient has a non-finite value");
+  }
+  if (!(budget_ms > 0) || !std::isfinite(budget_ms)) {
+    throw InputError("ik: budget_ms " + std::to_string(budget_ms) + ": expected a number > 0");
   }
   ArmNames names;
   names.mjcf = model;
@@ -539,6 +566,10 @@ void BindCommands(py::module_& m) {
   m.def("sweep_part", &SweepPart, py::arg("path"), py::arg("vary"), py::arg("sets"),
         py::arg("shard_k"), py::arg("shard_n"), py::arg("dir"));
   m.def("sweep_merge", &SweepMerge, py::arg("dir"));
+  // A forked sweep worker ends with its parent, however the parent ends (SIGKILL included).
+  m.def("die_with_parent", [] {
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0) throw InputError("prctl(PR_SET_PDEATHSIG) failed");
+  });
   m.def("validate", [](const std::string& path, const std::vector<std::string>& sets) {
     LoadScenario(path, sets);
   });
