@@ -623,6 +623,17 @@ struct Cli {
     }
     // Baselines: every metric against the stored run, within the tolerances stored with it.
     std::vector<std::vector<ftlab::BaselineDiff>> diffs(outcomes.size());
+    // One baseline file per scenario name: two scenarios of one name would share it.
+    for (size_t i = 0; i < outcomes.size() && !baseline_dir.empty(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (!outcomes[i].scenario.empty() && outcomes[i].scenario == outcomes[j].scenario) {
+          throw ftlab::ScenarioError("check --baseline: " + outcomes[j].file + " and " +
+                                     outcomes[i].file + " are both named '" + outcomes[i].scenario +
+                                     "' and would share " + baseline_dir + "/" + outcomes[i].scenario +
+                                     ".json; give one of them another name");
+        }
+      }
+    }
     std::vector<std::string> baseline_notes(outcomes.size());
     for (size_t i = 0; i < outcomes.size() && !baseline_dir.empty(); ++i) {
       auto& o = outcomes[i];
@@ -634,6 +645,9 @@ struct Cli {
           previous = nlohmann::json::parse(ftlab::ReadInputFile(file, 64 * ftlab::kMiB, "baseline"));
         } catch (const nlohmann::json::exception& e) {
           throw ftlab::IoError(file + ": not a baseline (JSON): " + e.what());
+        }
+        if (const std::string bad = ftlab::CheckBaseline(previous, o.scenario); !bad.empty()) {
+          throw ftlab::IoError(file + ": " + bad);
         }
       }
       if (update_baseline) {
@@ -695,6 +709,7 @@ struct Cli {
       }
       ftlab::ClaimOutputFolder(merge_dir, {"sweep.csv", "manifest.json"}, "sweep --merge");
       const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
+      ftlab::CheckManifest(merge_dir);
       const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
       const int worst = print_rows(t.axes, t.rows);
       std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
@@ -721,6 +736,7 @@ struct Cli {
     if (shard_spec.empty()) {
       ftlab::ClaimOutputFolder(dir, {"sweep.csv", "manifest.json"}, "sweep --out");
       lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
+      ftlab::CheckManifest(dir);
     } else {
       ftlab::ClaimOutputFolder(dir, {ftlab::SweepPartName(shard)}, "sweep --out");
       ftlab::ClaimOutputFile(part, ftlab::MadeFile::kSweepPart, "sweep --shard");
@@ -914,6 +930,9 @@ int Main(int argc, char** argv) {
       }
     }
   }
+  // Inputs read once: every file the command reads is the bytes of its first reading (a
+  // scenario edited while a sweep runs changes no variant; study.yaml is what ran).
+  const ftlab::InputSnapshot inputs;
   try {
     if (!c.set_files.empty()) {
       std::vector<std::string> all;

@@ -7,6 +7,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "common/interrupt.h"
 
@@ -27,7 +30,72 @@ struct Fd {
 
 }  // namespace
 
+namespace {
+
+// The inputs of the batch in flight: path (absolute, normalised) -> the bytes first read.
+std::mutex g_pin_mu;
+int g_pin_depth = 0;
+unsigned long g_pin_generation = 0;
+std::map<std::string, std::string>& Pinned() {
+  static auto* m = new std::map<std::string, std::string>();
+  return *m;
+}
+
+std::string Key(const std::string& path) {
+  std::error_code ec;
+  const auto abs = std::filesystem::absolute(path, ec);
+  return (ec ? std::filesystem::path(path) : abs).lexically_normal().string();
+}
+
+std::string ReadNow(const std::string& path, size_t max_bytes, const std::string& what);
+
+}  // namespace
+
+InputSnapshot::InputSnapshot() {
+  std::lock_guard<std::mutex> lock(g_pin_mu);
+  if (g_pin_depth++ == 0) {
+    Pinned().clear();
+    ++g_pin_generation;
+  }
+}
+
+InputSnapshot::~InputSnapshot() {
+  std::lock_guard<std::mutex> lock(g_pin_mu);
+  if (--g_pin_depth == 0) Pinned().clear();
+}
+
+unsigned long InputSnapshotGeneration() {
+  std::lock_guard<std::mutex> lock(g_pin_mu);
+  return g_pin_depth > 0 ? g_pin_generation : 0;
+}
+
 std::string ReadInputFile(const std::string& path, size_t max_bytes, const std::string& what) {
+  std::string key;
+  {
+    std::lock_guard<std::mutex> lock(g_pin_mu);
+    if (g_pin_depth > 0) {
+      key = Key(path);
+      const auto it = Pinned().find(key);
+      if (it != Pinned().end()) {
+        if (it->second.size() > max_bytes) {
+          throw IoError(path + ": " + what + " file is " + Size(it->second.size()) +
+                        ", more than the " + Size(max_bytes) + " a " + what + " may have");
+        }
+        return it->second;
+      }
+    }
+  }
+  std::string bytes = ReadNow(path, max_bytes, what);
+  if (!key.empty() && bytes.size() <= kMaxPinnedBytes) {
+    std::lock_guard<std::mutex> lock(g_pin_mu);
+    if (g_pin_depth > 0) return Pinned().emplace(key, std::move(bytes)).first->second;
+  }
+  return bytes;
+}
+
+namespace {
+
+std::string ReadNow(const std::string& path, size_t max_bytes, const std::string& what) {
   // Non-blocking open: a FIFO without a writer does not hang here.
   Fd f{open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
   if (f.fd < 0) throw IoError(path + ": cannot open " + what + " file: " + std::strerror(errno));
@@ -65,6 +133,8 @@ std::string ReadInputFile(const std::string& path, size_t max_bytes, const std::
   }
   return out;
 }
+
+}  // namespace
 
 void CheckInputFile(const std::string& path, size_t max_bytes, const std::string& what) {
   struct stat st {};

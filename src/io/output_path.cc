@@ -69,26 +69,35 @@ bool StartsWith(const std::string& s, const std::string& prefix) {
 // An AtomicFile's or a render's temporary whose writer is gone: "<name>.<pid>-<n>.partial",
 // ".<name>.<pid>.partial.mp4" or ".<name>.<pid>.partial" (frames). Kept while its writer lives.
 bool StaleTemporary(const std::string& name) {
-  for (const char* suffix : {".partial.mp4", ".partial"}) {
-    const size_t n = std::strlen(suffix);
-    if (name.size() <= n || name.compare(name.size() - n, n, suffix) != 0) continue;
-    std::string stem = name.substr(0, name.size() - n);  // "...<pid>-<k>" or "...<pid>"
-    const size_t dot = stem.rfind('.');
-    if (dot == std::string::npos) return false;
-    std::string id = stem.substr(dot + 1);
-    const size_t dash = id.find('-');
-    if (dash != std::string::npos) {
-      if (id.find_first_not_of("0123456789", dash + 1) != std::string::npos ||
-          dash + 1 == id.size())
-        return false;
-      id = id.substr(0, dash);
+  // Strip every temporary suffix (a render's ".partial.mp4" inside its writer's ".partial.mp4").
+  std::string stem = name;
+  bool temporary = false;
+  for (bool again = true; again;) {
+    again = false;
+    for (const char* suffix : {".partial.mp4", ".partial"}) {
+      const size_t n = std::strlen(suffix);
+      if (stem.size() > n && stem.compare(stem.size() - n, n, suffix) == 0) {
+        stem.resize(stem.size() - n);
+        temporary = again = true;
+      }
     }
-    if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos)
-      return false;
-    const pid_t pid = static_cast<pid_t>(std::stol(id));
-    return pid > 0 && kill(pid, 0) != 0 && errno == ESRCH;
   }
-  return false;
+  if (!temporary) return false;
+  const size_t dot = stem.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string id = stem.substr(dot + 1);  // "<pid>-<k>" or "<pid>"
+  const size_t dash = id.find('-');
+  if (dash != std::string::npos) {
+    if (dash + 1 == id.size() || id.find_first_not_of("0123456789", dash + 1) != std::string::npos) {
+      return false;
+    }
+    id.resize(dash);
+  }
+  if (id.empty() || id.size() > 9 || id.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  const pid_t pid = static_cast<pid_t>(std::stol(id));
+  return pid > 0 && kill(pid, 0) != 0 && errno == ESRCH;
 }
 
 struct Manifest {
@@ -186,6 +195,7 @@ bool MadeByFtlab(const std::string& path, MadeFile kind) {
 
 void ClaimOutputFile(const std::string& path, MadeFile kind, const std::string& what) {
   if (path.empty()) throw IoError(what + " '': expected a file name");
+  CheckNameLength(path, what);
   struct stat st {};
   if (lstat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode)) {
@@ -214,6 +224,7 @@ void ClaimOutputFile(const std::string& path, MadeFile kind, const std::string& 
 FolderClaim ClaimOutputFolder(const std::string& dir, const std::vector<std::string>& writes,
                               const std::string& what) {
   if (dir.empty()) throw IoError(what + " '': expected a folder name");
+  CheckNameLength(dir, what);
   FolderClaim c;
   struct stat st {};
   if (lstat(dir.c_str(), &st) != 0) {
@@ -270,6 +281,28 @@ void RemoveOurs(const std::string& path) {
     fs::remove_all(path, ec);
   } else {
     fs::remove(path, ec);
+  }
+}
+
+void RemoveStaleTemporaries(const std::string& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || !StaleTemporary(name)) continue;
+    const auto st = e.symlink_status(ec);
+    if (fs::is_regular_file(st) ||
+        (fs::is_directory(st) && AllFilesAre(dir, name, [](const std::string&) { return true; }))) {
+      RemoveOurs(e.path().string());
+    }
+  }
+}
+
+void CheckNameLength(const std::string& path, const std::string& what) {
+  const std::string name = fs::path(path).lexically_normal().filename().string();
+  if (name.size() > kMaxOutputName) {
+    throw IoError(what + " " + path.substr(0, 60) + "...: its name is " + std::to_string(name.size()) +
+                  " bytes; expected at most " + std::to_string(kMaxOutputName) +
+                  " (ftlab adds a temporary suffix, and a name has at most 255 bytes)");
   }
 }
 

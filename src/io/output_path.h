@@ -64,6 +64,16 @@ bool ListedInManifest(const std::string& dir, const std::string& name);
 /// following a link. Errors are ignored (what stays is reported by the next claim).
 void RemoveOurs(const std::string& path);
 
+/// Removes the temporaries of killed ftlab writers in `dir` whose names start with `prefix`
+/// (".video.mp4." for a render's): files or folders of files named "*.PID[-K].partial[.mp4]"
+/// whose process is gone.
+void RemoveStaleTemporaries(const std::string& dir, const std::string& prefix);
+
+/// The longest output name ftlab takes (it adds ".staging-PID-K.old" and the like; a name has at
+/// most 255 bytes). Throws IoError for a longer one, naming the option.
+constexpr size_t kMaxOutputName = 200;
+void CheckNameLength(const std::string& path, const std::string& what);
+
 /// Throws IoError unless `path` is absent or a regular file (lstat, no link followed): the last
 /// guard of every atomic rename onto a path.
 void RefuseSpecialTarget(const std::string& path);

@@ -175,7 +175,26 @@ void SortByPath(nlohmann::json* files) {
   });
 }
 
-// DIR/manifest.json as JSON, null if absent or no JSON; IoError if it is no regular file (a
+// "" if `m` has the shape ftlab writes: format, and files as [{path, size, sha256}].
+std::string ManifestShape(const nlohmann::json& m) {
+  if (!m.is_object() || m.value("format", std::string()) != "ftlab-manifest/1") {
+    return "not ftlab's manifest (expected \"format\": \"ftlab-manifest/1\")";
+  }
+  if (!m.contains("files") || !m["files"].is_array()) return "its files are no list";
+  for (const auto& f : m["files"]) {
+    if (!f.is_object() || !f.contains("path") || !f["path"].is_string() || !f.contains("size") ||
+        !f["size"].is_number_unsigned() || !f.contains("sha256") || !f["sha256"].is_string()) {
+      return "an entry of its files is no {path, size, sha256} (changed by hand?)";
+    }
+    const std::string p = f["path"];
+    if (p.empty() || p[0] == '/' || p.find("..") != std::string::npos) {
+      return "its files list '" + p + "', which is no path inside the folder";
+    }
+  }
+  return "";
+}
+
+// DIR/manifest.json as JSON, null if absent; IoError if it is no regular file (a
 // FIFO would block) or over 64 MiB.
 nlohmann::json ReadManifestJson(const std::string& dir) {
   const std::string path = dir + "/manifest.json";
@@ -183,11 +202,15 @@ nlohmann::json ReadManifestJson(const std::string& dir) {
   const auto st = fs::symlink_status(path, ec);
   if (!fs::exists(st)) return nullptr;
   if (!fs::is_regular_file(st)) throw IoError(path + ": is no regular file (expected ftlab's manifest)");
+  nlohmann::json m;
   try {
-    return nlohmann::json::parse(ReadInputFile(path, 64 * kMiB, "manifest"));
+    m = nlohmann::json::parse(ReadInputFile(path, 64 * kMiB, "manifest"));
   } catch (const nlohmann::json::exception&) {
-    return nullptr;
+    throw IoError(path + ": not JSON (expected ftlab's manifest; it was changed by hand?)");
   }
+  const std::string bad = ManifestShape(m);
+  if (!bad.empty()) throw IoError(path + ": " + bad);
+  return m;
 }
 
 }  // namespace
@@ -387,7 +410,7 @@ void RunFolderTransaction::Publish(nlohmann::json info, const std::vector<std::s
 void UpdateManifest(const std::string& dir, const std::vector<std::string>& changed,
                     const nlohmann::json& info) {
   nlohmann::json m = ReadManifestJson(dir);
-  if (!m.is_object() || !m.contains("files") || m.value("format", "") != "ftlab-manifest/1") {
+  if (m.is_null()) {
     // No manifest before: it lists what ftlab just wrote, never a user's file beside it.
     m = {{"format", "ftlab-manifest/1"}, {"status", "unknown (no manifest before)"}};
     m["files"] = nlohmann::json::array();
@@ -435,6 +458,8 @@ std::string ReserveTimestampedFolder(const std::string& base) {
   }
   throw IoError(base + ": no free run folder name for " + stamp);
 }
+
+void CheckManifest(const std::string& dir) { ReadManifestJson(dir); }
 
 void CheckLatest(const std::string& base) {
   const std::string link = base + "/latest";

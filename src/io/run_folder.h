@@ -88,6 +88,11 @@ void UpdateManifest(const std::string& dir, const std::vector<std::string>& chan
 /// same second get two folders. Returns the path (not yet created: the run publishes it).
 std::string ReserveTimestampedFolder(const std::string& base);
 
+/// Throws IoError (one line naming it) if DIR/manifest.json exists and is not a well-formed
+/// ftlab manifest (no JSON, another format, a files list of another shape): checked before a
+/// command changes a folder it will update.
+void CheckManifest(const std::string& dir);
+
 /// Throws IoError unless BASE/latest is absent or ftlab's link (to a sibling folder): a user's
 /// file, folder or other link of that name is never replaced. Checked before a run.
 void CheckLatest(const std::string& base);

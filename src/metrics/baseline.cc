@@ -66,6 +66,28 @@ std::vector<BaselineDiff> CompareWithBaseline(const nlohmann::json& baseline,
   return diffs;
 }
 
+std::string CheckBaseline(const nlohmann::json& doc, const std::string& scenario) {
+  if (!doc.is_object() || doc.value("format", std::string()) != "ftlab-baseline/1") {
+    return "not an ftlab baseline (expected \"format\": \"ftlab-baseline/1\")";
+  }
+  if (!doc.contains("scenario") || !doc["scenario"].is_string() || doc["scenario"] != scenario) {
+    return "is the baseline of scenario " + (doc.contains("scenario") ? doc["scenario"].dump() : std::string("(none)")) +
+           ", not of '" + scenario + "'";
+  }
+  if (!doc.contains("metrics") || !doc["metrics"].is_object()) return "has no metrics object";
+  for (const auto& [key, e] : doc["metrics"].items()) {
+    if (!e.is_object() || !e.contains("value") || !(e["value"].is_number() || e["value"].is_null())) {
+      return "metrics." + key + ": expected {value: number or null, rel, abs}";
+    }
+    for (const char* t : {"rel", "abs"}) {
+      if (e.contains(t) && !(e[t].is_number() && std::isfinite(e[t].get<double>()) && e[t].get<double>() >= 0)) {
+        return "metrics." + key + "." + t + ": expected a finite number >= 0";
+      }
+    }
+  }
+  return "";
+}
+
 nlohmann::json MakeBaseline(const std::string& scenario, const std::string& file,
                             const nlohmann::json& metrics, const nlohmann::json& previous) {
   nlohmann::json doc;

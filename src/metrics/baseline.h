@@ -32,6 +32,10 @@ std::vector<BaselineDiff> CompareWithBaseline(const nlohmann::json& baseline,
 
 /// A baseline document for `metrics`, keeping the tolerances of `previous` (may be null) for the
 /// metrics it has, the defaults for the others.
+/// "" if `doc` is a well-formed baseline of `scenario` (format, scenario, every metric's value,
+/// rel and abs), else what is wrong (one line, without the file's name).
+std::string CheckBaseline(const nlohmann::json& doc, const std::string& scenario);
+
 nlohmann::json MakeBaseline(const std::string& scenario, const std::string& file,
                             const nlohmann::json& metrics, const nlohmann::json& previous);
 

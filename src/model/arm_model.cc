@@ -49,13 +49,18 @@ ArmModel ArmModel::Load(const ArmNames& names) {
     // not queue behind one another at the compiler.
     CheckInputFile(names.mjcf, 64 * kMiB, "MJCF model");  // MuJoCo would read a device forever
     static std::mutex load_mutex;
+    // Within an InputSnapshot (a command, a sweep) a model is compiled once and every variant
+    // runs that compile, even if the MJCF or an include is edited meanwhile.
     static std::map<std::string, std::pair<std::string, std::shared_ptr<mjModel>>> cache;
     std::lock_guard<std::mutex> lock(load_mutex);
     std::error_code ec;
     const auto size = std::filesystem::file_size(names.mjcf, ec);
     const auto mtime = std::filesystem::last_write_time(names.mjcf, ec);
+    const unsigned long pinned = InputSnapshotGeneration();
     const std::string stamp =
-        ec ? "" : std::to_string(size) + "@" + std::to_string(mtime.time_since_epoch().count());
+        ec ? ""
+        : pinned ? "snapshot " + std::to_string(pinned)
+                 : std::to_string(size) + "@" + std::to_string(mtime.time_since_epoch().count());
     auto it = cache.find(names.mjcf);
     if (!stamp.empty() && it != cache.end() && it->second.first == stamp) {
       m = mj_copyModel(nullptr, it->second.second.get());

@@ -36,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 class Replayer {
  public:
   Replayer(const std::string& run_dir, const RenderSpec& spec)
-      : scenario_(LoadScenario(run_dir + "/scenario.yaml")),
+      : scenario_(LoadScenarioForReplay(run_dir + "/scenario.yaml")),
         arm_(ArmModel::Load(scenario_.model)),
         series_(ReadRunSeries(run_dir + "/timeseries.csv")),
         cols_(series_),
@@ -254,7 +254,7 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   check("slow motion", o.slow_motion, 1e4);
   check("width", o.width, 16384);
   check("height", o.height, 16384);
-  const Scenario s = LoadScenario(run_dir + "/scenario.yaml");
+  const Scenario s = LoadScenarioForReplay(run_dir + "/scenario.yaml");
   RenderSpec spec = s.render;
   const ArmModel arm = ArmModel::Load(s.model);  // once, for the camera and the size checks
   if (!o.camera.empty()) SelectCamera(arm.model(), o.camera, &spec.camera);
@@ -272,6 +272,7 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   if (out.empty()) {
     ClaimOutputFolder(run_dir, {}, "render");  // a real folder, not a link
     lock = std::make_unique<FolderLock>(run_dir, "ftlab render");
+    CheckManifest(run_dir);  // a tampered manifest is one line now, not after the video
     target = run_dir + "/" + (frames ? "frames" : "video.mp4");
     struct stat st {};
     if (lstat(target.c_str(), &st) == 0 && !ListedInManifest(run_dir, frames ? "frames" : "video.mp4")) {
@@ -289,6 +290,7 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   const std::filesystem::path t(target);
   const std::string dir = t.parent_path().empty() ? "." : t.parent_path().string();
   MakeDirectories(dir);
+  RemoveStaleTemporaries(dir, "." + t.filename().string() + ".");  // of killed renders
   fresh = dir + "/." + t.filename().string() + "." + std::to_string(getpid()) +
           (frames ? ".partial" : ".partial.mp4");
   RenderOutputs ro;

@@ -145,6 +145,20 @@ RunPlan PlanScenario(const Scenario& s) {
   // Each pose is solved from its own seed, else from the previous joint target (continuity).
   auto solve = [&](const PoseSpec& pose, const std::string& key, const Vec6* previous) {
     IkTarget target{pose.position, pose.R};
+    if (pose.seed) {
+      // A seed outside the joints' range would be clamped silently by the bounded solver.
+      for (int i = 0; i < kArmDof; ++i) {
+        const double q = (*pose.seed)[i];
+        if (q < arm.q_min()[i] - 1e-12 || q > arm.q_max()[i] + 1e-12) {
+          char buf[200];
+          std::snprintf(buf, sizeof(buf), "%s.seed[%d] = %.6g rad (%.6g deg) is outside joint %s's range "
+                        "[%.6g, %.6g] deg", key.c_str(), i, q, q * 180 / M_PI,
+                        arm.joint_names()[i].c_str(), arm.q_min()[i] * 180 / M_PI,
+                        arm.q_max()[i] * 180 / M_PI);
+          throw ScenarioError(pose.where + ": " + buf);
+        }
+      }
+    }
     const Vec6* seed = pose.seed ? &*pose.seed : previous;
     const IkResult r = solver.Solve(target, seed, pose.ik);
     if (!r.converged) {

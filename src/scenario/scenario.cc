@@ -361,8 +361,18 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
 
 // law: {name, library, params: {...}}: a users' law from a library, for the phase's task, with
 // every declared parameter read as a number in its range.
+thread_local bool t_for_replay = false;  // LoadScenarioForReplay: laws are not loaded
+
 void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
   ph->law = l.String("name", std::nullopt);
+  if (t_for_replay) {
+    // A replay needs no law: its library may be gone (the run's states are in the CSV).
+    for (const char* k : {"library", "params", "update_timeout_s"}) {
+      if (l.Has(k)) l.Raw(k);
+    }
+    l.Done();
+    return;
+  }
   std::string error;
   UserLaw law;
   if (!l.Has("library")) {
@@ -371,7 +381,11 @@ void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
     if (!law.factory) l.Fail("name", error);
   } else {
     const std::string library = l.String("library", std::nullopt);
-    const std::string path = FindLawLibrary(library, scenario_dir);
+    // A path in the file resolves against the file's folder; one from --set against the
+    // working directory, as every command-line path.
+    const bool from_command_line = l.context().overrides.count(l.KeyPath("library")) > 0 ||
+                                   l.context().overrides.count(l.path()) > 0;
+    const std::string path = FindLawLibrary(library, from_command_line ? "." : scenario_dir);
     if (path.empty()) {
       l.Fail("library", "law library '" + library + "' not found (a path, absolute or relative "
                         "to the scenario's folder, or a name looked up as lib<name>.so in "
@@ -632,7 +646,7 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
     MapReader l = r.Map("law");
     ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
     // The resolved copy names the library that was loaded, absolutely (as the model).
-    if (!ph.user_law->library.empty()) {
+    if (ph.user_law && !ph.user_law->library.empty()) {  // (null in a replay)
       resolved["phases"][k]["law"]["library"] =
           fs::absolute(ph.user_law->library).lexically_normal().string();
     }
@@ -687,6 +701,12 @@ LoadEvent ReadLoad(MapReader& r, size_t k, const Scenario& s) {
   l.site = r.String("site", s.model.tcp_site);
   l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
   l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";
+  if (l.after_touch && std::none_of(s.phases.begin(), s.phases.end(), [](const Phase& ph) {
+        return ph.controller == "force_torque";
+      })) {
+    r.Fail("relative_to", "'touch' needs a force_torque phase (the touch it counts from); this "
+                          "scenario has none, so the load would never act (use 'run')");
+  }
   l.duration = r.Number("duration", kInf, Range{0.0, kInf, true});
   l.rise_time = r.Number("rise_time", 0.0, Range::NonNegative());
   if (2 * l.rise_time > l.duration) {
@@ -719,7 +739,10 @@ void CheckStepCount(MapReader& top, const Scenario& s) {
 std::vector<std::string> ReadOverridesFile(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path, "overrides");
   std::vector<std::string> out;
-  if (root.IsNull()) return out;
+  if (root.IsNull() || (root.IsMap() && root.size() == 0)) {
+    throw ScenarioError(path + ": holds no overrides (expected key.path: value lines, as ftlab "
+                        "tune writes them)");
+  }
   if (!root.IsMap()) throw ScenarioError(path + ": expected a map of key.path: value overrides");
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
@@ -861,7 +884,24 @@ std::vector<Bound> ReadBounds(MapReader& parent, const std::string& key) {
 }
 
 
+Scenario LoadScenarioForReplay(const std::string& path) {
+  t_for_replay = true;
+  try {
+    Scenario s = LoadScenario(path);
+    t_for_replay = false;
+    return s;
+  } catch (...) {
+    t_for_replay = false;
+    throw;
+  }
+}
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  // Its path goes into every JSON output (manifest, metrics, parts): UTF-8, or one line now.
+  if (const size_t bad = FirstInvalidUtf8(path); bad != std::string::npos) {
+    throw ScenarioError("scenario path '" + path.substr(0, bad) + "...': not UTF-8 (byte " +
+                        std::to_string(bad + 1) + "); rename the file or its folder");
+  }
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;
   YAML::Node root = LoadYamlFile(path, "scenario");

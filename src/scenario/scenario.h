@@ -240,6 +240,10 @@ struct Scenario {
 /// MJCF (see CheckScenarioModel).
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// As LoadScenario, for a replay of a finished run (render): users' laws are named but not
+/// loaded (a replay needs none; the library may be gone).
+Scenario LoadScenarioForReplay(const std::string& path);
+
 /// A scenario fragment: a YAML map of dotted key paths to values (as `ftlab tune` writes), read
 /// as --set overrides "key=value" in file order. Throws ScenarioError naming the file.
 std::vector<std::string> ReadOverridesFile(const std::string& path);

@@ -395,6 +395,9 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* 
     throw ScenarioError("--set " + assignment + ": expected KEY.PATH=VALUE");
   }
   const std::string path = assignment.substr(0, eq);
+  if (path.front() == '.' || path.back() == '.') {
+    throw ScenarioError("--set " + assignment + ": empty key in '" + path + "'");
+  }
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -409,7 +412,13 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, std::string* 
   }
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(eq + 1));
+    // One value: a second YAML document ("1\n---\n2") would be dropped without a word.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(assignment.substr(eq + 1));
+    if (docs.size() > 1) {
+      throw ScenarioError("--set " + path + "=...: holds " + std::to_string(docs.size()) +
+                          " YAML documents; expected one value");
+    }
+    value = docs.empty() ? YAML::Node() : docs.front();
   } catch (const YAML::Exception& e) {
     throw ScenarioError("--set " + assignment + ": value is not valid YAML: " + e.msg);
   }

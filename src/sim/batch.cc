@@ -222,6 +222,9 @@ int RunVariant(const std::string& file, const std::vector<std::string>& sets, Ru
     // process through std::terminate.
     *message = e.what();
     return 128 + (InterruptSignal() ? InterruptSignal() : 2);
+  } catch (const std::bad_alloc&) {
+    *message = "out of memory (the variant asks for more than this machine has)";
+    return 2;
   } catch (const std::exception& e) {
     *message = std::string("internal error: ") + e.what();
     return 3;
@@ -277,6 +280,7 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& task,
 std::vector<CheckOutcome> RunChecks(const std::vector<std::string>& files,
                                     const std::vector<std::string>& sets, int jobs,
                                     Progress* progress) {
+  const InputSnapshot inputs;  // every scenario read once, as it was when the check began
   std::vector<CheckOutcome> out(files.size());
   ParallelFor(files.size(), jobs, [&](size_t i) {
     CheckOutcome& c = out[i];
@@ -346,12 +350,21 @@ std::vector<std::string> AxisAssignments(const std::string& key, const std::stri
 }
 
 Shard ParseShard(const std::string& spec) {
+  // Whole numbers only, within bounds (no wrap-around: 1/4294967297 is no 1/1).
+  const std::string expected = "--shard " + spec + ": expected K/N with 1 <= K <= N <= " +
+                               std::to_string(kMaxShards) + " (e.g. 2/8)";
+  const size_t slash = spec.find('/');
+  auto whole = [&](const std::string& t) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) {
+      throw ScenarioError(expected);
+    }
+    return std::stoi(t);
+  };
+  if (slash == std::string::npos) throw ScenarioError(expected);
   Shard sh;
-  char extra = 0;
-  if (std::sscanf(spec.c_str(), "%d/%d%c", &sh.k, &sh.n, &extra) != 2 || sh.n < 1 || sh.k < 1 ||
-      sh.k > sh.n) {
-    throw ScenarioError("--shard " + spec + ": expected K/N with 1 <= K <= N (e.g. 2/8)");
-  }
+  sh.k = whole(spec.substr(0, slash));
+  sh.n = whole(spec.substr(slash + 1));
+  if (sh.n < 1 || sh.n > kMaxShards || sh.k < 1 || sh.k > sh.n) throw ScenarioError(expected);
   return sh;
 }
 
@@ -364,12 +377,20 @@ size_t SweepSize(const std::vector<SweepAxis>& axes) {
 std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepAxis>& axes,
                                const std::vector<std::string>& sets, int jobs, const Shard& shard,
                                Progress* progress) {
-  for (size_t a = 0; a < axes.size(); ++a) {
-    for (size_t b = 0; b < a; ++b) {
-      if (axes[a].key == axes[b].key) {
-        throw ScenarioError("--vary " + axes[a].key + " is given twice: the axes of a sweep "
-                            "must be distinct keys (put all values on one --vary)");
+  const InputSnapshot inputs;  // every variant runs the files as they were at the start
+  // Distinct keys, also inside paired axes ("a+b"): a key set twice would run one value only.
+  std::vector<std::pair<std::string, std::string>> keys;  // key, its axis
+  for (const SweepAxis& a : axes) {
+    std::stringstream ss(a.key);
+    for (std::string k; std::getline(ss, k, '+');) {
+      for (const auto& [seen, axis] : keys) {
+        if (seen == k) {
+          throw ScenarioError("--vary " + a.key + ": key '" + k + "' is given twice" +
+                              (axis == a.key ? std::string(" in this axis") : " (also in --vary " + axis + ")") +
+                              "; the axes of a sweep must be distinct keys (put all values on one --vary)");
+        }
       }
+      keys.emplace_back(k, a.key);
     }
   }
   // The shard's variants first (first axis fastest), then the runs.
@@ -385,19 +406,24 @@ std::vector<SweepRow> RunSweep(const std::string& file, const std::vector<SweepA
     }
     rows.push_back(std::move(row));
   }
-  ParallelFor(rows.size(), jobs, [&](size_t i) {
-    std::vector<std::string> all = sets;
+  // Every variant's overrides and scenario are checked before any runs: a bad value is one
+  // line naming it, with no table (never a table whose bad rows ran beside the good ones).
+  std::vector<std::vector<std::string>> variant_sets(rows.size(), sets);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    std::string label;
+    for (size_t k = 0; k < axes.size(); ++k) label += (k ? " " : "") + axes[k].key + "=" + rows[i].values[k];
     try {
       for (size_t k = 0; k < axes.size(); ++k) {
-        for (auto& a : AxisAssignments(axes[k].key, rows[i].values[k])) all.push_back(a);
+        for (auto& a : AxisAssignments(axes[k].key, rows[i].values[k])) variant_sets[i].push_back(a);
       }
-    } catch (const ScenarioError& e) {
-      rows[i].exit_code = 2;
-      rows[i].message = e.what();
-      return;
+      LoadScenario(file, variant_sets[i]);
+    } catch (const InputError& e) {
+      throw ScenarioError("variant " + std::to_string(rows[i].index) + " (" + label + "): " + e.what());
     }
+  }
+  ParallelFor(rows.size(), jobs, [&](size_t i) {
     RunResult r;
-    rows[i].exit_code = RunVariant(file, all, &r, &rows[i].message);
+    rows[i].exit_code = RunVariant(file, variant_sets[i], &r, &rows[i].message);
     rows[i].metrics = r.metrics;
   }, progress);
   return rows;
@@ -409,7 +435,20 @@ constexpr const char* kPartFormat = "ftlab-sweep-part/1";
 
 std::string SweepFingerprint(const std::string& file, const std::vector<SweepAxis>& axes,
                              const std::vector<std::string>& sets) {
+  // What the variants run: the scenario's bytes, its model's and its law libraries' (read
+  // through the batch's InputSnapshot: the bytes that ran, not the file as it is at the end).
   std::string text = ReadInputFile(file, kMiB, "scenario");
+  try {
+    const Scenario s = LoadScenario(file, sets);
+    text += '\3' + ReadInputFile(s.model.mjcf, 64 * kMiB, "MJCF model");
+    for (const Phase& ph : s.phases) {
+      if (ph.user_law && !ph.user_law->library.empty()) {
+        text += '\4' + ReadInputFile(ph.user_law->library, 1024 * kMiB, "law library");
+      }
+    }
+  } catch (const InputError&) {
+    // a scenario that does not load: its variants failed as bad input; its bytes fingerprint it
+  }
   for (const auto& a : axes) {
     text += '\0' + a.key;
     for (const auto& v : a.values) text += '\1' + v;
@@ -473,6 +512,9 @@ SweepTable MergeSweepParts(const std::string& dir) {
       doc = nlohmann::json::parse(ReadInputFile(f, 1024 * kMiB, "sweep part"));
       if (doc.value("format", "") != kPartFormat) throw std::runtime_error("not a sweep part");
       const int k = doc.at("shard").at(0).get<int>(), nn = doc.at("shard").at(1).get<int>();
+      if (nn < 1 || nn > kMaxShards) {
+        throw std::runtime_error("shard count " + std::to_string(nn) + " out of 1.." + std::to_string(kMaxShards));
+      }
       if (fingerprint.empty()) {
         fingerprint = doc.at("fingerprint").get<std::string>();
         t.fingerprint = fingerprint;
@@ -482,12 +524,34 @@ SweepTable MergeSweepParts(const std::string& dir) {
         for (const auto& a : doc.at("axes")) {
           t.axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
         }
+        if (t.axes.empty() || total != SweepSize(t.axes)) {
+          throw std::runtime_error("its total " + std::to_string(total) + " is not the product of its axes' lengths");
+        }
+        for (const auto& a : t.axes) {
+          if (a.values.empty()) throw std::runtime_error("axis '" + a.key + "' has no values");
+        }
         shard_file.assign(n + 1, "");
         have.assign(total, false);
         t.rows.resize(total);
       } else if (doc.at("fingerprint").get<std::string>() != fingerprint || nn != n) {
         throw std::runtime_error("belongs to a different sweep than " + files.front() +
-                                 " (scenario, axes, --set or N differ)");
+                                 " (scenario, model, law library, axes, --set or N differ)");
+      }
+      // Every part says the same as the first of what the sweep was (a part edited by hand
+      // or made by another ftlab is refused, not merged).
+      std::vector<SweepAxis> axes;
+      for (const auto& a : doc.at("axes")) {
+        axes.push_back({a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+      }
+      const bool same_axes = axes.size() == t.axes.size() &&
+                             std::equal(axes.begin(), axes.end(), t.axes.begin(),
+                                        [](const SweepAxis& x, const SweepAxis& y) {
+                                          return x.key == y.key && x.values == y.values;
+                                        });
+      if (!same_axes || doc.at("total").get<size_t>() != total ||
+          doc.at("scenario").get<std::string>() != t.scenario) {
+        throw std::runtime_error("its axes, total or scenario differ from " + files.front() +
+                                 "'s, though its fingerprint is the same (edited by hand?)");
       }
       if (k < 1 || k > n) throw std::runtime_error("shard " + std::to_string(k) + " out of 1.." + std::to_string(n));
       if (!shard_file[k].empty()) throw std::runtime_error("shard " + std::to_string(k) + " also in " + shard_file[k]);
@@ -495,13 +559,38 @@ SweepTable MergeSweepParts(const std::string& dir) {
       for (const auto& r : doc.at("rows")) {
         const size_t i = r.at("index").get<size_t>();
         if (i >= total || have[i]) throw std::runtime_error("variant " + std::to_string(i) + " out of range or doubled");
+        if (i % static_cast<size_t>(n) != static_cast<size_t>(k - 1)) {
+          throw std::runtime_error("variant " + std::to_string(i) + " is not of shard " + std::to_string(k));
+        }
         have[i] = true;
         SweepRow& row = t.rows[i];
         row.index = i;
         row.values = r.at("values").get<std::vector<std::string>>();
+        // Its values are the product's at its index (first axis fastest).
+        size_t rest = i;
+        for (size_t a = 0; a < t.axes.size(); ++a) {
+          const auto& vs = t.axes[a].values;
+          if (row.values.size() != t.axes.size() || row.values[a] != vs[rest % vs.size()]) {
+            throw std::runtime_error("variant " + std::to_string(i) + ": its values are not the axes' at its index");
+          }
+          rest /= vs.size();
+        }
         row.exit_code = r.at("exit_code").get<int>();
+        if (row.exit_code < 0 || row.exit_code > 255) {
+          throw std::runtime_error("variant " + std::to_string(i) + ": exit code " + std::to_string(row.exit_code));
+        }
         row.message = r.at("message").get<std::string>();
         row.metrics = r.at("metrics");
+        if (!row.metrics.is_object() && !row.metrics.is_null()) {
+          throw std::runtime_error("variant " + std::to_string(i) + ": metrics is no object");
+        }
+        for (const auto& [name, v] : row.metrics.items()) {
+          // A metric is a number, null, or a list (per joint, per phase); never text.
+          if (!v.is_number() && !v.is_null() && !v.is_array()) {
+            throw std::runtime_error("variant " + std::to_string(i) + ": metric '" + name +
+                                     "' is no number (" + std::string(v.type_name()) + ")");
+          }
+        }
       }
     } catch (const std::exception& e) {
       throw ScenarioError(f + ": " + e.what());

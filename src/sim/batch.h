@@ -62,6 +62,7 @@ struct SweepRow {
 struct Shard {
   int k = 1, n = 1;
 };
+constexpr int kMaxShards = 100000;  ///< the most slices a sweep is cut into
 Shard ParseShard(const std::string& spec);  ///< "K/N"; throws ScenarioError
 
 /// The number of variants (product of the axes' lengths).

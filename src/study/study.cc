@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "io/input_file.h"
 #include "metrics/metric_names.h"
 #include "scenario/yaml_reader.h"
 
@@ -411,6 +412,7 @@ size_t StudySize(const Study& study) {
 }
 
 StudyRows RunStudy(const Study& study, int jobs, const Shard& shard, Progress* progress) {
+  const InputSnapshot inputs;  // the operations' files as they were when the study began
   StudyRows rows;
   for (const auto& op : study.operations) {
     rows.push_back(RunSweep(op.scenario, op.axes, op.sets, jobs, shard, progress));

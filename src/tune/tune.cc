@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "common/progress.h"
 #include "scenario/scenario.h"
 #include "sim/batch.h"
@@ -303,6 +304,7 @@ void PickFromPlateau(TuneResult* r) {
 }  // namespace
 
 TuneResult Tune(const std::string& file, const TuneOptions& o) {
+  const InputSnapshot inputs;  // every candidate runs the files as they were at the start
   if (o.truth && o.loop == TuneLoop::kPosition) {
     throw ScenarioError("tune --truth: judges the contact wrench; expected --loop force or torque");
   }
@@ -470,6 +472,7 @@ std::string TuneFragment(const std::string& file, const TuneOptions& o, const Tu
 
 std::vector<TuneResult> TuneGains(const std::string& file, const TuneOptions& o,
                                   const std::vector<std::vector<std::string>>& groups, int rounds) {
+  const InputSnapshot inputs;
   if (groups.empty()) throw ScenarioError("tune: no gain to tune");
   // Each gain starts at the scenario's value of its first key.
   std::vector<double> values(groups.size());

@@ -643,3 +643,241 @@ print(r.save({str(tmp_path / 'saved')!r}))
     m = json.load(open(str(tmp_path / "saved" / "metrics.json")))
     assert m["status"] == "diverged"
     verify(str(tmp_path / "saved"))
+
+
+# --- 6. inputs read once --------------------------------------------------------------------
+
+def edit_after(path, seconds, old, new):
+    """Edits `path` after `seconds` on a thread (while the command runs)."""
+    import threading
+
+    def edit():
+        time.sleep(seconds)
+        text = open(path).read()
+        assert old in text
+        with open(path + ".new", "w") as f:
+            f.write(text.replace(old, new))
+        os.replace(path + ".new", path)
+
+    t = threading.Thread(target=edit)
+    t.start()
+    return t
+
+
+def copy_scenario(tmp, name):
+    text = open(os.path.join(SRC, "scenarios", name)).read()
+    text = text.replace("../mjcf/", os.path.join(SRC, "mjcf") + "/")
+    path = os.path.join(tmp, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def test_a_scenario_edited_while_a_sweep_runs_changes_no_variant(tmp_path):
+    s = copy_scenario(str(tmp_path), "fig4_force.yaml")
+    fps = ",".join(str(v) for v in range(10, 50))  # 40 variants that differ only in render.fps
+    edit = edit_after(s, 0.8, "magnitude: 20", "magnitude: 25")
+    out = str(tmp_path / "sw")
+    t0 = time.time()
+    p = ftlab("sweep", s, "--vary", "render.fps=" + fps, "--out", out, "--jobs", "1")
+    assert time.time() - t0 > 1.0, "the sweep ended before the edit: the test proves nothing"
+    edit.join()
+    assert p.returncode == 0, p.stderr
+    assert "magnitude: 25" in open(s).read()  # the edit happened during the sweep
+    rows = list(csv_rows(os.path.join(out, "sweep.csv")))
+    assert len(rows) == 40
+    peaks = {r["force_disturbance_peak_N"] for r in rows}
+    assert len(peaks) == 1, peaks  # one scenario ran: the one read at the start
+    # A shard run after the edit belongs to another sweep: the merge refuses the mix.
+    parts = str(tmp_path / "parts")
+    text = open(s).read()
+    with open(s, "w") as f:
+        f.write(text.replace("magnitude: 25", "magnitude: 20"))
+    assert ftlab("sweep", s, "--vary", "render.fps=10,11", "--shard", "1/2", "--out", parts).returncode == 0
+    with open(s, "w") as f:
+        f.write(text)
+    assert ftlab("sweep", s, "--vary", "render.fps=10,11", "--shard", "2/2", "--out", parts).returncode == 0
+    err = one_clear_line(ftlab("sweep", "--merge", parts))
+    assert "different sweep" in err, err
+
+
+def test_a_study_publishes_the_file_that_ran(tmp_path):
+    study = str(tmp_path / "tiny.yaml")
+    text = open(os.path.join(SRC, "tests", "hostile", "tiny_study.yaml")).read()
+    text = text.replace("../../scenarios/", os.path.join(SRC, "scenarios") + "/")
+    with open(study, "w") as f:
+        f.write(text)
+    edit = edit_after(study, 0.3, "the torque settles", "EDITED")
+    p = ftlab("study", study, "--no-figures", "--out", str(tmp_path / "o"), "--jobs", "1")
+    edit.join()
+    assert p.returncode == 0, p.stderr
+    assert open(str(tmp_path / "o" / "study.yaml")).read() == text
+
+
+# --- 7. merges check every part -------------------------------------------------------------
+
+def test_a_tampered_part_is_refused_naming_it(tmp_path):
+    d = str(tmp_path / "parts")
+    for k in (1, 2):
+        assert ftlab("sweep", HOLD, *SHORT, "--vary", "phases.0.duration=0.05,0.06,0.07",
+                     "--shard", f"{k}/2", "--out", d).returncode == 0
+    part = os.path.join(d, "part-2-of-2.json")
+    good = json.load(open(part))
+    tampers = {
+        "values []": lambda j: j["rows"][0].update(values=[]),
+        "other values": lambda j: j["rows"][0].update(values=["0.09"]),
+        "other axes": lambda j: j["axes"][0].update(values=["0.05", "0.06", "0.08"]),
+        "other total": lambda j: j.update(total=7),
+        "metric as text": lambda j: j["rows"][0]["metrics"].update(
+            {next(k for k, v in j["rows"][0]["metrics"].items() if isinstance(v, float)): "1.0"}),
+        "row of another shard": lambda j: j["rows"][0].update(index=0),
+        "index out of range": lambda j: j["rows"][0].update(index=99),
+        "shard count 0": lambda j: j.update(shard=[2, 0]),
+        "other scenario": lambda j: j.update(scenario="x"),
+        "exit code 999": lambda j: j["rows"][0].update(exit_code=999),
+        "not JSON": None,
+    }
+    for what, tamper in tampers.items():
+        j = json.loads(json.dumps(good))
+        with open(part, "w") as f:
+            if tamper is None:
+                f.write("{")
+            else:
+                tamper(j)
+                json.dump(j, f)
+        p = ftlab("sweep", "--merge", d)
+        err = one_clear_line(p)
+        assert "part-2-of-2.json" in err, (what, err)
+        assert not os.path.exists(os.path.join(d, "sweep.csv")), what
+    with open(part, "w") as f:
+        json.dump(good, f)
+    assert ftlab("sweep", "--merge", d).returncode == 0
+
+
+@pytest.mark.parametrize("spec", ["1/4294967297", "4294967297/4294967297", "0/1", "2/1", "1/0",
+                                  "-1/2", "1/2/3", "1/", "/2", "a/b", "1.5/2", "1/100001", " 1/2"])
+def test_shard_arithmetic_is_checked(spec):
+    one_clear_line(ftlab("sweep", HOLD, "--vary", "duration=0.1", "--shard", spec))
+
+
+# --- 8. nothing silently accepted -----------------------------------------------------------
+
+@pytest.mark.parametrize("args,said", [
+    (["sweep", HOLD, "--vary", "duration+duration=[[1,1.1]]"], "twice"),
+    (["sweep", HOLD, "--vary", "duration=1", "--vary", "loads+duration=[[[],1]]"], "twice"),
+    (["sweep", HOLD, "--vary", "phases.0.duration+phases.0.duration=[[1,1]]"], "twice"),
+    (["sweep", HOLD, *SHORT, "--vary", "phases.0.duration=0.05,-1"], "variant 1"),
+    (["sweep", HOLD, *SHORT, "--vary", "phases.0.duration=0.05,x"], "variant 1"),
+    (["run", HOLD, "--set", "loads.0.relative_to=touch"], "force_torque phase"),
+    (["run", HOLD, "--set", "duration.=1"], "empty key"),
+    (["run", HOLD, "--set", ".duration=1"], "empty key"),
+    (["run", HOLD, "--set", "duration=1\n---\n2"], "2 YAML documents"),
+    (["run", HOLD, "--set", "duration=1\n--- 2\n--- 3"], "YAML documents"),
+    (["run", HOLD, "--set-file", "/dev/null"], "no overrides"),
+    (["run", os.path.join(SRC, "scenarios", "fig4_force.yaml"), "--set",
+      "initial.pose.seed_deg=[-25, -99, 130, -37, 64, 400]"], "outside joint"),
+    (["run", os.path.join(SRC, "scenarios", "fig4_force.yaml"), "--set",
+      "initial.pose.seed_deg=[-400, -99, 130, -37, 64, 0]"], "outside joint"),
+])
+def test_what_was_silently_accepted_is_one_line(args, said):
+    assert said in one_clear_line(ftlab(*args))
+
+
+def test_an_empty_set_file_and_a_baseline_of_another_kind_are_refused(tmp_path):
+    empty = str(tmp_path / "empty.yaml")
+    open(empty, "w").write("# nothing\n")
+    assert "no overrides" in one_clear_line(ftlab("run", HOLD, "--set-file", empty))
+    fig4 = os.path.join(SRC, "scenarios", "fig4_force.yaml")
+    b = str(tmp_path / "b")
+    os.mkdir(b)
+    good = json.load(open(os.path.join(SRC, "tests", "baselines", "fig4_force.json")))
+    cases = {
+        "malformed": "{",
+        "other format": json.dumps(dict(good, format="something/1")),
+        "other scenario": json.dumps(dict(good, scenario="fig5_torque")),
+        "metrics a list": json.dumps(dict(good, metrics=[])),
+        "a value as text": json.dumps(dict(good, metrics={"force_overshoot_pct": {"value": "1"}})),
+        "a negative tolerance": json.dumps(dict(good, metrics={"force_overshoot_pct": {"value": 1, "rel": -1}})),
+    }
+    for what, text in cases.items():
+        with open(os.path.join(b, "fig4_force.json"), "w") as f:
+            f.write(text)
+        err = one_clear_line(ftlab("check", fig4, "--baseline", b))
+        assert "fig4_force.json" in err, (what, err)
+    # Two scenarios of one name would share one baseline.
+    twin = str(tmp_path / "twin.yaml")
+    shutil.copy(copy_scenario(str(tmp_path), "fig4_force.yaml"), twin)
+    err = one_clear_line(ftlab("check", fig4, twin, "--baseline", os.path.join(SRC, "tests", "baselines")))
+    assert "both named 'fig4_force'" in err, err
+
+
+# --- 9. a line naming the place, not "internal error" ---------------------------------------
+
+def test_a_tampered_manifest_is_named_before_any_video_is_made(a_run, tmp_path):
+    for what, tamper in {"files not a list": lambda m: m.update(files="x"),
+                         "an entry not a map": lambda m: m.update(files=[1]),
+                         "a path outside": lambda m: m["files"].append({"path": "../x", "size": 1, "sha256": "0"}),
+                         "other format": lambda m: m.update(format="x"),
+                         "not JSON": None}.items():
+        run = str(tmp_path / what.replace(" ", "_"))
+        shutil.copytree(a_run, run)
+        mpath = os.path.join(run, "manifest.json")
+        m = json.load(open(mpath))
+        with open(mpath, "w") as f:
+            if tamper is None:
+                f.write("{")
+            else:
+                tamper(m)
+                json.dump(m, f)
+        before = snapshot(run)
+        err = one_clear_line(ftlab("render", run))
+        assert "manifest.json" in err, (what, err)
+        assert snapshot(run) == before, what
+
+
+def test_paths_that_would_break_a_json_or_a_name_are_one_line(tmp_path):
+    bad = os.path.join(str(tmp_path).encode(), b"sc\xff\xfe.yaml")
+    with open(os.path.join(SRC, "scenarios", "hold.yaml"), "rb") as f, open(bad, "wb") as g:
+        g.write(f.read().replace(b"../mjcf/", os.path.join(SRC, "mjcf").encode() + b"/"))
+    p = subprocess.run([FTLAB.encode(), b"run", bad, b"--out", os.path.join(str(tmp_path).encode(), b"o")],
+                       capture_output=True, cwd=SRC)
+    assert p.returncode == 2 and b"not UTF-8" in p.stderr and b"internal error" not in p.stderr, p.stderr
+    assert p.stderr.count(b"\n") == 1
+    long = str(tmp_path / ("x" * 240))
+    for args in (["run", HOLD, *SHORT, "--out", long], ["check", HOLD, "--junit", long],
+                 ["sweep", HOLD, "--vary", "duration=0.1", "--out", long]):
+        assert "at most 200" in one_clear_line(ftlab(*args))
+    assert not os.path.exists(long)
+
+
+def test_a_relative_law_library_from_set_is_the_working_directorys_and_a_replay_needs_none(tmp_path):
+    work = str(tmp_path / "work")
+    os.makedirs(os.path.join(work, "mylaws"))
+    shutil.copy(os.path.join(LAWS, "libftlab_admittance.so"), os.path.join(work, "mylaws", "libadm.so"))
+    out = str(tmp_path / "r")
+    p = subprocess.run([FTLAB, "run", FIG4A, "--set", "phases.0.law.library=mylaws/libadm.so",
+                        "--set", "duration=0.3", "--out", out], cwd=work, capture_output=True, text=True)
+    assert p.returncode in (0, 1), p.stderr
+    shutil.rmtree(os.path.join(work, "mylaws"))  # the library is gone: the replay needs none
+    assert ftlab("render", out, "--width", "64", "--height", "48").returncode == 0
+    verify(out)
+
+
+def test_a_killed_renders_temporaries_are_cleaned_by_the_next_render(a_run, tmp_path):
+    run = str(tmp_path / "r")
+    shutil.copytree(a_run, run)
+    proc = subprocess.Popen([FTLAB, "render", run, "--fps", "200", "--slowmo", "20"], cwd=SRC)
+    for _ in range(100):
+        time.sleep(0.05)
+        if any("partial" in e for e in os.listdir(run)):
+            break
+    proc.kill()
+    proc.wait()
+    assert any("partial" in e for e in os.listdir(run)), os.listdir(run)
+    # A user's file of a similar name stays.
+    mine = os.path.join(run, ".video.mp4.1.partial.mp4")  # pid 1 is alive: not stale
+    open(mine, "w").write("mine")
+    assert ftlab("render", run, "--width", "64", "--height", "48").returncode == 0
+    left = [e for e in os.listdir(run) if "partial" in e]
+    assert left == [os.path.basename(mine)], left
+    verify(run)

@@ -267,10 +267,11 @@ def test_sweep_of_a_python_law_in_processes_is_the_serial_table():
     assert forked["csv"] == serial["csv"]
     assert [r["exit_code"] for r in forked["rows"]] == [r["exit_code"] for r in serial["rows"]]
     # A bad variant is that row's exit 2 with its message (as in the CLI), not the sweep's end.
-    bad = ftlab.sweep(pi_force_law.SCENARIO, {"phases.0.law.params.k_i": [-1, 800]},
-                      set={"duration": 0.3}, jobs=2)["rows"]
-    assert bad[0]["exit_code"] == 2 and "phases.0.law.params.k_i" in bad[0]["message"]
-    assert bad[1]["exit_code"] in (0, 1)  # (0.3 s is too short for every bound)
+    # A bad value of one variant: one error naming it, before any run (no table of good rows
+    # beside a bad one).
+    with pytest.raises(ftlab.InputError, match=r"variant 0 \(phases.0.law.params.k_i=-1\)"):
+        ftlab.sweep(pi_force_law.SCENARIO, {"phases.0.law.params.k_i": [-1, 800]},
+                    set={"duration": 0.3}, jobs=2)
     with pytest.raises(ftlab.InputError):  # bad input of the base scenario: before any run
         ftlab.sweep(pi_force_law.SCENARIO, vary, set={"duration": -1}, jobs=2)
 
