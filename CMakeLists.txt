@@ -126,6 +126,8 @@ if(FTLAB_BUILD_BENCH)
   target_link_libraries(ftlab_bench_loop PRIVATE ftlab_lib)
   add_executable(ftlab_bench_sweep bench/sweep_bench.cc)
   target_link_libraries(ftlab_bench_sweep PRIVATE ftlab_lib)
+  add_executable(ftlab_bench_isolation bench/isolation_bench.cc)
+  target_link_libraries(ftlab_bench_isolation PRIVATE ftlab_lib)
   add_executable(ftlab_bench_render bench/render_bench.cc)
   target_link_libraries(ftlab_bench_render PRIVATE ftlab_render CLI11::CLI11)
   # The C++ constant law beside which bench/python_law_bench.py measures a Python law's cost.

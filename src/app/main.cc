@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -529,6 +530,63 @@ struct Cli {
       CheckStandardStreams();
     };
     options.before_commit = report;
+    // A law from a library is code ftlab does not own: the run goes on in a child process, and
+    // a crash there (SIGSEGV, SIGBUS, abort) is one line here, with nothing published.
+    if (const std::string library = ftlab::LawLibraryOf(s); !library.empty()) {
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid < 0) throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
+      if (pid > 0) {
+        // Waits; a signal to this process alone is passed on, and a child that has not ended
+        // 3 s later (its watchdog stops a hung law within 1 s) is killed.
+        int status = 0, waited_ms = 0, signalled_at = -1;
+        for (;;) {
+          const pid_t done = waitpid(pid, &status, WNOHANG);
+          if (done == pid) break;
+          if (done < 0 && errno != EINTR) throw ftlab::IoError(std::string("waitpid: ") + std::strerror(errno));
+          if (ftlab::InterruptRequested() && signalled_at < 0) {
+            kill(pid, ftlab::InterruptSignal());
+            signalled_at = waited_ms;
+          } else if (signalled_at >= 0 && waited_ms - signalled_at > 3000) {
+            kill(pid, SIGKILL);
+          }
+          usleep(20000);
+          waited_ms += 20;
+        }
+        if (WIFSIGNALED(status) && ftlab::InterruptRequested()) {
+          ftlab::RemoveStagingOf(options.out_dir, pid);
+          std::fprintf(stderr, "ftlab: %s: interrupted (nothing published)\n", scenario_path.c_str());
+          return 128 + ftlab::InterruptSignal();
+        }
+        if (WIFEXITED(status)) return WEXITSTATUS(status);
+        ftlab::RemoveStagingOf(options.out_dir, pid);
+        const int sig = WTERMSIG(status);
+        std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with "
+                             "law library '%s' loaded; nothing published\n",
+                     scenario_path.c_str(), sig, strsignal(sig), library.c_str());
+        return 3;
+      }
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      const int code = [&] {
+        try {
+          const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
+          if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
+          if (!reported) report(r);
+          return r.ExitCode();
+        } catch (const ftlab::Interrupted& e) {
+          std::fprintf(stderr, "ftlab: %s\n", e.what());
+          return 128 + ftlab::InterruptSignal();
+        } catch (const ftlab::InputError& e) {
+          std::fprintf(stderr, "ftlab: %s\n", e.what());
+          return kExitBadInput;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
+          return kExitBadInput;
+        }
+      }();
+      std::fflush(nullptr);
+      _exit(code);
+    }
     const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
     if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
     if (!reported) report(r);
@@ -578,9 +636,13 @@ struct Cli {
     o.height = render_h;
     o.no_msaa = no_msaa;
     std::string written;
-    const auto st = ftlab::RenderRunFolder(render_dir, o, frames, render_out, &written);
-    std::printf("rendered %ld frames to %s (%.0f fps end to end)\n", st.frames, written.c_str(),
-                st.frames / std::max(st.total_s, 1e-9));
+    ftlab::RenderRunFolder(render_dir, o, frames, render_out, &written,
+                           [](const ftlab::RenderStats& st, const std::string& target) {
+                             std::printf("rendered %ld frames to %s (%.0f fps end to end)\n",
+                                         st.frames, target.c_str(),
+                                         st.frames / std::max(st.total_s, 1e-9));
+                             CheckStandardStreams();  // before the video replaces the old one
+                           });
     return 0;
   }
 

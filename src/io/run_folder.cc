@@ -279,6 +279,14 @@ std::set<std::string>& LiveStaging() {
 }
 }  // namespace
 
+void RemoveStagingOf(const std::string& dir, pid_t pid) {
+  const std::string parent = Parent(dir), prefix = "." + Base(dir) + ".staging-" + std::to_string(pid) + "-";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) RemoveAll(e.path().string());
+  }
+}
+
 void RemoveStagingFolders() {
   std::lock_guard<std::mutex> lock(g_staging_mu);
   for (const std::string& s : LiveStaging()) RemoveAll(s);

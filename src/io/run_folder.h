@@ -5,6 +5,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <sys/types.h>
 
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ class FolderLock {
  private:
   int fd_ = -1;
 };
+
+/// Removes the staging folders of process `pid`'s transactions of output folder `dir` (a child
+/// that died before it published).
+void RemoveStagingOf(const std::string& dir, pid_t pid);
 
 /// Removes the staging folders of this process's transactions in flight (nothing published):
 /// for a stop that cannot unwind (the law watchdog ending the process).

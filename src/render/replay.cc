@@ -242,7 +242,8 @@ void SelectCamera(const mjModel* m, const std::string& name, CameraSpec* camera)
 }
 
 RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o, bool frames,
-                            const std::string& out, std::string* written) {
+                            const std::string& out, std::string* written,
+                            const std::function<void(const RenderStats&, const std::string&)>& before_publish) {
   // The overrides' bounds, for every caller (the CLI's options, Python's render()): 0 = unset.
   auto check = [](const char* name, double v, double hi) {
     if (!(v == 0 || (v > 0 && v <= hi))) {
@@ -298,6 +299,7 @@ RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o
   RenderStats st;
   try {
     st = RenderRun(run_dir, spec, ro);
+    if (before_publish) before_publish(st, target);  // e.g. the report: a failed write publishes nothing
     if (out.empty()) {
       ReplaceArtifact(dir, t.filename().string(), fresh);
     } else if (frames) {

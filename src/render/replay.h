@@ -3,6 +3,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -81,8 +82,12 @@ struct RenderOverrides {
 /// size are checked before anything is drawn. Without `out` it replaces only RUN_DIR/video.mp4
 /// (or frames/, with `frames`), whole, under the folder's lock (io/run_folder.h), and updates
 /// the manifest for it; with `out` it writes there (an .mp4, or a new folder of frames) and only
-/// reads the run folder. *written: the path written.
-RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& overrides,
-                            bool frames, const std::string& out, std::string* written);
+/// reads the run folder. *written: the path written. `before_publish` (if set) is called with
+/// the stats and the target once the output is whole and before it is renamed into place: an
+/// exception there (a report that cannot be written) publishes nothing.
+RenderStats RenderRunFolder(
+    const std::string& run_dir, const RenderOverrides& overrides, bool frames,
+    const std::string& out, std::string* written,
+    const std::function<void(const RenderStats&, const std::string&)>& before_publish = nullptr);
 
 }  // namespace ftlab

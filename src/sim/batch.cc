@@ -32,14 +32,16 @@ namespace ftlab {
 
 namespace fs = std::filesystem;
 
+std::string LawLibraryOf(const Scenario& s) {
+  for (const Phase& ph : s.phases) {
+    if (ph.user_law && !ph.user_law->library.empty()) return ph.user_law->library;
+  }
+  return "";
+}
+
 namespace {
 
-bool UsesLawLibrary(const Scenario& s) {
-  for (const Phase& ph : s.phases) {
-    if (ph.user_law && !ph.user_law->library.empty()) return true;
-  }
-  return false;
-}
+bool UsesLawLibrary(const Scenario& s) { return !LawLibraryOf(s).empty(); }
 
 nlohmann::json BoundJson(const Bound& b) {
   return {{"metric", b.metric},

@@ -20,6 +20,10 @@ struct CheckOutcome {
   nlohmann::json metrics;      ///< the run's metrics (null if it did not run)
 };
 
+/// The law library a phase of `s` loads ("" if none): code ftlab does not own, run in a process
+/// of its own by RunVariant and `ftlab run`.
+std::string LawLibraryOf(const Scenario& s);
+
 /// Loads, prepares and runs one scenario variant without writing outputs. Returns its exit code;
 /// bad input (2) and divergence (3) come with their message.
 int RunVariant(const std::string& file, const std::vector<std::string>& sets, RunResult* out,

@@ -331,6 +331,18 @@ def test_a_report_that_cannot_be_written_publishes_nothing(args, tmp_path):
     assert not os.path.exists(out) or os.listdir(out) == [], os.listdir(out)
 
 
+def test_a_render_whose_report_cannot_be_written_keeps_the_earlier_video(a_run, tmp_path):
+    run = str(tmp_path / "r")
+    shutil.copytree(a_run, run)
+    assert ftlab("render", run, "--width", "64", "--height", "48").returncode == 0
+    before = snapshot(run)
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([FTLAB, "render", run, "--width", "96", "--height", "64"], stdout=full,
+                           stderr=subprocess.PIPE, text=True, cwd=SRC)
+    assert p.returncode == 2 and "stdout" in p.stderr, p.stderr
+    assert snapshot(run)["entries"] == before["entries"]  # (its temporary came and went)
+
+
 def test_check_junit_is_not_written_when_stdout_fails(tmp_path):
     junit = str(tmp_path / "j.xml")
     with open("/dev/full", "w") as full:
@@ -426,6 +438,26 @@ def test_a_crashing_or_hanging_law_in_a_16_variant_sweep_costs_one_row(law, tmp_
     verify(out)
 
 
+@pytest.mark.parametrize("law", sorted(CRASHES))
+def test_a_crashing_law_in_ftlab_run_is_one_line_and_publishes_nothing(law, tmp_path):
+    s = hostile_scenario(str(tmp_path), law)
+    out = str(tmp_path / "o")
+    for _ in range(2):  # into a fresh folder, then over an earlier set of ftlab's
+        p = ftlab("run", s, "--out", out)
+        assert p.returncode == 3, (p.returncode, p.stderr[-500:])
+        last = p.stderr.strip().splitlines()[-1]
+        assert "the run crashed" in last and "nothing published" in last, last
+        if not SANITIZED:  # (ASan prints its own report of the crash first)
+            assert "\n" not in p.stderr.strip(), p.stderr
+        assert [e for e in os.listdir(str(tmp_path)) if ".staging-" in e] == []
+        if os.path.exists(out):
+            assert json.load(open(os.path.join(out, "metrics.json")))["scenario"] == "well"
+        else:
+            assert ftlab("run", hostile_scenario(str(tmp_path), "well_behaved"), "--out", out,
+                         "--set", "name=well").returncode in (0, 1)
+            s = hostile_scenario(str(tmp_path), law)
+
+
 def csv_rows(path):
     import csv
     with open(path) as f:
@@ -514,6 +546,11 @@ import numpy as np
 """
 
 
+PYTHON_MODULE = os.path.join(os.path.dirname(FTLAB), "python")
+needs_python = pytest.mark.skipif(not os.path.isdir(os.path.join(PYTHON_MODULE, "ftlab")),
+                                  reason="this build has no Python module (the ASan build)")
+
+
 def python(code, timeout=120):
     env = dict(os.environ, FTLAB_PYTHONPATH=os.path.join(os.path.dirname(FTLAB), "python"),
                FTLAB_LAW_PATH=LAWS)
@@ -521,6 +558,7 @@ def python(code, timeout=120):
                           timeout=timeout, cwd=SRC, env=env)
 
 
+@needs_python
 def test_python_laws_get_their_own_copy_of_each_input():
     p = python(r"""
 kept = []
@@ -542,6 +580,7 @@ print("ok", len(kept))
     assert p.returncode == 0 and p.stdout.startswith("ok"), p.stderr[-2000:]
 
 
+@needs_python
 def test_python_ctrl_c_in_a_law_raises_keyboard_interrupt_and_none_is_named():
     p = python(r"""
 class Law:
@@ -572,6 +611,7 @@ except ftlab.InputError as e:
     assert out[2].startswith("refused:") and "built-in" in out[2], out[2]
 
 
+@needs_python
 def test_python_sweep_workers_die_with_their_parent_and_leave_no_folder():
     code = r"""
 class Slow:
@@ -609,6 +649,7 @@ def glob_tmp():
     return glob.glob(os.path.join(tempfile.gettempdir(), "ftlab-sweep-*"))
 
 
+@needs_python
 def test_python_takes_the_clis_checks():
     p = python(r"""
 def refused(f):
@@ -632,6 +673,7 @@ print(json.loads(r.metrics_json)["scenario"])
     assert lines[1] == "run #2", lines
 
 
+@needs_python
 def test_python_saves_a_diverged_runs_evidence_as_the_cli_publishes_it(tmp_path):
     s = hostile_scenario(str(tmp_path), "nan")
     p = python(f"""
@@ -714,6 +756,16 @@ def test_a_study_publishes_the_file_that_ran(tmp_path):
     assert open(str(tmp_path / "o" / "study.yaml")).read() == text
 
 
+def write_tampered(path, doc, tamper):
+    """Writes `doc` changed by `tamper` to `path` (tamper None: a file that is no JSON)."""
+    with open(path, "w") as f:
+        if tamper is None:
+            f.write("{")
+        else:
+            tamper(doc)
+            json.dump(doc, f)
+
+
 # --- 7. merges check every part -------------------------------------------------------------
 
 def test_a_tampered_part_is_refused_naming_it(tmp_path):
@@ -738,13 +790,7 @@ def test_a_tampered_part_is_refused_naming_it(tmp_path):
         "not JSON": None,
     }
     for what, tamper in tampers.items():
-        j = json.loads(json.dumps(good))
-        with open(part, "w") as f:
-            if tamper is None:
-                f.write("{")
-            else:
-                tamper(j)
-                json.dump(j, f)
+        write_tampered(part, json.loads(json.dumps(good)), tamper)
         p = ftlab("sweep", "--merge", d)
         err = one_clear_line(p)
         assert "part-2-of-2.json" in err, (what, err)
@@ -822,13 +868,7 @@ def test_a_tampered_manifest_is_named_before_any_video_is_made(a_run, tmp_path):
         run = str(tmp_path / what.replace(" ", "_"))
         shutil.copytree(a_run, run)
         mpath = os.path.join(run, "manifest.json")
-        m = json.load(open(mpath))
-        with open(mpath, "w") as f:
-            if tamper is None:
-                f.write("{")
-            else:
-                tamper(m)
-                json.dump(m, f)
+        write_tampered(mpath, json.load(open(mpath)), tamper)
         before = snapshot(run)
         err = one_clear_line(ftlab("render", run))
         assert "manifest.json" in err, (what, err)
