@@ -2,7 +2,11 @@
 // The package python/ftlab/__init__.py wraps it into the documented API (README: "Python").
 // The GIL is released around every simulation loop; a Python control law takes it for each of
 // its calls only, so runs on several threads (ftlab.sweep) share the cores.
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
@@ -105,7 +109,9 @@ class LastSample : public SampleObserver {
 class PySession {
  public:
   PySession(const std::string& path, const std::vector<std::string>& sets, const std::string& out)
-      : loaded_(Load(path, sets)), table_(std::make_shared<TimeseriesTable>()) {
+      : PySession(Load(path, sets), out) {}
+  PySession(std::shared_ptr<Loaded> loaded, const std::string& out)
+      : loaded_(std::move(loaded)), table_(std::make_shared<TimeseriesTable>()) {
     RunOptions o;
     o.write_outputs = !out.empty();
     o.out_dir = out;
@@ -185,9 +191,132 @@ class PySession {
   bool done_ = false, finished_ = false;
 };
 
+void WriteAllTo(int fd, const char* data, size_t n) {
+  for (size_t at = 0; at < n;) {
+    const ssize_t k = write(fd, data + at, n - at);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return;
+    at += static_cast<size_t>(k);
+  }
+}
+
+// A run whose law comes from a library runs in a child process, as the CLI runs it: a crash in
+// the law (SIGSEGV, SIGBUS, abort) is that run's "diverged" result with one line, not the end of
+// this Python process. The child sends its result (JSON) and its time series (raw doubles).
+PyResult RunIsolatedPy(const std::shared_ptr<Loaded>& loaded, const std::string& out,
+                       const std::string& library) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw InputError(std::string("cannot isolate the run: ") + std::strerror(errno));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw InputError(std::string("cannot isolate the run: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(fds[0]);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(1);
+    nlohmann::json head;
+    std::shared_ptr<TimeseriesTable> table;
+    try {
+      PySession s(loaded, out);
+      s.Step(std::numeric_limits<long>::max());
+      const PyResult p = s.Finish();
+      head = RunResultJson(p.r.ExitCode(), p.r.diagnostic, p.r);
+      head["out_dir"] = p.r.out_dir;
+      nlohmann::json cols = nlohmann::json::array();
+      for (const Column& c : p.table->columns) cols.push_back({c.name, c.unit});
+      head["columns"] = cols;
+      head["values"] = p.table->values.size();
+      table = p.table;
+    } catch (const Interrupted& e) {
+      head = {{"error", "interrupted"}, {"message", e.what()}};
+    } catch (const InputError& e) {
+      head = {{"error", "input"}, {"message", e.what()}};
+    } catch (const std::exception& e) {
+      head = {{"error", "internal"}, {"message", e.what()}};
+    } catch (...) {
+      head = {{"error", "internal"}, {"message", "an exception that is no std::exception"}};
+    }
+    const std::string h = head.dump();
+    const uint64_t n = h.size();
+    WriteAllTo(fds[1], reinterpret_cast<const char*>(&n), sizeof(n));
+    WriteAllTo(fds[1], h.data(), h.size());
+    if (table) {
+      WriteAllTo(fds[1], reinterpret_cast<const char*>(table->values.data()),
+                 table->values.size() * sizeof(double));
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string bytes;
+  char buf[1 << 16];
+  for (;;) {
+    pollfd pf{fds[0], POLLIN, 0};
+    const int ready = poll(&pf, 1, 100);
+    if (ready > 0) {
+      const ssize_t k = read(fds[0], buf, sizeof(buf));
+      if (k > 0) {
+        bytes.append(buf, static_cast<size_t>(k));
+        continue;
+      }
+      if (k == 0 || errno != EINTR) break;
+    }
+    if (PyErr_CheckSignals() != 0) {  // Ctrl-C here: the child goes, KeyboardInterrupt is raised
+      kill(pid, SIGKILL);
+      close(fds[0]);
+      while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+      throw py::error_already_set();
+    }
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  PyResult p;
+  p.scenario_name = loaded->scenario.name;
+  p.scenario_file = loaded->scenario.file;
+  p.resolved_yaml = ResolvedYaml(loaded->scenario);
+  p.table = std::make_shared<TimeseriesTable>();
+  uint64_t n = 0;
+  if (bytes.size() >= sizeof(n)) std::memcpy(&n, bytes.data(), sizeof(n));
+  if (bytes.size() < sizeof(n) || bytes.size() < sizeof(n) + n) {
+    // No whole result: the law crashed the run's process.
+    p.r.status = RunResult::Status::kDiverged;
+    p.r.diagnostic = WIFSIGNALED(status)
+                         ? "the run crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
+                               strsignal(WTERMSIG(status)) + ") in its own process, with law library '" +
+                               library + "' loaded; nothing published"
+                         : "the run's process ended (exit " + std::to_string(WEXITSTATUS(status)) +
+                               ") without a result, with law library '" + library + "' loaded";
+    return p;
+  }
+  const nlohmann::json head = nlohmann::json::parse(bytes.substr(sizeof(n), n));
+  if (head.contains("error")) {
+    const std::string kind = head["error"], message = head["message"];
+    if (kind == "interrupted") throw Interrupted(message);
+    if (kind == "input") throw InputError(message);
+    throw std::runtime_error(message);
+  }
+  std::string message;
+  RunResultFromJson(head, &p.r, &message);
+  p.r.out_dir = head.at("out_dir").get<std::string>();
+  for (const auto& c : head.at("columns")) p.table->columns.push_back({c.at(0), c.at(1)});
+  const size_t values = head.at("values").get<size_t>();
+  if (bytes.size() != sizeof(n) + n + values * sizeof(double)) {
+    throw std::runtime_error("the run's process sent a partial time series");
+  }
+  p.table->values.resize(values);
+  std::memcpy(p.table->values.data(), bytes.data() + sizeof(n) + n, values * sizeof(double));
+  return p;
+}
+
 PyResult RunOne(const std::string& path, const std::vector<std::string>& sets,
                 const std::string& out) {
-  PySession s(path, sets, out);
+  auto loaded = Load(path, sets);
+  if (const std::string library = LawLibraryOf(loaded->scenario); !library.empty()) {
+    return RunIsolatedPy(loaded, out, library);
+  }
+  PySession s(loaded, out);
   s.Step(std::numeric_limits<long>::max());
   return s.Finish();
 }

@@ -32,26 +32,16 @@ namespace ftlab {
 
 namespace fs = std::filesystem;
 
-std::string LawLibraryOf(const Scenario& s) {
-  for (const Phase& ph : s.phases) {
-    if (ph.user_law && !ph.user_law->library.empty()) return ph.user_law->library;
-  }
-  return "";
-}
-
 namespace {
-
-bool UsesLawLibrary(const Scenario& s) { return !LawLibraryOf(s).empty(); }
-
 nlohmann::json BoundJson(const Bound& b) {
   return {{"metric", b.metric},
           {"min", b.min ? nlohmann::json(*b.min) : nlohmann::json()},
           {"max", b.max ? nlohmann::json(*b.max) : nlohmann::json()},
           {"where", b.where}};
 }
+}  // namespace
 
-// A variant's result as its child process sends it (doubles round-trip exactly).
-nlohmann::json ResultJson(int code, const std::string& message, const RunResult& r) {
+nlohmann::json RunResultJson(int code, const std::string& message, const RunResult& r) {
   nlohmann::json checks = nlohmann::json::array();
   for (const CheckResult& c : r.checks) {
     checks.push_back({{"bound", BoundJson(c.bound)},
@@ -67,7 +57,7 @@ nlohmann::json ResultJson(int code, const std::string& message, const RunResult&
           {"loop_time_s", r.loop_time_s}, {"metrics_document", r.metrics_document}};
 }
 
-int ResultFromJson(const nlohmann::json& j, RunResult* r, std::string* message) {
+int RunResultFromJson(const nlohmann::json& j, RunResult* r, std::string* message) {
   *message = j.at("message").get<std::string>();
   if (!j.contains("status")) return j.at("exit_code").get<int>();
   r->status = static_cast<RunResult::Status>(j.at("status").get<int>());
@@ -93,6 +83,17 @@ int ResultFromJson(const nlohmann::json& j, RunResult* r, std::string* message) 
   r->metrics_document = j.at("metrics_document").get<std::string>();
   return j.at("exit_code").get<int>();
 }
+
+std::string LawLibraryOf(const Scenario& s) {
+  for (const Phase& ph : s.phases) {
+    if (ph.user_law && !ph.user_law->library.empty()) return ph.user_law->library;
+  }
+  return "";
+}
+
+namespace {
+
+bool UsesLawLibrary(const Scenario& s) { return !LawLibraryOf(s).empty(); }
 
 void WriteAll(int fd, const std::string& text) {
   for (size_t at = 0; at < text.size();) {
@@ -135,7 +136,7 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
       RunOptions o;
       o.write_outputs = false;
       const RunResult r = RunScenario(s, plan, o);
-      doc = ResultJson(r.ExitCode(), r.diagnostic, r);
+      doc = RunResultJson(r.ExitCode(), r.diagnostic, r);
     } catch (const InputError& e) {
       doc = {{"exit_code", 2}, {"message", e.what()}};
     } catch (const Interrupted& e) {
@@ -183,7 +184,7 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
   }
   if (!text.empty()) {
     try {
-      return ResultFromJson(nlohmann::json::parse(text), out, message);
+      return RunResultFromJson(nlohmann::json::parse(text), out, message);
     } catch (const std::exception&) {
       // a partial result (the child died while sending): reported as its crash below
     }

@@ -20,6 +20,12 @@ struct CheckOutcome {
   nlohmann::json metrics;      ///< the run's metrics (null if it did not run)
 };
 
+/// A run's result as JSON (doubles round-trip exactly) with an exit code and a message, as a
+/// run in a child process sends it to its parent; RunResultFromJson fills *r (if the document
+/// has a result) and *message and returns the exit code. Throws nlohmann::json's errors.
+nlohmann::json RunResultJson(int code, const std::string& message, const RunResult& r);
+int RunResultFromJson(const nlohmann::json& j, RunResult* r, std::string* message);
+
 /// The law library a phase of `s` loads ("" if none): code ftlab does not own, run in a process
 /// of its own by RunVariant and `ftlab run`.
 std::string LawLibraryOf(const Scenario& s);

@@ -674,6 +674,29 @@ print(json.loads(r.metrics_json)["scenario"])
 
 
 @needs_python
+def test_python_runs_a_library_law_in_its_own_process(tmp_path):
+    crash = hostile_scenario(str(tmp_path), "segv")
+    well = hostile_scenario(str(tmp_path), "well_behaved")
+    p = python(f"""
+r = ftlab.run({crash!r})
+print(r.status, "|", r.diagnostic)
+w = ftlab.run({well!r}, out={str(tmp_path / 'py')!r})
+print(w.status, w.metrics["force_settling_time_s"], len(w.timeseries["t"]), w.out_dir)
+""")
+    lines = p.stdout.splitlines()
+    assert len(lines) == 2, p.stdout + p.stderr[-2000:]
+    assert lines[0].startswith("diverged | the run crashed: signal") or SANITIZED, lines[0]
+    cli = str(tmp_path / "cli")
+    assert ftlab("run", well, "--out", cli).returncode in (0, 1)
+    m = json.load(open(os.path.join(cli, "metrics.json")))["metrics"]
+    status, settling, rows, out = lines[1].split()
+    assert float(settling) == m["force_settling_time_s"], (settling, m["force_settling_time_s"])
+    assert int(rows) == sum(1 for _ in open(os.path.join(cli, "timeseries.csv"))) - 1
+    assert open(os.path.join(out, "timeseries.csv")).read() == open(os.path.join(cli, "timeseries.csv")).read()
+    verify(out)
+
+
+@needs_python
 def test_python_saves_a_diverged_runs_evidence_as_the_cli_publishes_it(tmp_path):
     s = hostile_scenario(str(tmp_path), "nan")
     p = python(f"""
