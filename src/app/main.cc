@@ -2,6 +2,7 @@
 // bound failed, 2 bad input or usage, 3 simulation diverged.
 #include <CLI/CLI.hpp>
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -41,6 +42,7 @@
 #include "common/interrupt.h"
 #include "tune/tune.h"
 #include "sim/runner.h"
+#include "sim/law_watchdog.h"
 
 namespace {
 
@@ -534,9 +536,16 @@ struct Cli {
     // a crash there (SIGSEGV, SIGBUS, abort) is one line here, with nothing published.
     if (const std::string library = ftlab::LawLibraryOf(s); !library.empty()) {
       std::fflush(nullptr);
+      // The child's exit code comes through a pipe: a process that ends otherwise (a crash, or
+      // a library's own exit(1)) is told apart from a run that failed its bounds.
+      int code_pipe[2];
+      if (pipe2(code_pipe, O_CLOEXEC) != 0) {
+        throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
+      }
       const pid_t pid = fork();
       if (pid < 0) throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
       if (pid > 0) {
+        close(code_pipe[1]);
         // Waits; a signal to this process alone is passed on, and a child that has not ended
         // 3 s later (its watchdog stops a hung law within 1 s) is killed.
         int status = 0, waited_ms = 0, signalled_at = -1;
@@ -558,15 +567,32 @@ struct Cli {
           std::fprintf(stderr, "ftlab: %s: interrupted (nothing published)\n", scenario_path.c_str());
           return 128 + ftlab::InterruptSignal();
         }
-        if (WIFEXITED(status)) return WEXITSTATUS(status);
+        unsigned char sent = 0;
+        const bool said = read(code_pipe[0], &sent, 1) == 1;
+        close(code_pipe[0]);
+        if (said && WIFEXITED(status) && WEXITSTATUS(status) == sent) return sent;
         ftlab::RemoveStagingOf(options.out_dir, pid);
-        const int sig = WTERMSIG(status);
-        std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with "
-                             "law library '%s' loaded; nothing published\n",
-                     scenario_path.c_str(), sig, strsignal(sig), library.c_str());
+        if (WIFSIGNALED(status)) {
+          const int sig = WTERMSIG(status);
+          std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with "
+                               "law library '%s' loaded; nothing published\n",
+                       scenario_path.c_str(), sig, strsignal(sig), library.c_str());
+        } else {
+          std::fprintf(stderr, "ftlab: %s: the run crashed: its process ended (exit %d) without a "
+                               "result, with law library '%s' loaded; nothing published\n",
+                       scenario_path.c_str(), WEXITSTATUS(status), library.c_str());
+        }
         return 3;
       }
+      close(code_pipe[0]);
       prctl(PR_SET_PDEATHSIG, SIGKILL);
+      // The watchdog's stop (a hung law) is a result too: its line, and its code to the parent.
+      ftlab::SetLawWatchdogReport([fd = code_pipe[1]](const std::string& line, int code) {
+        const std::string out = "ftlab: " + line + "\n";
+        (void)!write(2, out.data(), out.size());
+        const unsigned char sent = static_cast<unsigned char>(code);
+        (void)!write(fd, &sent, 1);
+      });
       const int code = [&] {
         try {
           const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
@@ -585,6 +611,8 @@ struct Cli {
         }
       }();
       std::fflush(nullptr);
+      const unsigned char sent = static_cast<unsigned char>(code);
+      (void)!write(code_pipe[1], &sent, 1);
       _exit(code);
     }
     const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);

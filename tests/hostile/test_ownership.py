@@ -28,6 +28,9 @@ HOLD = os.path.join(SRC, "scenarios", "hold.yaml")
 FIG4A = os.path.join(SRC, "scenarios", "fig4_admittance.yaml")
 SHORT = ["--set", "duration=0.1", "--set", "loads=[]"]
 SANITIZED = os.environ.get("FTLAB_STOP_S", "0.5") != "0.5"
+# ASan's runtime can deadlock in a child forked while other threads run (its report and thread
+# registry locks): under ASan/UBSan the batches that fork run on one thread.
+JOBS = "1" if SANITIZED else "2"
 
 
 def ftlab(*args, timeout=120, **kw):
@@ -422,7 +425,7 @@ def test_a_crashing_or_hanging_law_in_a_16_variant_sweep_costs_one_row(law, tmp_
     out = str(tmp_path / "sw")
     p = ftlab("sweep", s, *extra, "--vary",
               "phases.0.law.params.variant=" + ",".join(str(i) for i in range(1, 17)),
-              "--out", out, "--jobs", "2")
+              "--out", out, "--jobs", JOBS)
     assert p.returncode == 0, p.stderr  # the sweep ran; its rows say how
     rows = list(csv_rows(os.path.join(out, "sweep.csv")))
     assert len(rows) == 16
@@ -447,6 +450,7 @@ def test_a_crashing_law_in_ftlab_run_is_one_line_and_publishes_nothing(law, tmp_
         assert p.returncode == 3, (p.returncode, p.stderr[-500:])
         last = p.stderr.strip().splitlines()[-1]
         assert "the run crashed" in last and "nothing published" in last, last
+        assert ("signal" in last) or SANITIZED, last  # (ASan ends a crash with exit 1)
         if not SANITIZED:  # (ASan prints its own report of the crash first)
             assert "\n" not in p.stderr.strip(), p.stderr
         assert [e for e in os.listdir(str(tmp_path)) if ".staging-" in e] == []
@@ -467,7 +471,7 @@ def csv_rows(path):
 def test_a_crashing_law_in_check_fails_its_scenario_and_the_others_are_checked(tmp_path):
     s = hostile_scenario(str(tmp_path), "segv")
     p = ftlab("check", s, os.path.join(SRC, "scenarios", "fig4_force.yaml"), "--junit",
-              str(tmp_path / "j.xml"))
+              str(tmp_path / "j.xml"), "--jobs", JOBS)
     assert p.returncode == 3, p.stderr
     assert "fig4_force.yaml" in p.stdout and "1 passed, 1 failed" in p.stdout, p.stdout
     assert "segv.yaml" in open(str(tmp_path / "j.xml")).read()
@@ -485,7 +489,7 @@ def test_a_hanging_law_stops_on_the_watchdog_and_on_signals(tmp_path):
     for sig, args in ((signal.SIGTERM, ["run", s, "--out", out]),
                       (signal.SIGINT, ["run", s, "--out", out]),
                       (signal.SIGTERM, ["sweep", s, "--vary", "phases.0.law.params.variant=1,2",
-                                        "--out", out])):
+                                        "--out", out, "--jobs", JOBS])):
         proc = subprocess.Popen([FTLAB, *args], cwd=SRC, stderr=subprocess.PIPE, text=True,
                                 env=dict(os.environ, FTLAB_LAW_PATH=LAWS))
         time.sleep(1.0)  # the law hangs at t = 0.1 s
@@ -503,12 +507,14 @@ def test_a_hanging_law_stops_on_the_watchdog_and_on_signals(tmp_path):
 def test_a_library_that_cannot_be_loaded_is_one_line(tmp_path):
     lib = os.path.join(LAWS, "libftlab_hostile.so")
     size = os.path.getsize(lib)
+    loaded = mapped_end(lib)  # where the last segment the loader maps ends
+    assert 0 < loaded <= size
     cases = {}
-    for frac in (0.05, 0.3, 0.5, 0.7):
+    for frac in (0.05, 0.3, 0.5, 0.7, 0.95):
         p = str(tmp_path / f"trunc{frac}.so")
         with open(lib, "rb") as f, open(p, "wb") as g:
-            g.write(f.read(int(size * frac)))
-        cases[f"truncated to {frac:.0%}"] = p
+            g.write(f.read(int(loaded * frac)))
+        cases[f"truncated to {frac:.0%} of its mapped part"] = p
     p = str(tmp_path / "text.so")
     open(p, "w").write("not a library")
     cases["text"] = p
@@ -523,17 +529,32 @@ def test_a_library_that_cannot_be_loaded_is_one_line(tmp_path):
         assert "law.library" in err, (what, err)
     # Cut in the tail the loader never maps (section headers): it loads, or is one line;
     # never a crash.
-    for cut in (64, 512, 4096, size // 10):
-        p = str(tmp_path / f"tail{cut}.so")
+    for keep in {loaded, (loaded + size) // 2, size - 64}:
+        p = str(tmp_path / f"tail{keep}.so")
         with open(lib, "rb") as f, open(p, "wb") as g:
-            g.write(f.read(size - cut))
+            g.write(f.read(keep))
         r = ftlab("run", hostile_scenario(str(tmp_path), "well_behaved"), "--set",
                   f"phases.0.law.library={p}", "--out", str(tmp_path / "o"))
-        assert r.returncode in (0, 1, 2), (cut, r.returncode, r.stderr[-500:])
+        assert r.returncode in (0, 1, 2), (keep, r.returncode, r.stderr[-500:])
     for law, said in (("empty_range", "is empty"), ("nan_default", "default nan"),
                       ("default_outside", "default 9")):
         r = ftlab("run", hostile_scenario(str(tmp_path), law), "--out", str(tmp_path / "o"))
         assert said in one_clear_line(r), law
+
+
+def mapped_end(path):
+    """The end of the last PT_LOAD segment of a 64-bit ELF file (read with struct, not ftlab)."""
+    import struct
+    with open(path, "rb") as f:
+        data = f.read()
+    phoff, = struct.unpack_from("<Q", data, 0x20)
+    phentsize, phnum = struct.unpack_from("<HH", data, 0x36)
+    end = 0
+    for i in range(phnum):
+        p_type, _, p_offset, _, _, p_filesz = struct.unpack_from("<IIQQQQ", data, phoff + i * phentsize)
+        if p_type == 1:
+            end = max(end, p_offset + p_filesz)
+    return end
 
 
 # --- 5. Python: copies, interrupts, dying workers, the CLI's checks -------------------------
@@ -770,13 +791,27 @@ def test_a_study_publishes_the_file_that_ran(tmp_path):
     study = str(tmp_path / "tiny.yaml")
     text = open(os.path.join(SRC, "tests", "hostile", "tiny_study.yaml")).read()
     text = text.replace("../../scenarios/", os.path.join(SRC, "scenarios") + "/")
+    # 80 variants (render.fps changes no number): long enough to be edited under.
+    text = text.replace("      - key: phases.0.feedback\n        values: [sensor, computed]",
+                        "      - key: render.fps\n        values: {from: 10, to: 89, step: 1}")
+    text = text.replace("duration: 0.3", "duration: 0.6")
+    text = text.replace("    where: {phases.0.feedback: sensor}\n", "")
     with open(study, "w") as f:
         f.write(text)
-    edit = edit_after(study, 0.3, "the torque settles", "EDITED")
+    edit = edit_after(study, 0.4, "the torque settles", "EDITED")
+    t0 = time.time()
     p = ftlab("study", study, "--no-figures", "--out", str(tmp_path / "o"), "--jobs", "1")
+    elapsed = time.time() - t0
     edit.join()
     assert p.returncode == 0, p.stderr
-    assert open(str(tmp_path / "o" / "study.yaml")).read() == text
+    assert elapsed > 0.6, "the study ended before the edit: the test proves nothing"
+    assert "EDITED" in open(study).read()
+    published = open(str(tmp_path / "o" / "study.yaml")).read()
+    report = open(str(tmp_path / "o" / "report.md")).read()
+    # What it publishes is what ran: the report's claim and study.yaml's are one version.
+    assert ("EDITED" in published) == ("EDITED" in report), (published[-300:], report[:500])
+    if not SANITIZED:  # (a slower binary may read the file after the edit: then both say EDITED)
+        assert published == text
 
 
 def write_tampered(path, doc, tamper):
