@@ -306,11 +306,4 @@ void CheckNameLength(const std::string& path, const std::string& what) {
   }
 }
 
-void RefuseSpecialTarget(const std::string& path) {
-  struct stat st {};
-  if (lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    throw IoError(path + ": is " + KindOf(st) + "; ftlab replaces only regular files it made");
-  }
-}
-
 }  // namespace ftlab

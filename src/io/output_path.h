@@ -74,8 +74,4 @@ void RemoveStaleTemporaries(const std::string& dir, const std::string& prefix);
 constexpr size_t kMaxOutputName = 200;
 void CheckNameLength(const std::string& path, const std::string& what);
 
-/// Throws IoError unless `path` is absent or a regular file (lstat, no link followed): the last
-/// guard of every atomic rename onto a path.
-void RefuseSpecialTarget(const std::string& path);
-
 }  // namespace ftlab

@@ -374,16 +374,22 @@ void RunFolderTransaction::Publish(nlohmann::json info, const std::vector<std::s
     published_ = true;
     // staging_ holds the old set now: remove only what ftlab made; anything that appeared
     // meanwhile goes back beside the new set, or stays where it is, named in a warning.
+    bool left = false;
     for (const std::string& name : Entries(staging_)) {
       if (std::binary_search(claim.ours.begin(), claim.ours.end(), name)) {
         RemoveOurs(staging_ + "/" + name);
       } else if (std::rename((staging_ + "/" + name).c_str(), (dir_ + "/" + name).c_str()) != 0) {
-        std::fprintf(stderr, "ftlab: %s: %s appeared during the run; kept in %s\n", dir_.c_str(),
-                     name.c_str(), staging_.c_str());
+        left = true;  // a name the new set took meanwhile
       }
     }
-    // What is left (if anything) is not ours to remove: the destructor leaves the folder.
-    rmdir(staging_.c_str());
+    if (rmdir(staging_.c_str()) != 0 && left) {
+      // What is left is not ours to remove: kept under a name no clean-up of stale staging
+      // folders matches, and named.
+      const std::string kept = Parent(dir_) + "/" + Base(dir_) + ".kept-" + std::to_string(getpid());
+      const bool moved = std::rename(staging_.c_str(), kept.c_str()) == 0;
+      std::fprintf(stderr, "ftlab: %s: files that appeared during the run are kept in %s\n",
+                   dir_.c_str(), moved ? kept.c_str() : staging_.c_str());
+    }
     {
       std::lock_guard<std::mutex> lock(g_staging_mu);
       LiveStaging().erase(staging_);
