@@ -196,6 +196,29 @@ std::string JunitXml(const std::vector<ftlab::CheckOutcome>& outcomes,
   return x;
 }
 
+// A command's failure as one line on stderr and its exit code: 128 + signal when interrupted,
+// 2 for bad input (files, scenarios, models, orientations, outputs, a folder that cannot be
+// made, a request for more memory than there is), 2 with "internal error" for anything else.
+int ReportFailure(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const ftlab::Interrupted& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+    return 128 + ftlab::InterruptSignal();
+  } catch (const ftlab::InputError& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "ftlab: %s\n", e.what());  // a path the user named: their input
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "ftlab: out of memory (the input asks for more than this machine has)\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "ftlab: internal error: an exception that is no std::exception\n");
+  }
+  return kExitBadInput;
+}
+
 // What was printed has reached stdout and stderr, or IoError (exit 2): called before a result
 // set is published, so a full disk or a closed pipe never publishes a set the user was not told of.
 void CheckStandardStreams() {
@@ -599,15 +622,8 @@ struct Cli {
           if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
           if (!reported) report(r);
           return r.ExitCode();
-        } catch (const ftlab::Interrupted& e) {
-          std::fprintf(stderr, "ftlab: %s\n", e.what());
-          return 128 + ftlab::InterruptSignal();
-        } catch (const ftlab::InputError& e) {
-          std::fprintf(stderr, "ftlab: %s\n", e.what());
-          return kExitBadInput;
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
-          return kExitBadInput;
+        } catch (...) {
+          return ReportFailure(std::current_exception());
         }
       }();
       std::fflush(nullptr);
@@ -1042,23 +1058,8 @@ int Main(int argc, char** argv) {
     if (*c.sweep) return c.SweepCommand();
     if (*c.study) return c.StudyCommand();
     if (*c.validate) return c.ValidateCommand();
-  } catch (const ftlab::Interrupted& e) {
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return 128 + ftlab::InterruptSignal();
-  } catch (const ftlab::InputError& e) {
-    // Bad input (files, scenarios, models, orientations, outputs) is one clear line and exit 2.
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::filesystem::filesystem_error& e) {
-    // A folder or file the user named cannot be made or read: their input, not our defect.
-    std::fprintf(stderr, "ftlab: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "ftlab: out of memory (the input asks for more than this machine has)\n");
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftlab: internal error: %s\n", e.what());
-    return kExitBadInput;
+  } catch (...) {
+    return ReportFailure(std::current_exception());
   }
   return 0;
 }

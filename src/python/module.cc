@@ -247,28 +247,18 @@ PyResult RunIsolatedPy(const std::shared_ptr<Loaded>& loaded, const std::string&
     _exit(0);
   }
   close(fds[1]);
-  std::string bytes;
-  char buf[1 << 16];
-  for (;;) {
-    pollfd pf{fds[0], POLLIN, 0};
-    const int ready = poll(&pf, 1, 100);
-    if (ready > 0) {
-      const ssize_t k = read(fds[0], buf, sizeof(buf));
-      if (k > 0) {
-        bytes.append(buf, static_cast<size_t>(k));
-        continue;
-      }
-      if (k == 0 || errno != EINTR) break;
-    }
-    if (PyErr_CheckSignals() != 0) {  // Ctrl-C here: the child goes, KeyboardInterrupt is raised
-      kill(pid, SIGKILL);
-      close(fds[0]);
-      while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
-      }
-      throw py::error_already_set();
-    }
-  }
+  bool interrupted = false;
+  const std::string bytes = ReadFromChild(fds[0], [&] {
+    interrupted = PyErr_CheckSignals() != 0;  // Ctrl-C: the child goes, KeyboardInterrupt is raised
+    return !interrupted;
+  });
   close(fds[0]);
+  if (interrupted) {
+    kill(pid, SIGKILL);
+    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    throw py::error_already_set();
+  }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -84,6 +84,25 @@ int RunResultFromJson(const nlohmann::json& j, RunResult* r, std::string* messag
   return j.at("exit_code").get<int>();
 }
 
+std::string ReadFromChild(int fd, const std::function<bool()>& on_idle) {
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    const int ready = poll(&p, 1, 100);
+    if (ready > 0) {
+      const ssize_t n = read(fd, buf, sizeof(buf));
+      if (n > 0) {
+        text.append(buf, static_cast<size_t>(n));
+        continue;
+      }
+      if (n == 0 || errno != EINTR) break;
+    }
+    if (ready <= 0 && !on_idle()) break;
+  }
+  return text;
+}
+
 std::string LawLibraryOf(const Scenario& s) {
   for (const Phase& ph : s.phases) {
     if (ph.user_law && !ph.user_law->library.empty()) return ph.user_law->library;
@@ -150,22 +169,10 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
     _exit(0);
   }
   close(fds[1]);
-  std::string text;
   int64_t term_sent_ms = -1, waited_ms = 0;
-  char buf[1 << 16];
-  while (true) {
-    pollfd p{fds[0], POLLIN, 0};
-    const int ready = poll(&p, 1, 100);
-    if (ready > 0) {
-      const ssize_t n = read(fds[0], buf, sizeof(buf));
-      if (n > 0) {
-        text.append(buf, static_cast<size_t>(n));
-        continue;
-      }
-      if (n == 0 || errno != EINTR) break;
-    }
-    if (ready == 0) waited_ms += 100;
-    if (InterruptRequested()) {
+  const std::string text = ReadFromChild(fds[0], [&] {
+    waited_ms += 100;
+    if (InterruptRequested()) {  // SIGTERM, then SIGKILL 2 s later; read on until it ends
       if (term_sent_ms < 0) {
         kill(pid, SIGTERM);
         term_sent_ms = waited_ms;
@@ -173,7 +180,8 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
         kill(pid, SIGKILL);
       }
     }
-  }
+    return true;
+  });
   close(fds[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {

@@ -26,6 +26,10 @@ struct CheckOutcome {
 nlohmann::json RunResultJson(int code, const std::string& message, const RunResult& r);
 int RunResultFromJson(const nlohmann::json& j, RunResult* r, std::string* message);
 
+/// Everything a child process writes into pipe end `fd` until it closes it; `on_idle` runs after
+/// each 100 ms without data (or an interrupted wait) and stops the reading by returning false.
+std::string ReadFromChild(int fd, const std::function<bool()>& on_idle);
+
 /// The law library a phase of `s` loads ("" if none): code ftlab does not own, run in a process
 /// of its own by RunVariant and `ftlab run`.
 std::string LawLibraryOf(const Scenario& s);
