@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -265,6 +266,115 @@ void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
                 BoundText(c.bound).c_str(), c.pass ? "pass" : "FAIL");
   }
   for (const auto& f : r.failures) std::printf("FAILED: %s\n", f.c_str());
+}
+
+// ftlab run's report of a finished (or stopped) run: the summary, the rendering, where the
+// results are or why there are none, the failed bounds; then the streams are checked
+// (CheckStandardStreams), so it is called before the set is published.
+void PrintRunReport(const ftlab::Scenario& s, const std::string& scenario_path,
+                    const std::string& rendered, const ftlab::RunResult& r) {
+  PrintSummary(s, r);
+  if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
+  if (r.status == ftlab::RunResult::Status::kInterrupted) {
+    std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
+                 r.diagnostic.c_str());
+  } else if (r.status == ftlab::RunResult::Status::kDiverged) {
+    std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
+                         "up to the fault, metrics.json with status diverged})\n",
+                 scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
+  } else {
+    std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
+                r.out_dir.c_str());
+    for (const auto& c : r.checks) {
+      if (!c.pass) {
+        std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
+                     c.bound.where.c_str(), c.bound.metric.c_str(),
+                     c.value ? Num(*c.value).c_str() : "null (does not apply)",
+                     BoundText(c.bound).c_str());
+      }
+    }
+  }
+  CheckStandardStreams();
+}
+
+// Waits for child `pid`; a signal to this process alone is passed on, and a child that has not
+// ended 3 s later (its watchdog stops a hung law within 1 s) is killed. Its wait status.
+int WaitPassingSignals(pid_t pid) {
+  int status = 0, waited_ms = 0, signalled_at = -1;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) return status;
+    if (done < 0 && errno != EINTR) throw ftlab::IoError(std::string("waitpid: ") + std::strerror(errno));
+    if (ftlab::InterruptRequested() && signalled_at < 0) {
+      kill(pid, ftlab::InterruptSignal());
+      signalled_at = waited_ms;
+    } else if (signalled_at >= 0 && waited_ms - signalled_at > 3000) {
+      kill(pid, SIGKILL);
+    }
+    usleep(20000);
+    waited_ms += 20;
+  }
+}
+
+// `run` (which publishes into out_dir and returns the exit code) in a child process: a crash
+// there (SIGSEGV, SIGBUS, abort, a library's own exit) is one line here, exit 3, its staging
+// removed and nothing published. The child's code comes through a pipe, so a process that ends
+// otherwise is told apart from a run that failed its bounds.
+int RunInOwnProcess(const std::string& scenario_path, const std::string& library,
+                    const std::string& out_dir, const std::function<int()>& run) {
+  std::fflush(nullptr);
+  int code_pipe[2];
+  if (pipe2(code_pipe, O_CLOEXEC) != 0) {
+    throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
+  }
+  const pid_t pid = fork();
+  if (pid < 0) throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(code_pipe[0]);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    const int fd = code_pipe[1];
+    auto send = [fd](int code) {
+      const unsigned char sent = static_cast<unsigned char>(code);
+      (void)!write(fd, &sent, 1);
+    };
+    // The watchdog's stop (a hung law) is a result too: its line, and its code to the parent.
+    ftlab::SetLawWatchdogReport([send](const std::string& line, int code) {
+      const std::string out = "ftlab: " + line + "\n";
+      (void)!write(2, out.data(), out.size());
+      send(code);
+    });
+    int code = 0;
+    try {
+      code = run();
+    } catch (...) {
+      code = ReportFailure(std::current_exception());
+    }
+    std::fflush(nullptr);
+    send(code);
+    _exit(code);
+  }
+  close(code_pipe[1]);
+  const int status = WaitPassingSignals(pid);
+  unsigned char sent = 0;
+  const bool said = read(code_pipe[0], &sent, 1) == 1;
+  close(code_pipe[0]);
+  if (said && WIFEXITED(status) && WEXITSTATUS(status) == sent) return sent;
+  ftlab::RemoveStagingOf(out_dir, pid);
+  if (WIFSIGNALED(status) && ftlab::InterruptRequested()) {
+    std::fprintf(stderr, "ftlab: %s: interrupted (nothing published)\n", scenario_path.c_str());
+    return 128 + ftlab::InterruptSignal();
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with law "
+                         "library '%s' loaded; nothing published\n",
+                 scenario_path.c_str(), sig, strsignal(sig), library.c_str());
+  } else {
+    std::fprintf(stderr, "ftlab: %s: the run crashed: its process ended (exit %d) without a "
+                         "result, with law library '%s' loaded; nothing published\n",
+                 scenario_path.c_str(), WEXITSTATUS(status), library.c_str());
+  }
+  return 3;
 }
 
 }  // namespace
@@ -529,112 +639,19 @@ struct Cli {
     // The report goes out before the set is published: a failed write to stdout publishes
     // nothing (the earlier set stays).
     bool reported = false;
-    auto report = [&](const ftlab::RunResult& r) {
+    options.before_commit = [&](const ftlab::RunResult& r) {
       reported = true;
-      PrintSummary(s, r);
-      if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
-      if (r.status == ftlab::RunResult::Status::kInterrupted) {
-        std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
-                     r.diagnostic.c_str());
-      } else if (r.status == ftlab::RunResult::Status::kDiverged) {
-        std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
-                             "up to the fault, metrics.json with status diverged})\n",
-                     scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
-      } else {
-        std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
-                    r.out_dir.c_str());
-        for (const auto& c : r.checks) {
-          if (!c.pass) {
-            std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
-                         c.bound.where.c_str(), c.bound.metric.c_str(),
-                         c.value ? Num(*c.value).c_str() : "null (does not apply)",
-                         BoundText(c.bound).c_str());
-          }
-        }
-      }
-      CheckStandardStreams();
+      PrintRunReport(s, scenario_path, rendered, r);
     };
-    options.before_commit = report;
-    // A law from a library is code ftlab does not own: the run goes on in a child process, and
-    // a crash there (SIGSEGV, SIGBUS, abort) is one line here, with nothing published.
-    if (const std::string library = ftlab::LawLibraryOf(s); !library.empty()) {
-      std::fflush(nullptr);
-      // The child's exit code comes through a pipe: a process that ends otherwise (a crash, or
-      // a library's own exit(1)) is told apart from a run that failed its bounds.
-      int code_pipe[2];
-      if (pipe2(code_pipe, O_CLOEXEC) != 0) {
-        throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
-      }
-      const pid_t pid = fork();
-      if (pid < 0) throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
-      if (pid > 0) {
-        close(code_pipe[1]);
-        // Waits; a signal to this process alone is passed on, and a child that has not ended
-        // 3 s later (its watchdog stops a hung law within 1 s) is killed.
-        int status = 0, waited_ms = 0, signalled_at = -1;
-        for (;;) {
-          const pid_t done = waitpid(pid, &status, WNOHANG);
-          if (done == pid) break;
-          if (done < 0 && errno != EINTR) throw ftlab::IoError(std::string("waitpid: ") + std::strerror(errno));
-          if (ftlab::InterruptRequested() && signalled_at < 0) {
-            kill(pid, ftlab::InterruptSignal());
-            signalled_at = waited_ms;
-          } else if (signalled_at >= 0 && waited_ms - signalled_at > 3000) {
-            kill(pid, SIGKILL);
-          }
-          usleep(20000);
-          waited_ms += 20;
-        }
-        if (WIFSIGNALED(status) && ftlab::InterruptRequested()) {
-          ftlab::RemoveStagingOf(options.out_dir, pid);
-          std::fprintf(stderr, "ftlab: %s: interrupted (nothing published)\n", scenario_path.c_str());
-          return 128 + ftlab::InterruptSignal();
-        }
-        unsigned char sent = 0;
-        const bool said = read(code_pipe[0], &sent, 1) == 1;
-        close(code_pipe[0]);
-        if (said && WIFEXITED(status) && WEXITSTATUS(status) == sent) return sent;
-        ftlab::RemoveStagingOf(options.out_dir, pid);
-        if (WIFSIGNALED(status)) {
-          const int sig = WTERMSIG(status);
-          std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with "
-                               "law library '%s' loaded; nothing published\n",
-                       scenario_path.c_str(), sig, strsignal(sig), library.c_str());
-        } else {
-          std::fprintf(stderr, "ftlab: %s: the run crashed: its process ended (exit %d) without a "
-                               "result, with law library '%s' loaded; nothing published\n",
-                       scenario_path.c_str(), WEXITSTATUS(status), library.c_str());
-        }
-        return 3;
-      }
-      close(code_pipe[0]);
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      // The watchdog's stop (a hung law) is a result too: its line, and its code to the parent.
-      ftlab::SetLawWatchdogReport([fd = code_pipe[1]](const std::string& line, int code) {
-        const std::string out = "ftlab: " + line + "\n";
-        (void)!write(2, out.data(), out.size());
-        const unsigned char sent = static_cast<unsigned char>(code);
-        (void)!write(fd, &sent, 1);
-      });
-      const int code = [&] {
-        try {
-          const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
-          if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
-          if (!reported) report(r);
-          return r.ExitCode();
-        } catch (...) {
-          return ReportFailure(std::current_exception());
-        }
-      }();
-      std::fflush(nullptr);
-      const unsigned char sent = static_cast<unsigned char>(code);
-      (void)!write(code_pipe[1], &sent, 1);
-      _exit(code);
-    }
-    const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
-    if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
-    if (!reported) report(r);
-    return r.ExitCode();
+    auto run = [&] {
+      const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
+      if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
+      if (!reported) PrintRunReport(s, scenario_path, rendered, r);
+      return r.ExitCode();
+    };
+    // A law from a library is code ftlab does not own: the run goes on in a child process.
+    const std::string library = ftlab::LawLibraryOf(s);
+    return library.empty() ? run() : RunInOwnProcess(scenario_path, library, options.out_dir, run);
   }
 
   int OrientCommand() {

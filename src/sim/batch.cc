@@ -501,6 +501,48 @@ std::string SweepPartJson(const std::string& file, const std::vector<SweepAxis>&
   return doc.dump(1) + "\n";
 }
 
+namespace {
+
+// A part's row `r` of variant i (shard k of n), checked against the sweep's axes: it is of its
+// shard, its values are the product's at its index (first axis fastest), its exit code is one,
+// and its metrics are numbers, nulls or lists (never text). Throws std::runtime_error.
+SweepRow ReadPartRow(const nlohmann::json& r, const std::vector<SweepAxis>& axes, size_t i, int k,
+                     int n) {
+  const std::string variant = "variant " + std::to_string(i);
+  if (i % static_cast<size_t>(n) != static_cast<size_t>(k - 1)) {
+    throw std::runtime_error(variant + " is not of shard " + std::to_string(k));
+  }
+  SweepRow row;
+  row.index = i;
+  row.values = r.at("values").get<std::vector<std::string>>();
+  size_t rest = i;
+  for (size_t a = 0; a < axes.size(); ++a) {
+    const auto& vs = axes[a].values;
+    if (row.values.size() != axes.size() || row.values[a] != vs[rest % vs.size()]) {
+      throw std::runtime_error(variant + ": its values are not the axes' at its index");
+    }
+    rest /= vs.size();
+  }
+  row.exit_code = r.at("exit_code").get<int>();
+  if (row.exit_code < 0 || row.exit_code > 255) {
+    throw std::runtime_error(variant + ": exit code " + std::to_string(row.exit_code));
+  }
+  row.message = r.at("message").get<std::string>();
+  row.metrics = r.at("metrics");
+  if (!row.metrics.is_object() && !row.metrics.is_null()) {
+    throw std::runtime_error(variant + ": metrics is no object");
+  }
+  for (const auto& [name, v] : row.metrics.items()) {
+    if (!v.is_number() && !v.is_null() && !v.is_array()) {
+      throw std::runtime_error(variant + ": metric '" + name + "' is no number (" +
+                               std::string(v.type_name()) + ")");
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
 SweepTable MergeSweepParts(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -570,38 +612,8 @@ SweepTable MergeSweepParts(const std::string& dir) {
       for (const auto& r : doc.at("rows")) {
         const size_t i = r.at("index").get<size_t>();
         if (i >= total || have[i]) throw std::runtime_error("variant " + std::to_string(i) + " out of range or doubled");
-        if (i % static_cast<size_t>(n) != static_cast<size_t>(k - 1)) {
-          throw std::runtime_error("variant " + std::to_string(i) + " is not of shard " + std::to_string(k));
-        }
         have[i] = true;
-        SweepRow& row = t.rows[i];
-        row.index = i;
-        row.values = r.at("values").get<std::vector<std::string>>();
-        // Its values are the product's at its index (first axis fastest).
-        size_t rest = i;
-        for (size_t a = 0; a < t.axes.size(); ++a) {
-          const auto& vs = t.axes[a].values;
-          if (row.values.size() != t.axes.size() || row.values[a] != vs[rest % vs.size()]) {
-            throw std::runtime_error("variant " + std::to_string(i) + ": its values are not the axes' at its index");
-          }
-          rest /= vs.size();
-        }
-        row.exit_code = r.at("exit_code").get<int>();
-        if (row.exit_code < 0 || row.exit_code > 255) {
-          throw std::runtime_error("variant " + std::to_string(i) + ": exit code " + std::to_string(row.exit_code));
-        }
-        row.message = r.at("message").get<std::string>();
-        row.metrics = r.at("metrics");
-        if (!row.metrics.is_object() && !row.metrics.is_null()) {
-          throw std::runtime_error("variant " + std::to_string(i) + ": metrics is no object");
-        }
-        for (const auto& [name, v] : row.metrics.items()) {
-          // A metric is a number, null, or a list (per joint, per phase); never text.
-          if (!v.is_number() && !v.is_null() && !v.is_array()) {
-            throw std::runtime_error("variant " + std::to_string(i) + ": metric '" + name +
-                                     "' is no number (" + std::string(v.type_name()) + ")");
-          }
-        }
+        t.rows[i] = ReadPartRow(r, t.axes, i, k, n);
       }
     } catch (const std::exception& e) {
       throw ScenarioError(f + ": " + e.what());

@@ -19,6 +19,7 @@ import tempfile
 import time
 
 import pytest
+from conftest import small_tmpfs
 
 SRC = os.environ.get("FTLAB_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 FTLAB = os.environ.get("FTLAB_BINARY", os.path.join(SRC, "build", "ftlab"))
@@ -305,12 +306,7 @@ def test_exit_codes_never_lie(tmp_path):
 # --- 6. a full small file system ------------------------------------------------------------
 
 def test_a_full_file_system_leaves_the_earlier_set_or_nothing(tmp_path):
-    mnt = str(tmp_path / "small")
-    os.mkdir(mnt)
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=600k", "tmpfs", mnt],
-                      capture_output=True).returncode != 0:
-        pytest.skip("cannot mount a small tmpfs here (needs root and mount permission)")
-    try:
+    with small_tmpfs(tmp_path, "600k") as mnt:
         out = os.path.join(mnt, "run")
         assert ftlab("run", HOLD, "--out", out, "--set", "duration=0.1", "--set",
                      "loads=[]").returncode == 1
@@ -325,8 +321,6 @@ def test_a_full_file_system_leaves_the_earlier_set_or_nothing(tmp_path):
         fresh = os.path.join(mnt, "fresh")
         one_clear_line(ftlab("run", HOLD, "--out", fresh))
         assert not os.path.exists(fresh)
-    finally:
-        subprocess.run(["umount", mnt])
 
 
 # --- 7. bounds on work -----------------------------------------------------------------------

@@ -20,6 +20,7 @@ import sys
 import time
 
 import pytest
+from conftest import small_tmpfs
 
 SRC = os.environ.get("FTLAB_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 FTLAB = os.environ.get("FTLAB_BINARY", os.path.join(SRC, "build", "ftlab"))
@@ -355,12 +356,7 @@ def test_check_junit_is_not_written_when_stdout_fails(tmp_path):
 
 
 def test_a_video_that_ffmpeg_could_not_finish_is_never_published(a_run, tmp_path):
-    mnt = str(tmp_path / "small")
-    os.mkdir(mnt)
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=120k", "tmpfs", mnt],
-                      capture_output=True).returncode != 0:
-        pytest.skip("cannot mount a small tmpfs here (needs root and mount permission)")
-    try:
+    with small_tmpfs(tmp_path, "120k") as mnt:
         run = os.path.join(mnt, "r")
         shutil.copytree(a_run, run)
         # A good video first, where there is room for it (the run folder's own).
@@ -380,8 +376,6 @@ def test_a_video_that_ffmpeg_could_not_finish_is_never_published(a_run, tmp_path
         assert open(os.path.join(run, "manifest.json")).read() == manifest
         assert [e for e in os.listdir(run) if "partial" in e] == []
         verify(run)
-    finally:
-        subprocess.run(["umount", mnt])
 
 
 # --- 4. a user's law takes down only its own run --------------------------------------------
