@@ -77,13 +77,38 @@ enum class MetricId {
   kCount
 };
 
+/// Where a metric applies; elsewhere it is null (never 0).
+enum class MetricScope {
+  kRun,             ///< every run
+  kAtRest,          ///< a run that ends at rest out of contact
+  kPosition,        ///< position phases (joint_pd, move, hold)
+  kHold,            ///< hold phases
+  kMove,            ///< move phases with a planned program
+  kPositionLoad,    ///< a load acting during a position phase
+  kForce,           ///< force-torque phases with a force setpoint
+  kTorque,          ///< force-torque phases with a torque setpoint
+  kForceAndTorque,  ///< a run in which both a force and a torque step
+  kContact,         ///< force-torque phases in contact, per feedback path
+  kMotion,          ///< force control with motion
+  kScrew,           ///< screwing
+  kLiftOff,         ///< lift-off
+};
+
+/// The scope in words, for the reference ("force-torque phases with a force setpoint").
+const char* MetricScopeText(MetricScope scope);
+
+/// One metric, declared once: the table, tune's criteria, the baselines and the docs derive
+/// from it.
 struct MetricInfo {
+  MetricId id;
   const char* name;
   const char* unit;
+  MetricScope scope;
   const char* meaning;
 };
 
-/// Every metric ftlab can write to metrics.json, with unit and one-line meaning, in MetricId order.
+/// Every metric ftlab can write to metrics.json, in MetricId order (entry i has id i: checked
+/// when the table is first built).
 const std::vector<MetricInfo>& KnownMetrics();
 
 /// The name of metric `id`.
@@ -91,5 +116,8 @@ const char* MetricName(MetricId id);
 
 /// True if `name` is in KnownMetrics().
 bool IsKnownMetric(const std::string& name);
+
+/// The metric named `name`, or null.
+const MetricInfo* FindMetric(const std::string& name);
 
 }  // namespace ftlab
