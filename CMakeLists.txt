@@ -72,6 +72,8 @@ add_library(ftlab_lib STATIC
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc
+  src/scenario/key_spec.cc
+  src/scenario/scenario_keys.cc
   src/scenario/scenario.cc
   src/scenario/run_plan.cc
   src/scenario/law_library.cc
@@ -93,6 +95,7 @@ add_library(ftlab_lib STATIC
   src/common/interrupt.cc
   src/tune/tune.cc
   src/study/study.cc
+  src/study/study_keys.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc
   src/plan/program.cc
@@ -114,6 +117,11 @@ add_executable(ftlab src/app/main.cc)
 target_link_libraries(ftlab PRIVATE ftlab_lib ftlab_render CLI11::CLI11)
 target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
+
+# The declarations behind the manual's reference (scripts/make_reference.py).
+add_executable(ftlab_reference src/app/reference.cc)
+target_link_libraries(ftlab_reference PRIVATE ftlab_lib)
+target_compile_options(ftlab_reference PRIVATE -Wall -Wextra)
 
 # Benchmarks (run by hand; see README): the IK on the TRAC-IK protocol beside orocos KDL.
 option(FTLAB_BUILD_BENCH "Build the benchmarks" ON)

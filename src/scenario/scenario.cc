@@ -1,6 +1,7 @@
 #include "scenario/scenario.h"
 
 #include "io/input_file.h"
+#include "scenario/scenario_keys.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -155,6 +156,7 @@ Vec3 ReadDirection(MapReader& r, const std::string& key, const Vec3& def) {
     MapReader m = r.Map(key);
     const std::string form = m.String("form", std::nullopt);
     if (form == "cone") {
+      m.SetVariant("cone");
       const Vec3 n(m.Vector("normal", 3, std::nullopt, Range::Any()));
       const Vec3 ref(m.Vector("reference", 3, std::nullopt, Range::Any()));
       const double incl = m.Number("inclination", std::nullopt, Range::Closed(0, 180));
@@ -639,6 +641,7 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
   ph.name = r.String("name", "phase" + std::to_string(k));
   ph.controller =
       r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
+  r.SetVariant(ph.controller);  // the task's keys
   // The control law of the task: its built-in law (control/laws.h), or a users' law from a
   // library with typed parameters (control/law_registry.h).
   const std::string& law = BuiltInLawFor(ph.controller);
@@ -684,7 +687,7 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
   if (ph.controller == "move") ph.spec = ReadMove(r);
   if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
   if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
-  r.Done({"target_q", "target_q_deg", "target_pose"});
+  r.Done();
   return ph;
 }
 
@@ -904,6 +907,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;
+  ctx->schema = &ScenarioSchema();
   YAML::Node root = LoadYamlFile(path, "scenario");
   if (!root.IsMap()) throw ScenarioError(path + ": expected a YAML map of scenario keys");
   for (const auto& o : overrides) {

@@ -73,7 +73,18 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 
 MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node,
                      std::string path, YAML::Node resolved)
-    : ctx_(std::move(ctx)), node_(node), path_(std::move(path)), resolved_(resolved) {
+    : MapReader(std::move(ctx), node, std::move(path), resolved, "", "") {}
+
+MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node,
+                     std::string path, YAML::Node resolved, std::string section_path,
+                     std::string variant)
+    : ctx_(std::move(ctx)),
+      node_(node),
+      path_(std::move(path)),
+      resolved_(resolved),
+      section_path_(std::move(section_path)),
+      variant_(std::move(variant)) {
+  FindSection();
   if (!node_.IsDefined() || node_.IsNull()) {
     node_ = YAML::Node(YAML::NodeType::Map);
     return;
@@ -95,6 +106,46 @@ MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& n
                           ": duplicate key");
     }
     seen.push_back(k);
+  }
+}
+
+void MapReader::FindSection() {
+  if (!ctx_->schema) return;
+  section_ = ctx_->schema->Find(section_path_, variant_);
+  if (!section_) {
+    throw std::logic_error("ftlab: the " + ctx_->schema->name + " reader reads '" + path_ +
+                           "', a map of no declared section '" + section_path_ + "'");
+  }
+}
+
+void MapReader::SetVariant(const std::string& variant) {
+  variant_ = variant;
+  FindSection();
+}
+
+void MapReader::CheckDeclared(const std::string& key) const {
+  if (!section_ || section_->open || section_->Declares(key)) return;
+  throw std::logic_error("ftlab: the " + ctx_->schema->name + " reader reads '" + KeyPath(key) +
+                         "', a key section '" + section_path_ + "' does not declare");
+}
+
+void MapReader::Use(const std::string& key) {
+  CheckDeclared(key);
+  used_.push_back(key);
+}
+
+void MapReader::Capture(const std::string& key, const std::string& default_text,
+                        const std::string& expected) const {
+  KeyCapture* capture = CurrentKeyCapture();
+  if (!capture || !section_) return;
+  const std::string id = CaptureKey(*section_, section_->open ? "*" : key);
+  auto [it, fresh] = capture->emplace(id, CapturedKey{default_text, expected});
+  if (fresh || default_text.empty()) return;  // (Raw: a value of any shape, no default)
+  if (it->second.default_text.empty()) {
+    it->second = CapturedKey{default_text, expected};
+  } else if (it->second.default_text != default_text) {
+    // A default that depends on the document (a file's stem, another key) is not one value.
+    it->second.default_text = "(varies)";
   }
 }
 
@@ -122,13 +173,15 @@ std::string YamlFlowText(const YAML::Node& v) {
 }
 
 YAML::Node MapReader::Raw(const std::string& key) {
-  used_.push_back(key);
+  Use(key);
+  Capture(key, "", "");
   const YAML::Node v = Get(key);
   if (v.IsDefined()) resolved_[key] = YAML::Clone(v);
   return v;
 }
 
 bool MapReader::Has(const std::string& key) const {
+  CheckDeclared(key);
   const YAML::Node v = Get(key);
   return v.IsDefined() && !v.IsNull();
 }
@@ -174,7 +227,8 @@ double MapReader::ToNumber(const std::string& key, const YAML::Node& v, const Ra
 }
 
 double MapReader::Number(const std::string& key, std::optional<double> def, const Range& range) {
-  used_.push_back(key);
+  Use(key);
+  Capture(key, def ? FormatNumber(*def) : "required", range.Describe());
   const YAML::Node v = Get(key);
   double x;
   if (!v.IsDefined() || v.IsNull()) {
@@ -194,7 +248,8 @@ int MapReader::Integer(const std::string& key, std::optional<int> def, const Ran
 }
 
 bool MapReader::Bool(const std::string& key, std::optional<bool> def) {
-  used_.push_back(key);
+  Use(key);
+  Capture(key, def ? (*def ? "true" : "false") : "required", "true or false");
   const YAML::Node v = Get(key);
   bool b;
   if (!v.IsDefined() || v.IsNull()) {
@@ -214,13 +269,14 @@ bool MapReader::Bool(const std::string& key, std::optional<bool> def) {
 
 std::string MapReader::String(const std::string& key, std::optional<std::string> def,
                               const std::vector<std::string>& choices) {
-  used_.push_back(key);
+  Use(key);
   const YAML::Node v = Get(key);
   std::string expected = "a string";
   if (!choices.empty()) {
     expected = "one of";
     for (const auto& c : choices) expected += " '" + c + "'";
   }
+  Capture(key, def ? "\"" + *def + "\"" : "required", expected);
   std::string s;
   if (!v.IsDefined() || v.IsNull()) {
     if (!def) Missing(key, expected);
@@ -244,11 +300,18 @@ std::string MapReader::String(const std::string& key, std::optional<std::string>
 
 Eigen::VectorXd MapReader::Vector(const std::string& key, int size,
                                   std::optional<Eigen::VectorXd> def, const Range& range) {
-  used_.push_back(key);
+  Use(key);
   const YAML::Node v = Get(key);
   const std::string expected =
       (size >= 0 ? "a list of " + std::to_string(size) : std::string("a list of")) +
       " numbers, each " + range.Describe();
+  if (CurrentKeyCapture()) {
+    std::string d = def ? "[" : "required";
+    for (Eigen::Index i = 0; def && i < def->size(); ++i) {
+      d += (i ? ", " : "") + FormatNumber((*def)[i]);
+    }
+    Capture(key, def ? d + "]" : d, expected);
+  }
   Eigen::VectorXd out;
   if (!v.IsDefined() || v.IsNull()) {
     if (!def) Missing(key, expected);
@@ -271,7 +334,12 @@ Eigen::VectorXd MapReader::Vector(const std::string& key, int size,
 
 std::vector<std::string> MapReader::StringList(const std::string& key,
                                                std::optional<std::vector<std::string>> def) {
-  used_.push_back(key);
+  Use(key);
+  if (CurrentKeyCapture()) {
+    std::string d = def ? "[" : "required";
+    for (size_t i = 0; def && i < def->size(); ++i) d += (i ? ", " : "") + (*def)[i];
+    Capture(key, def ? d + "]" : d, "a list of names");
+  }
   const YAML::Node v = Get(key);
   std::vector<std::string> out;
   if (!v.IsDefined() || v.IsNull()) {
@@ -294,16 +362,19 @@ std::vector<std::string> MapReader::StringList(const std::string& key,
 }
 
 MapReader MapReader::Map(const std::string& key, bool optional_map) {
-  used_.push_back(key);
+  Use(key);
+  Capture(key, optional_map ? "{}" : "required", "a map");
   const YAML::Node v = Get(key);
   if ((!v.IsDefined() || v.IsNull()) && !optional_map) Missing(key, "a map");
   YAML::Node out(YAML::NodeType::Map);
   resolved_[key] = out;
-  return MapReader(ctx_, v, KeyPath(key), out);
+  return MapReader(ctx_, v, KeyPath(key), out, ChildSectionPath(section_, section_path_, key),
+                   variant_);
 }
 
 std::vector<MapReader> MapReader::MapList(const std::string& key, bool required) {
-  used_.push_back(key);
+  Use(key);
+  Capture(key, required ? "required" : "[]", required ? "a list of maps, at least one" : "a list of maps");
   const YAML::Node v = Get(key);
   std::vector<MapReader> out;
   YAML::Node seq(YAML::NodeType::Sequence);
@@ -317,7 +388,8 @@ std::vector<MapReader> MapReader::MapList(const std::string& key, bool required)
   for (size_t i = 0; i < v.size(); ++i) {
     YAML::Node item(YAML::NodeType::Map);
     seq.push_back(item);
-    out.emplace_back(ctx_, v[i], KeyPath(key) + "." + std::to_string(i), seq[i]);
+    out.push_back(MapReader(ctx_, v[i], KeyPath(key) + "." + std::to_string(i), seq[i],
+                            ChildSectionPath(section_, section_path_, key) + "[]", variant_));
   }
   return out;
 }
@@ -336,19 +408,37 @@ void MapReader::Done(const std::vector<std::string>& also_valid) {
       if (std::find(valid.begin(), valid.end(), k) == valid.end()) valid.push_back(k);
     }
   }
+  // A key read in radians or degrees was read as either (the reader refuses both together).
+  for (const KeySpec& k : section_ ? section_->keys : std::vector<KeySpec>{}) {
+    const bool read = std::find(used_.begin(), used_.end(), k.name) != used_.end() ||
+                      std::find(used_.begin(), used_.end(), k.name + "_deg") != used_.end();
+    if (!k.degrees_twin || !read) continue;
+    for (const std::string& n : {k.name, k.name + "_deg"}) {
+      if (std::find(valid.begin(), valid.end(), n) == valid.end()) valid.push_back(n);
+    }
+  }
+  // The message names every key of the section (not only those this map's reading reached).
+  std::vector<std::string> named = section_ && !section_->open ? section_->Names() : valid;
+  for (const auto& k : valid) {
+    if (std::find(named.begin(), named.end(), k) == named.end()) named.push_back(k);
+  }
   for (const auto& kv : node_) {
     const std::string& k = kv.first.Scalar();
     if (std::find(valid.begin(), valid.end(), k) != valid.end()) continue;
     std::string hint, list;
     size_t best = std::max<size_t>(3, k.size() / 3 + 1);
-    for (const auto& c : valid) {
+    for (const auto& c : named) {
       list += (list.empty() ? "" : ", ") + c;
       const size_t dist = EditDistance(k, c);
       if (dist < best) best = dist, hint = c;
     }
+    // A declared key that this map's other keys exclude (a misplaced key, not a misspelt one).
+    const bool declared = section_ && !section_->open && section_->Declares(k);
     throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
-                        ": unknown key" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                        " (valid keys: " + list + ")");
+                        (declared ? ": not valid here"
+                                  : ": unknown key" +
+                                        (hint.empty() ? "" : "; did you mean '" + hint + "'?")) +
+                        " (valid keys: " + (list.empty() ? "none" : list) + ")");
   }
 }
 

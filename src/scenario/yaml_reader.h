@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common/errors.h"
+#include "scenario/key_spec.h"
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -47,16 +48,28 @@ struct Range {
 struct ReadContext {
   std::string file;
   std::map<std::string, std::string> overrides;  ///< key path -> "key.path=value" as given
+  /// The document's declared sections (null: any key the reader reads, as in tests of MapReader).
+  const DocumentSchema* schema = nullptr;
   std::string Locate(const std::string& path, const YAML::Mark& mark) const;
 };
 
 /// Reads one YAML map. Every accessor marks its key as used and copies the value it returns
 /// (given or default) into `resolved`, so the resolved scenario states every value explicitly.
 /// Call Done() after reading all keys: any key left unused is an error with the nearest valid key.
+/// With a schema in the context, each map is a declared section (key_spec.h): reading a key the
+/// section does not declare is a program error (std::logic_error), and Done() names all of the
+/// section's keys.
 class MapReader {
  public:
+  /// The reader of a document's top-level map (section "").
   MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node, std::string path,
             YAML::Node resolved);
+
+  /// Selects the keys of `variant` at this map's path (e.g. a phase's controller); the maps
+  /// read from it below inherit the variant.
+  void SetVariant(const std::string& variant);
+  /// The declared section of this map (null without a schema).
+  const SectionSpec* section() const { return section_; }
 
   bool Has(const std::string& key) const;
   /// True if `key` is present and holds a map (for keys that take a list or a map).
@@ -97,6 +110,15 @@ class MapReader {
   const ReadContext& context() const { return *ctx_; }
 
  private:
+  MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node, std::string path,
+            YAML::Node resolved, std::string section_path, std::string variant);
+  void FindSection();
+  // Marks `key` used, after checking the section declares it.
+  void Use(const std::string& key);
+  void CheckDeclared(const std::string& key) const;
+  // Records what the reader applied for `key` while a KeyCapture is installed.
+  void Capture(const std::string& key, const std::string& default_text,
+               const std::string& expected) const;
   YAML::Node Get(const std::string& key) const;  // undefined node if absent
   [[noreturn]] void Missing(const std::string& key, const std::string& expected) const;
   double ToNumber(const std::string& key, const YAML::Node& v, const Range& range) const;
@@ -106,6 +128,9 @@ class MapReader {
   std::string path_;
   YAML::Node resolved_;
   std::vector<std::string> used_;
+  std::string section_path_;  // "phases[].gains"
+  std::string variant_;
+  const SectionSpec* section_ = nullptr;
 };
 
 /// Sets "a.b.0.c" = value (parsed as YAML, so "[1, 2]" is a list) in `root`, creating missing map

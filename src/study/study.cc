@@ -1,4 +1,5 @@
 #include "study/study.h"
+#include "study/study_keys.h"
 
 #include <algorithm>
 #include <cmath>
@@ -277,6 +278,7 @@ bool Coordinate(const std::string& v, double* x) {
 StudyFigure ReadFigure(MapReader& f, const StudyOperation& op) {
   StudyFigure fig;
   fig.kind = f.String("kind", std::nullopt, {"polar", "map", "lines"});
+  f.SetVariant(fig.kind);  // the kind's axes
   const bool polar = fig.kind == "polar", lines = fig.kind == "lines";
   const char* x_key = polar ? "radius" : "x";
   const char* y_key = polar ? "angle" : "y";
@@ -353,6 +355,7 @@ std::string BoundText(const Bound& b) {
 Study LoadStudy(const std::string& path) {
   auto ctx = std::make_shared<ReadContext>();
   ctx->file = path;
+  ctx->schema = &StudySchema();
   YAML::Node root = LoadYamlFile(path, "study");
   if (!root.IsMap()) throw ScenarioError(path + ": expected a YAML map of study keys");
   YAML::Node resolved(YAML::NodeType::Map);
