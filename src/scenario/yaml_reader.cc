@@ -107,6 +107,15 @@ MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& n
     }
     seen.push_back(k);
   }
+  // A misspelt key is named before the readers' branches could take its absence for a choice
+  // (a misspelt `library:` for a host law, `pose:` for `q:`); in a map whose keys depend on a
+  // variant (a phase's controller), once the variant is chosen.
+  const bool has_variants =
+      section_ && std::any_of(ctx_->schema->sections.begin(), ctx_->schema->sections.end(),
+                              [&](const SectionSpec& s) {
+                                return s.path == section_->path && !s.variant.empty();
+                              });
+  if (!has_variants) RefuseMisspelt();
 }
 
 void MapReader::FindSection() {
@@ -121,6 +130,35 @@ void MapReader::FindSection() {
 void MapReader::SetVariant(const std::string& variant) {
   variant_ = variant;
   FindSection();
+  RefuseMisspelt();
+}
+
+void MapReader::RefuseMisspelt() const {
+  if (!section_ || section_->open) return;
+  const std::vector<std::string> names = section_->Names();
+  // The keys of the other variants at this path are no misspellings (Done() refuses them).
+  std::vector<std::string> others;
+  for (const SectionSpec& s : ctx_->schema->sections) {
+    if (&s == section_ || s.path != section_->path) continue;
+    for (const std::string& n : s.Names()) others.push_back(n);
+  }
+  for (const auto& kv : node_) {
+    const std::string& k = kv.first.Scalar();
+    if (std::find(names.begin(), names.end(), k) != names.end() ||
+        std::find(others.begin(), others.end(), k) != others.end()) {
+      continue;
+    }
+    std::string hint, list;
+    size_t best = std::max<size_t>(3, k.size() / 3 + 1);
+    for (const auto& c : names) {
+      list += (list.empty() ? "" : ", ") + c;
+      const size_t dist = EditDistance(k, c);
+      if (dist < best) best = dist, hint = c;
+    }
+    if (hint.empty()) continue;  // no key's misspelling: Done() refuses it
+    throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
+                        ": unknown key; did you mean '" + hint + "'? (valid keys: " + list + ")");
+  }
 }
 
 void MapReader::CheckDeclared(const std::string& key) const {
@@ -197,9 +235,14 @@ void MapReader::Missing(const std::string& key, const std::string& expected) con
   for (const auto& kv : node_) {
     const std::string& k = kv.first.Scalar();
     if (k == key || Get(key).IsDefined()) continue;
+    if (section_ && !section_->open && section_->Declares(k)) continue;  // a key of its own
     if (EditDistance(k, key) <= 2) {
+      std::string list;
+      for (const std::string& n : section_ && !section_->open ? section_->Names() : used_) {
+        list += (list.empty() ? "" : ", ") + n;
+      }
       throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
-                          ": unknown key; did you mean '" + key + "'?");
+                          ": unknown key; did you mean '" + key + "'? (valid keys: " + list + ")");
     }
   }
   FailAt(key, Get(key), "missing; expected " + expected);

@@ -113,6 +113,8 @@ class MapReader {
   MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node, std::string path,
             YAML::Node resolved, std::string section_path, std::string variant);
   void FindSection();
+  // Refuses a key the section does not declare but nearly matches one of (a misspelling).
+  void RefuseMisspelt() const;
   // Marks `key` used, after checking the section declares it.
   void Use(const std::string& key);
   void CheckDeclared(const std::string& key) const;

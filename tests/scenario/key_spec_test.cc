@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <set>
 
 #include "scenario/scenario.h"
@@ -132,6 +134,68 @@ TEST(KeySpec, EveryMapOfEveryShippedScenarioIsADeclaredSectionAndAMisspeltKeyNam
   // The top level, model, physics, initial, the phases of four controllers, their gains and
   // targets, setpoints, directions, motion, loads, ... (more than any issue lists).
   EXPECT_GE(checked, 30);
+}
+
+// A required key misspelt: the reader misses it, and names the misspelling, the key and every key
+// of the section. Each required key of each section the shipped scenarios reach, once.
+TEST(KeySpec, AMisspeltRequiredKeyIsNamedWithEveryKeyOfItsSection) {
+  std::vector<std::string> files = Files("scenarios");
+  for (const auto& f : Files("examples/scenarios")) files.push_back(f);
+  const std::string dir = test::TempDir("key_spec_required");
+  std::set<std::string> tried;
+  int checked = 0;
+  for (const std::string& file : files) {
+    KeyCapture capture;
+    SetKeyCapture(&capture);
+    LoadScenario(file);
+    SetKeyCapture(nullptr);
+    const YAML::Node doc = YAML::LoadFile(file);
+    std::vector<MapAt> maps;
+    Walk(ScenarioSchema(), doc, "", "", "", &maps);
+    for (const MapAt& m : maps) {
+      const SectionSpec* s = ScenarioSchema().Find(m.section, m.variant);
+      if (!s || s->open) continue;
+      const std::vector<std::string> names = s->Names();
+      for (const KeySpec& k : s->keys) {
+        const auto it = capture.find(CaptureKey(*s, k.name));
+        if (it == capture.end() || it->second.default_text != "required") continue;
+        if (!tried.insert(m.section + "|" + m.variant + "|" + k.name).second) continue;
+        const std::string typo = Typo(k.name, names);
+        // The map as it is in the file, with the key renamed (a copy of the document).
+        YAML::Node copy = YAML::Clone(doc);
+        YAML::Node map = copy;
+        std::stringstream parts(m.path);
+        for (std::string p; std::getline(parts, p, '.');) {
+          map.reset(map.IsSequence() ? map[std::stoul(p)] : map[p]);
+        }
+        if (typo.empty() || !map[k.name]) continue;
+        map[typo] = YAML::Clone(map[k.name]);
+        map.remove(k.name);
+        const std::string f = dir + "/" + std::to_string(checked) + ".yaml";
+        std::ofstream(f) << copy;
+        try {
+          // (The model's path, relative to the shipped file's folder, given absolute.)
+          const bool model = m.path.empty() && k.name == "model";
+          LoadScenario(f, model ? std::vector<std::string>{}
+                                : std::vector<std::string>{"model.mjcf=" +
+                                                           test::SourcePath("mjcf/arm6.xml")});
+          ADD_FAILURE() << file << ": " << m.path << "." << typo << " loaded";
+        } catch (const ScenarioError& e) {
+          const std::string msg = e.what();
+          EXPECT_NE(msg.find(typo + ": unknown key; did you mean '" + k.name + "'?"),
+                    std::string::npos) << msg;
+          // Without the key that selects the variant, the keys of every variant of the map.
+          const bool selects = k.name == "controller" || k.name == "form" || k.name == "kind";
+          const std::vector<std::string> listed =
+              selects ? ScenarioSchema().Find(m.section, "")->Names() : names;
+          EXPECT_NE(msg.find("(valid keys: " + Join(listed) + ")"), std::string::npos) << msg;
+          ++checked;
+        }
+      }
+    }
+  }
+  // model's names, duration, initial, phases, controller, a pose's orientation, a load's start, ...
+  EXPECT_GE(checked, 10);
 }
 
 TEST(KeySpec, EveryMapOfEveryShippedStudyIsADeclaredSection) {
