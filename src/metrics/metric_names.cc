@@ -61,136 +61,220 @@ std::vector<MetricInfo> CheckedInOrder(std::vector<MetricInfo> table) {
 const std::vector<MetricInfo>& KnownMetrics() {
   static const std::vector<MetricInfo> kMetrics = CheckedInOrder({
       {M::kJointErrorMaxRad, "joint_error_max_rad", "rad", S::kPosition,
-       "max over time and joints of |q_ref - q|"},
+       "max over time and joints of |q_ref − q|, over the samples of phases with a joint "
+       "reference (joint_pd, move, hold; `null` if none)"},
       {M::kJointErrorRmsRad, "joint_error_rms_rad", "rad", S::kPosition,
-       "max over joints of the RMS of q_ref - q over the run"},
+       "max over joints of the RMS of q_ref − q over those samples"},
       {M::kJointErrorFinalRad, "joint_error_final_rad", "rad", S::kPosition,
-       "max over joints of |q_ref - q| at the last sample"},
+       "max over joints of |q_ref − q| at the last sample (`null` when the run ends in a force "
+       "phase)"},
       {M::kTcpDriftMaxM, "tcp_drift_max_m", "m", S::kHold,
-       "max distance of the TCP from its initial position"},
+       "max TCP distance from its initial position; `null` when any motion is planned (a move, a "
+       "joint target, an approach)"},
       {M::kTcpDriftFinalM, "tcp_drift_final_m", "m", S::kHold,
-       "distance of the TCP from its initial position at the end"},
+       "TCP distance from its initial position at the end; `null` when any motion is planned (a "
+       "move, a joint target, an approach)"},
       {M::kTcpDisturbancePeakM, "tcp_disturbance_peak_m", "m", S::kPositionLoad,
-       "max TCP displacement from its position at the first load's start, until the next event"},
+       "max TCP displacement after the first load starts, before the next event (`null` without "
+       "loads)"},
       {M::kPositionErrorFinalM, "position_error_final_m", "m", S::kMove,
-       "final |P_p - P| of the TCP against the final commanded pose (null without one)"},
+       "final TCP position error against the final commanded pose (last move's end, or last "
+       "`target_pose`; `null` without one)"},
       {M::kOrientationErrorFinalRad, "orientation_error_final_rad", "rad", S::kMove,
        "final rotation angle between the TCP and the final commanded pose"},
       {M::kPositionOvershootPct, "position_overshoot_pct", "%", S::kMove,
-       "TCP overshoot, max over the stepping axes X, Y, Z"},
+       "TCP overshoot per the metric definitions (axes stepping ≥ 5% of the step's modulus), max over moves"},
       {M::kSettlingSpreadXyzPct, "settling_spread_xyz_pct", "%", S::kMove,
-       "(max - min) / max of the per-axis 2% settling times"},
+       "(max − min)/max of the per-axis settling times, max over moves"},
       {M::kJointOvershootPct, "joint_overshoot_pct", "%", S::kMove,
-       "joint overshoot, max over the stepping joints"},
+       "how far a joint goes past the furthest point its planned program visits in the step "
+       "direction (a Cartesian line may take a joint past its target by plan), per its step, max "
+       "over joints and moves"},
       {M::kContourErrorMaxM, "contour_error_max_m", "m", S::kMove,
-       "max distance of the TCP from the planned path"},
+       "max distance of the TCP from the planned path during moves"},
       {M::kIkineFtErrorNm, "ikine_ft_error_Nm", "N*m", S::kPositionLoad,
-       "RMS (max over joints) of J^T W_L (ikine-FT) minus the measured load torques, loads settled"},
+       "RMS (max over joints) of ikine-FT minus the measured load torques, from 0.1 s after each "
+       "load starts while it is at full value and the tool touches nothing (|F_true| < 0.1 N; "
+       "the static estimate then holds); `null` otherwise"},
       {M::kJointTorqueMaxNm, "joint_torque_max_Nm", "N*m", S::kRun,
        "max over time and joints of |commanded joint torque|"},
       {M::kSensorForceFinalN, "sensor_force_final_N", "N", S::kAtRest,
        "mean |raw FT sensor force| over the last 10% of the run (tool weight at rest)"},
       {M::kToolWeightErrorN, "tool_weight_error_N", "N", S::kAtRest,
-       "mean |F_sensor - tool weight| over the last 10% of the run (static check of the sensor)"},
+       "mean |F_S − R_WSᵀ(−m_tool·g)| over the last 10% (the sensor against physics); `null` if "
+       "the tool touches anything then (|F_true| ≥ 0.1 N) or a load acts"},
       {M::kForceOvershootPct, "force_overshoot_pct", "%", S::kForce,
-       "force overshoot, max over stepping components"},
+       "the metric definitions, stepping components, from contact (y0 = 0 at first touch) or the in-contact "
+       "step, until t_L"},
       {M::kForceSteadyStateErrorPct, "force_steady_state_error_pct", "%", S::kForce,
-       "100 mean|F_r - F_p| (last 10% settled) / |F_p|"},
+       "mean |F_r − F_p| over the last 10% of the settled window before t_L (at least its last 3 "
+       "samples), / |F_p| (`null` for a zero setpoint)"},
       {M::kForceSettlingTimeS, "force_settling_time_s", "s", S::kForce,
-       "2% settling of the force from contact (or its step)"},
+       "2%, max over stepping components, from contact (or the in-contact step)"},
       {M::kForceErrorRmsN, "force_error_rms_N", "N", S::kForce,
-       "RMS of |F_r - F_p| over the force phase"},
+       "RMS of |F_r − F_p| against the logged program F_p (the ramp included) over the phase "
+       "from contact (until the motion starts, with `motion:`)"},
       {M::kForceDisturbancePeakN, "force_disturbance_peak_N", "N", S::kForce,
-       "max |F_r - F_p| after the load at t_L"},
+       "max |F_r − F_p| from t_L until the load's release or the next load (the regulated "
+       "feedback)"},
       {M::kForceRecoveryTimeS, "force_recovery_time_s", "s", S::kForce,
-       "from t_L until |F_r - F_p| stays within 2% of |Force_L|"},
+       "from t_L until within 2% of |Force_L| (|Torque_L|); for a load without force (torque): "
+       "2% of |F_p|, at least 1 N (of |T_p|, at least 0.1 N·m)"},
       {M::kForceAxisSettlingSpreadPct, "force_axis_settling_spread_pct", "%", S::kForce,
        "(max - min)/max of the per-axis force settling"},
       {M::kTorqueOvershootPct, "torque_overshoot_pct", "%", S::kTorque,
-       "torque overshoot, max over stepping components"},
+       "the metric definitions, stepping components, from contact (y0 = 0 at first touch) or the in-contact "
+       "step, until t_L"},
       {M::kTorqueSteadyStateErrorPct, "torque_steady_state_error_pct", "%", S::kTorque,
-       "100 mean|T_r - T_p| (last 10% settled) / |T_p|"},
+       "mean |F_r − F_p| over the last 10% of the settled window before t_L (at least its last 3 "
+       "samples), / |F_p| (`null` for a zero setpoint)"},
       {M::kTorqueSettlingTimeS, "torque_settling_time_s", "s", S::kTorque,
-       "2% settling of the torque"},
+       "2%, max over stepping components, from contact (or the in-contact step)"},
       {M::kTorqueErrorRmsNm, "torque_error_rms_Nm", "N*m", S::kTorque,
-       "RMS of |T_r - T_p| over the phase"},
+       "RMS of |F_r − F_p| against the logged program F_p (the ramp included) over the phase "
+       "from contact (until the motion starts, with `motion:`)"},
       {M::kTorqueDisturbancePeakNm, "torque_disturbance_peak_Nm", "N*m", S::kTorque,
-       "max |T_r - T_p| after the load at t_L"},
+       "max |F_r − F_p| from t_L until the load's release or the next load (the regulated "
+       "feedback)"},
       {M::kTorqueRecoveryTimeS, "torque_recovery_time_s", "s", S::kTorque,
-       "from t_L until |T_r - T_p| stays within 2% of the band"},
+       "from t_L until within 2% of |Force_L| (|Torque_L|); for a load without force (torque): "
+       "2% of |F_p|, at least 1 N (of |T_p|, at least 0.1 N·m)"},
       {M::kTorqueAxisSettlingSpreadPct, "torque_axis_settling_spread_pct", "%", S::kTorque,
        "(max - min)/max of the per-axis torque settling"},
       {M::kForceTorqueSettlingRatio, "force_torque_settling_ratio", "", S::kForceAndTorque,
-       "force settling time / torque settling time"},
+       "force / torque settling time (both must step)"},
       {M::kFeedbackErrorSensorN, "feedback_error_sensor_N", "N", S::kContact,
-       "RMS |F_sensor - F_true| over the contact phase"},
+       "RMS over the contact phase of each feedback path minus the ground truth; the sensor's is "
+       "`null` with a weld fixture (its reading is synthesised from the ground truth)"},
       {M::kFeedbackErrorComputedN, "feedback_error_computed_N", "N", S::kContact,
-       "RMS |F_computed - F_true| over the contact phase"},
+       "RMS over the contact phase of each feedback path minus the ground truth; the sensor's is "
+       "`null` with a weld fixture (its reading is synthesised from the ground truth)"},
       {M::kFeedbackErrorSensorNm, "feedback_error_sensor_Nm", "N*m", S::kContact,
-       "RMS |T_sensor - T_true| over the contact phase"},
+       "RMS over the contact phase of each feedback path minus the ground truth; the sensor's is "
+       "`null` with a weld fixture (its reading is synthesised from the ground truth)"},
       {M::kFeedbackErrorComputedNm, "feedback_error_computed_Nm", "N*m", S::kContact,
-       "RMS |T_computed - T_true| over the contact phase"},
+       "RMS over the contact phase of each feedback path minus the ground truth; the sensor's is "
+       "`null` with a weld fixture (its reading is synthesised from the ground truth)"},
       {M::kForceSteadyStateErrorAbsN, "force_steady_state_error_abs_N", "N", S::kForce,
        "mean|F_r - F_p| over the last 10% of the settled window (the _pct form's twin)"},
       {M::kTorqueSteadyStateErrorAbsNm, "torque_steady_state_error_abs_Nm", "N*m", S::kTorque,
        "mean|T_r - T_p| over the last 10% of the settled window (the _pct form's twin)"},
       {M::kForceSettleAfterSetpointS, "force_settle_after_setpoint_s", "s", S::kForce,
-       "force settling measured from the sample at which the program F_p reaches its final value"},
+       "the same settling, counted from the first sample at which the program F_p (T_p) is at "
+       "its final value (a ramp is not regulator lag)"},
       {M::kTorqueSettleAfterSetpointS, "torque_settle_after_setpoint_s", "s", S::kTorque,
-       "torque settling measured from the sample at which the program T_p reaches its final value"},
+       "the same settling, counted from the first sample at which the program F_p (T_p) is at "
+       "its final value (a ramp is not regulator lag)"},
       {M::kContactForceDisturbancePeakN, "contact_force_disturbance_peak_N", "N", S::kForce,
-       "max |F_true - F_p| after the load at t_L: what the workpiece feels (physics)"},
+       "the same for the ground-truth wrench on the environment (`F_true`, `T_true`): what the "
+       "workpiece feels, also when the sensor cannot see the load"},
       {M::kContactForceRecoveryTimeS, "contact_force_recovery_time_s", "s", S::kForce,
        "from t_L until |F_true - F_p| stays within the force recovery band"},
       {M::kContactTorqueDisturbancePeakNm, "contact_torque_disturbance_peak_Nm", "N*m", S::kTorque,
-       "max |T_true - T_p| after the load at t_L (physics)"},
+       "the same for the ground-truth wrench on the environment (`F_true`, `T_true`): what the "
+       "workpiece feels, also when the sensor cannot see the load"},
       {M::kContactTorqueRecoveryTimeS, "contact_torque_recovery_time_s", "s", S::kTorque,
        "from t_L until |T_true - T_p| stays within the torque recovery band"},
       {M::kMotionForceErrorRmsPct, "motion_force_error_rms_pct", "%", S::kMotion,
-       "force control with motion: 100 RMS (F_r . n - |F_p|) / |F_p| at the path's cruise speed"},
+       "force control with motion: over the samples at the path's cruise speed (`path_cruise`), "
+       "100 · RMS and max of (F_r · n − |F_p|) / |F_p|, n = F_p / |F_p| (the force along its "
+       "axis; friction, normal to it, is not an error). The motion's start (`start_after` after "
+       "the touch) is an event that ends the step metrics' window, so they judge the touch and "
+       "the hold before it; judge the motion by these"},
       {M::kMotionForceErrorMaxPct, "motion_force_error_max_pct", "%", S::kMotion,
-       "force control with motion: 100 max |F_r . n - |F_p|| / |F_p| at the path's cruise speed"},
+       "force control with motion: over the samples at the path's cruise speed (`path_cruise`), "
+       "100 · RMS and max of (F_r · n − |F_p|) / |F_p|, n = F_p / |F_p| (the force along its "
+       "axis; friction, normal to it, is not an error). The motion's start (`start_after` after "
+       "the touch) is an event that ends the step metrics' window, so they judge the touch and "
+       "the hold before it; judge the motion by these"},
       {M::kMotionPathErrorMaxM, "motion_path_error_max_m", "m", S::kMotion,
-       "while moving: max distance in the surface from the TCP to the planned path"},
+       "over the moving samples (`path_v` > 0): the distance, in the plane normal to the force "
+       "axis, from the TCP to the polyline of the planned positions (`tcp_ref_*`) of the moving "
+       "samples, both projected on the plane normal to that sample's force axis: across the path "
+       "and past its ends, not the lag along it"},
       {M::kMotionPathErrorRmsM, "motion_path_error_rms_m", "m", S::kMotion,
-       "while moving: RMS distance in the surface from the TCP to the planned path"},
+       "over the moving samples (`path_v` > 0): the distance, in the plane normal to the force "
+       "axis, from the TCP to the polyline of the planned positions (`tcp_ref_*`) of the moving "
+       "samples, both projected on the plane normal to that sample's force axis: across the path "
+       "and past its ends, not the lag along it"},
       {M::kMotionOrientationErrorMaxRad, "motion_orientation_error_max_rad", "rad", S::kMotion,
-       "while moving: max rotation angle between the TCP and the planned orientation"},
+       "over the moving samples: max rotation angle between the TCP and the planned orientation "
+       "(`tcp_ref_roll,pitch,yaw`)"},
       {M::kMotionContactLostS, "motion_contact_lost_s", "s", S::kMotion,
-       "while moving: time with the ground-truth normal contact force below 0.1 N"},
+       "Ts · the number of moving samples whose ground-truth normal contact force `F_contact_n` "
+       "is below 0.1 N (time out of contact; `in_contact` latches, this does not)"},
       {M::kMotionFrictionForceMeanN, "motion_friction_force_mean_N", "N", S::kMotion,
-       "mean ground-truth tangential (friction) contact force at the path's cruise speed"},
+       "at the cruise speed: mean `F_contact_t`, and its sum over the sum of `F_contact_n` (the "
+       "friction coefficient the contact realises)"},
       {M::kMotionFrictionRatio, "motion_friction_ratio", "", S::kMotion,
-       "mean friction / mean normal contact force at the path's cruise speed (the realised mu)"},
+       "at the cruise speed: mean `F_contact_t`, and its sum over the sum of `F_contact_n` (the "
+       "friction coefficient the contact realises)"},
       {M::kMotionNormalAngleMaxRad, "motion_normal_angle_max_rad", "rad", S::kMotion,
-       "while moving in contact: max angle between the force axis and the ground-truth inward "
-       "surface normal"},
+       "over the moving samples in contact (`F_contact_n` ≥ 0.1 N): max angle between the force "
+       "axis F_p / |F_p| and the ground-truth inward normal −`contact_n*`. On a plane it is the "
+       "force's inclination (fig. 4's 5°: 0.0873); with `surface: sensed` it is the estimate's "
+       "error"},
       {M::kScrewTurns, "screw_turns", "", S::kScrew,
-       "screwing: |q_end - q_start| / 2 pi of the counted hinge (ground truth)"},
+       "a force phase with `screw:`: |q_last − q_first| / 2π of `screw_q` over the phase (ground "
+       "truth; the release's ramp included)"},
       {M::kScrewTorqueErrorRmsPct, "screw_torque_error_rms_pct", "%", S::kScrew,
-       "screwing: 100 RMS (T_r . t - |T_p|) / |T_p| while the hinge turns at the programmed torque"},
+       "over the samples that turn at the programmed torque (|T_p| at `torque.magnitude`, not "
+       "released, |`screw_qd`| ≥ 0.1 rad/s): 100 · RMS and max of (T_r · t − |T_p|) / |T_p|, t = "
+       "T_p / |T_p| (loads included). The release is an event that ends the step metrics' window"},
       {M::kScrewTorqueErrorMaxPct, "screw_torque_error_max_pct", "%", S::kScrew,
-       "screwing: 100 max |T_r . t - |T_p|| / |T_p| while the hinge turns at the programmed torque"},
+       "over the samples that turn at the programmed torque (|T_p| at `torque.magnitude`, not "
+       "released, |`screw_qd`| ≥ 0.1 rad/s): 100 · RMS and max of (T_r · t − |T_p|) / |T_p|, t = "
+       "T_p / |T_p| (loads included). The release is an event that ends the step metrics' window"},
       {M::kScrewForceErrorRmsPct, "screw_force_error_rms_pct", "%", S::kScrew,
-       "screwing: 100 RMS (F_r . f - |F_p|) / |F_p| (the axial force) over the same samples"},
+       "over the same samples: 100 · RMS of (F_r · f − |F_p|) / |F_p|, f = F_p / |F_p| (the "
+       "axial force)"},
       {M::kLiftOffReleaseTimeS, "lift_off_release_time_s", "s", S::kLiftOff,
-       "lift-off: from its start until the contact's normal force stays below 0.1 N"},
+       "a force phase with `lift_off:`: from its first sample k₀ (`lift_off` ≥ 1) to the first "
+       "sample after which `F_contact_n` stays below 0.1 N to the last force-phase sample, "
+       "(k_last_contact + 1 − k₀)·Ts. `null`, and a run failure (exit 1, one line), if the "
+       "contact has not ended by then"},
       {M::kLiftOffSlipMaxM, "lift_off_slip_max_m", "m", S::kLiftOff,
-       "lift-off: the TCP's largest displacement along the surface while still in contact"},
+       "over the force-phase samples from k₀ that are in contact (`F_contact_n` ≥ 0.1 N): max "
+       "|(I − n nᵀ)(p − p₀)|, p the TCP, p₀ its position at k₀, n = −F_p/|F_p| at k₀ (the "
+       "outward normal): how far the tool slid while the force went"},
       {M::kLiftOffClearanceM, "lift_off_clearance_m", "m", S::kLiftOff,
        "lift-off: the TCP's distance out along the normal from its start, at the phase's end"},
       {M::kContactForceOvershootPct, "contact_force_overshoot_pct", "%", S::kForce,
-       "force_overshoot_pct judged on the ground-truth contact force F_true (physics)"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
       {M::kContactForceSteadyStateErrorPct, "contact_force_steady_state_error_pct", "%", S::kForce,
-       "force_steady_state_error_pct judged on F_true: 100 mean|F_true - F_p| / |F_p|"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
       {M::kContactForceSettlingTimeS, "contact_force_settling_time_s", "s", S::kForce,
-       "force_settling_time_s judged on F_true (2% band of the step, each stepping component)"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
       {M::kContactTorqueOvershootPct, "contact_torque_overshoot_pct", "%", S::kTorque,
-       "torque_overshoot_pct judged on the ground-truth contact torque T_true (physics)"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
       {M::kContactTorqueSteadyStateErrorPct, "contact_torque_steady_state_error_pct", "%", S::kTorque,
-       "torque_steady_state_error_pct judged on T_true: 100 mean|T_true - T_p| / |T_p|"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
       {M::kContactTorqueSettlingTimeS, "contact_torque_settling_time_s", "s", S::kTorque,
-       "torque_settling_time_s judged on T_true (2% band of the step, each stepping component)"},
+       "the step's overshoot, steady-state error and settling judged, with the same windows and "
+       "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
+       "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
+       "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
+       "cannot tell apart (a load on the arm, joint friction)"},
   });
   return kMetrics;
 }

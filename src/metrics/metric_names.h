@@ -1,4 +1,4 @@
-// The registry of metric names (see shared/METRICS.md): every metric has one id, and its name,
+// The registry of metric names (see docs/metrics.md): every metric has one id, and its name,
 // unit and meaning are written once, here; metrics.json and `expect:` use the names.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Positioning metrics of a move: per-axis overshoot and settling of the TCP, joint overshoot, and
-// distance to the planned path (pure math; definitions in shared/METRICS.md).
+// distance to the planned path (pure math; definitions in docs/metrics.md).
 #pragma once
 
 #include <array>

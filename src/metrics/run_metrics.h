@@ -1,5 +1,5 @@
 // The metric observer of a run: it reads each sample's record (common/sample.h) and assembles
-// metrics.json's "metrics" per shared/METRICS.md. Pure math: windows are ranges of controller
+// metrics.json's "metrics" per docs/metrics.md. Pure math: windows are ranges of controller
 // sample indices (an event at time t is snapped once to k = round(t / Ts)); every accumulator is
 // fed the sample index as its time, and durations are converted to seconds (samples * Ts) at the
 // end, so no window depends on accumulated floating-point time.
@@ -85,7 +85,7 @@ class RunMetrics : public SampleObserver {
     long k0 = 0, k_end = 0;
     PositioningAccumulator acc;
   };
-  // One force-torque phase from its first touched sample k0 (per METRICS.md).
+  // One force-torque phase from its first touched sample k0 (per docs/metrics.md).
   struct ForceLog {
     int phase = -1;
     long k0 = -1, k_end = 0;  // first touched sample; the phase's end (exclusive)

@@ -1,4 +1,4 @@
-// Step-response and disturbance metrics over sampled signals, as defined in shared/METRICS.md
+// Step-response and disturbance metrics over sampled signals, as defined in docs/metrics.md
 // (pure math; recomputable from timeseries.csv).
 #pragma once
 
@@ -9,7 +9,7 @@
 namespace ftlab {
 
 /// The steady-state error is the mean over the last 10% of the settled window, and over at least
-/// this many samples at the end of the window (shared/METRICS.md).
+/// this many samples at the end of the window (docs/metrics.md).
 constexpr size_t kSteadyStateMinSamples = 3;
 
 /// Metrics of one regulated signal y(t) whose setpoint steps from y0 to y1 at t0.
@@ -36,7 +36,7 @@ struct DisturbanceMetrics {
   std::optional<double> recovery_interp_s;  ///< the same at the interpolated band crossing
 };
 
-/// band_abs: the recovery band in units of y (METRICS.md: 2% of the load's modulus).
+/// band_abs: the recovery band in units of y (docs/metrics.md: 2% of the load's modulus).
 DisturbanceMetrics AnalyzeDisturbance(const std::vector<double>& t, const std::vector<double>& y,
                                       double y1, double t_load, double t_next, double band_abs);
 

@@ -1,4 +1,4 @@
-// Metrics of a regulated 3-D vector (force or torque) per shared/METRICS.md (pure math).
+// Metrics of a regulated 3-D vector (force or torque) per docs/metrics.md (pure math).
 #pragma once
 
 #include <optional>

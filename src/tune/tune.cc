@@ -15,7 +15,7 @@
 namespace ftlab {
 namespace {
 
-// The criteria, read from metrics.json names (shared/METRICS.md).
+// The criteria, read from metrics.json names (docs/metrics.md).
 constexpr double kMaxOvershootPct = 0.1;   // "no overshoot": within 0.1% of the step
 constexpr double kMaxSpreadPct = 5.0;      // identical dynamics across axes
 constexpr double kMaxSsePct = 0.1;

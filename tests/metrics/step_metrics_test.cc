@@ -16,7 +16,7 @@ TEST(StepMetrics, HandComputedOvershootSettlingAndError) {
   EXPECT_NEAR(*m.overshoot_pct, 10.0, 1e-12);  // (11 - 10) / 10
   // Band 0.2: last sample outside is 10.5 at t = 0.3, so settled from t = 0.4.
   EXPECT_NEAR(*m.settling_time_s, 0.4, 1e-12);
-  // Settled window [0.4, 1.0]: last 10% = [0.94, 1.0] holds one sample, so METRICS.md's "at
+  // Settled window [0.4, 1.0]: last 10% = [0.94, 1.0] holds one sample, so docs/metrics.md's "at
   // least the last 3 samples" takes 0.8, 0.9, 1.0: |e| = 0, 0.1, 0.1 -> mean 0.2 / 3.
   EXPECT_NEAR(*m.steady_state_error_abs, 0.2 / 3, 1e-12);
   EXPECT_NEAR(*m.steady_state_error_pct, 100 * (0.2 / 3) / 10, 1e-12);

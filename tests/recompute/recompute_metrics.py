@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Recomputes every scalar metric of a run from its timeseries.csv and resolved scenario.yaml,
 with code that shares nothing with ftlab's src/metrics: the definitions are those of
-shared/METRICS.md and README's metric tables, written again here in numpy.
+docs/metrics.md and README's metric tables, written again here in numpy.
 
   recompute_metrics.py RUN_DIR...           compare with RUN_DIR/metrics.json; exit 1 on a mismatch
   recompute_metrics.py --ftlab BIN SCENARIO...   run each scenario into a temporary folder first
@@ -228,7 +228,7 @@ def positioning(r, out):
 
 
 def vector_step(r, y, y_p, y0, y1, k0, k_settle_last, k_last, k_L, k_L_end, base):
-    """METRICS.md for a regulated vector (rows are selected by sample index)."""
+    """docs/metrics.md for a regulated vector (rows are selected by sample index)."""
     res = {}
     kk = r.k
     sw = np.nonzero((kk >= k0) & (kk <= k_settle_last))[0]
