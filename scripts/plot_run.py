@@ -219,7 +219,7 @@ def plot_sweep(sweep_dir, out=None):
 
 
 def replace_plots(d, plot):
-    """Plots into a published run folder as ftlab render does (README "Outputs"): under the
+    """Plots into a published run folder as ftlab render does (docs/guide/outputs.md): under the
     folder's lock, into a temporary folder beside plots/, swapped in whole, and the manifest's
     entries for plots/ recomputed."""
     import ctypes

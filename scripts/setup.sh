@@ -20,6 +20,7 @@ packages=(
   python3-yaml                                      # tests: metrics recomputed from the CSV
   pybind11-dev python3-dev python3-pytest           # the Python package and its tests
   slurm-wlm munge                                   # a real single-node Slurm for the sweep test
+  mkdocs mkdocs-material                            # the manual (docs/, built --strict by the tests)
 )
 
 missing=()

@@ -134,3 +134,12 @@ else()
 endif()
 set_tests_properties(hostile_tests PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE ENVIRONMENT
   "FTLAB_BINARY=$<TARGET_FILE:ftlab>;FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_LAW_PATH=${CMAKE_BINARY_DIR}/laws;FTLAB_STOP_S=${FTLAB_STOP_S}")
+
+# The manual: the generated reference is current and covers every key, metric and command; the
+# site builds with mkdocs --strict (Debian's mkdocs + mkdocs-material, from scripts/setup.sh).
+add_test(NAME docs_reference
+         COMMAND ${FTLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_reference PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "FTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};FTLAB_BUILD_DIR=${CMAKE_BINARY_DIR}")
+add_dependencies(lib_tests ftlab_reference)

@@ -1,6 +1,6 @@
 """ftlab: a robot force-torque testbed on MuJoCo, from Python.
 
-The same runs, metrics and files as the ``ftlab`` command line (README: "Python")::
+The same runs, metrics and files as the ``ftlab`` command line (docs/guide/python.md)::
 
     import ftlab
     r = ftlab.run("scenarios/fig4_force.yaml", set={"phases.0.force.magnitude": 15})

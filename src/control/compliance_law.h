@@ -28,7 +28,7 @@
 namespace ftlab {
 
 /// The baseline's parameters (the defaults are the ones `ftlab tune` found on follow_line; see
-/// the README, "Baseline: compliance control").
+/// docs/guide/baseline.md).
 struct ComplianceParams {
   double force_kp = 7.0;               ///< K_pF: virtual wrench per newton of force error
   double force_ki = 59.4;              ///< K_iF, 1/s

@@ -105,14 +105,14 @@ inline PidGains IntegralGains(double ki) {
 /// Gains of the 3-D force and torque regulators (the same PID on each axis: identical dynamics
 /// along X, Y, Z). Output U = ff * setpoint + PID(setpoint - feedback).
 struct FtRegulatorGains {
-  /// ki = 800 1/s on force and torque (README: chosen by the solref sweep); kp = kd = 0.
+  /// ki = 800 1/s on force and torque (docs/guide/force-torque.md: chosen by the solref sweep); kp = kd = 0.
   PidGains force = IntegralGains(800.0);   ///< on the force error (N -> N)
   PidGains torque = IntegralGains(800.0);  ///< on the torque error (N*m -> N*m)
   bool feedforward = true;     ///< add the setpoint itself (J^T F_p alone settles in the contact)
   /// s: time constant tau_c of the environment's response to a commanded wrench, modelled as
   /// 1/(tau_c s + 1)^2 (MuJoCo's critically damped soft constraint, solref = (tau_c, 1)).
   /// 0: no model (plain eq. 13: PID on F_p - F_r, feed-forward F_p). Default: identified on
-  /// arm6 (README: a J^T force step's response ~ 1/(tau s + 1)^2, tau ~ 3 ms for solref 2..20 ms).
+  /// arm6 (docs/guide/force-torque.md: a J^T force step's response ~ 1/(tau s + 1)^2, tau ~ 3 ms for solref 2..20 ms).
   double reference_time_constant = 0.003;
   /// s: desired response tau_d. The setpoint goes through 1/(tau_d s + 1)^2 giving F_d, and the
   /// feed-forward inverts the environment: u = F_d + 2 tau_c dF_d + tau_c^2 ddF_d, so the wrench

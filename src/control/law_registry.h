@@ -26,7 +26,7 @@ struct LawParam {
   double def = 0.0;     ///< default
   double min = 0.0;     ///< allowed range, closed
   double max = 1e300;
-  std::string meaning;  ///< one line, for the README of the law
+  std::string meaning;  ///< one line, for the reference of the law
 };
 
 /// Parameter values by name, each validated against its LawParam.

@@ -15,7 +15,7 @@
 //    by the pre-filter's lag (about tau/5). The force axis and the tool turn with the estimate,
 //    and the tool's angular acceleration shows in the sensed force (m a of the tool's mass beyond
 //    the quasi-static compensation), which closes a loop through the estimate: tau keeps that
-//    loop slow (README: tau <= 0.05 s diverges on the dome at 2 cm/s).
+//    loop slow (docs/guide/motion.md: tau <= 0.05 s diverges on the dome at 2 cm/s).
 // While the tool sticks or is slow the friction may point anywhere in the tangent plane (static
 // friction hides the normal), so the estimate then holds.
 #pragma once

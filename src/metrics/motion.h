@@ -1,5 +1,5 @@
-// Metrics of force control with motion (a force phase's `motion:`), defined in the README's
-// Metrics section in the style of docs/metrics.md: the force along its axis at cruise speed,
+// Metrics of force control with motion (a force phase's `motion:`), in the style of
+// docs/metrics.md (listed in docs/reference/metrics.md): the force along its axis at cruise speed,
 // the path error in the surface, the orientation error, time out of contact and the friction.
 // Pure math: it reads the samples' records.
 #pragma once

@@ -1,5 +1,5 @@
 // The Python binding `ftlab._ftlab` (pybind11): a thin front end over the library, like the CLI.
-// The package python/ftlab/__init__.py wraps it into the documented API (README: "Python").
+// The package python/ftlab/__init__.py wraps it into the documented API (docs/guide/python.md).
 // The GIL is released around every simulation loop; a Python control law takes it for each of
 // its calls only, so runs on several threads (ftlab.sweep) share the cores.
 #include <fcntl.h>

@@ -870,7 +870,7 @@ std::vector<Bound> ReadBounds(MapReader& parent, const std::string& key) {
         if (EditDistance(metric, m.name) < best) best = EditDistance(metric, m.name), hint = m.name;
       }
       e.Fail(metric, "unknown metric" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +
-                         " (README lists the metrics)");
+                         " (docs/reference/metrics.md lists them)");
     }
     MapReader b = e.Map(metric);
     Bound bound;

@@ -18,7 +18,7 @@ struct ColumnGroup {
   void (*get)(const Sample& s, double* out);
 };
 
-/// The column table of timeseries.csv, in order (README: "Time series").
+/// The column table of timeseries.csv, in order (docs/guide/outputs.md).
 const std::vector<ColumnGroup>& LogColumnGroups();
 /// The table expanded to CSV columns.
 std::vector<Column> LogColumns();

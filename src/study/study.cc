@@ -129,7 +129,7 @@ std::vector<std::string> MetricList(MapReader& r, const std::string& key) {
   const std::vector<std::string> names = r.StringList(key, std::nullopt);
   if (names.empty()) r.Fail(key, "expected at least one metric");
   for (const auto& n : names) {
-    if (!IsKnownMetric(n)) r.Fail(key, "unknown metric '" + n + "' (README lists the metrics)");
+    if (!IsKnownMetric(n)) r.Fail(key, "unknown metric '" + n + "' (docs/reference/metrics.md lists them)");
   }
   return names;
 }
@@ -653,7 +653,7 @@ std::string StudyReport(const Study& study, const StudyRows& rows, bool with_fig
   }
   md << total << " variants in " << study.operations.size() << " operations; " << failed
      << " of them failed to run (listed under their claim). Every value is a metric of "
-     << "metrics.json (README, Metrics); `contact_*` metrics judge the ground-truth contact "
+     << "metrics.json (docs/reference/metrics.md); `contact_*` metrics judge the ground-truth contact "
      << "wrench from the physics, the others the regulated feedback. The full table is "
      << "study.csv.\n\n";
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Recomputes every scalar metric of a run from its timeseries.csv and resolved scenario.yaml,
 with code that shares nothing with ftlab's src/metrics: the definitions are those of
-docs/metrics.md and README's metric tables, written again here in numpy.
+docs/metrics.md and the metric reference, written again here in numpy.
 
   recompute_metrics.py RUN_DIR...           compare with RUN_DIR/metrics.json; exit 1 on a mismatch
   recompute_metrics.py --ftlab BIN SCENARIO...   run each scenario into a temporary folder first
@@ -375,7 +375,7 @@ def force_phases(r, scen, out):
 
 
 def motion(r, out):
-    """Force control with motion (README, Metrics): rows of a force phase with a path program."""
+    """Force control with motion (docs/metrics.md): rows of a force phase with a path program."""
     c = r.c
     names = ["motion_force_error_rms_pct", "motion_force_error_max_pct", "motion_path_error_max_m",
              "motion_path_error_rms_m", "motion_orientation_error_max_rad", "motion_contact_lost_s",
@@ -426,7 +426,7 @@ def motion(r, out):
 
 
 def screw(r, out):
-    """Screwing (README, Metrics): rows of a force phase with a counted hinge."""
+    """Screwing (docs/metrics.md): rows of a force phase with a counted hinge."""
     c = r.c
     names = ["screw_turns", "screw_torque_error_rms_pct", "screw_torque_error_max_pct",
              "screw_force_error_rms_pct"]
@@ -451,7 +451,7 @@ def screw(r, out):
 
 
 def lift_off(r, out):
-    """Leaving the surface (README, Metrics): from the first row with lift_off > 0, over the rows
+    """Leaving the surface (docs/metrics.md): from the first row with lift_off > 0, over the rows
     of force phases."""
     c = r.c
     for n in ["lift_off_release_time_s", "lift_off_slip_max_m", "lift_off_clearance_m"]:
