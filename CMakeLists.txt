@@ -113,9 +113,15 @@ target_include_directories(ftlab_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_render PUBLIC ftlab_lib PkgConfig::OSMESA Threads::Threads)
 target_compile_options(ftlab_render PRIVATE -Wall -Wextra)
 
-add_executable(ftlab src/app/main.cc)
+# The CLI: main.cc dispatches to one file per command.
+add_executable(ftlab src/app/main.cc src/app/cli_util.cc src/app/run_command.cc
+               src/app/render_command.cc src/app/validate_command.cc src/app/orient_command.cc
+               src/app/ik_command.cc src/app/check_command.cc src/app/sweep_command.cc
+               src/app/study_command.cc src/app/tune_command.cc)
+target_include_directories(ftlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab PRIVATE ftlab_lib ftlab_render CLI11::CLI11)
-target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                         FTLAB_VERSION="${PROJECT_VERSION}")
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
 
 # The declarations behind the manual's reference (scripts/make_reference.py).

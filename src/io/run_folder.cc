@@ -319,6 +319,25 @@ RunFolderTransaction::~RunFolderTransaction() {
   if (!staging_.empty()) RemoveAll(staging_);  // only the new set's files: never published
 }
 
+// Swaps folders `a` and `b` in one rename; on a file system without the exchange (NFS), in two,
+// the old set kept until the new one is in place. IoError if neither works.
+static void ExchangeFolders(const std::string& a, const std::string& b) {
+  if (renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0) return;
+  if (errno != EINVAL && errno != ENOSYS) {
+    throw IoError(b + ": cannot publish: " + std::strerror(errno));
+  }
+  const std::string old = a + ".old";
+  if (std::rename(b.c_str(), old.c_str()) != 0) {
+    throw IoError(b + ": cannot publish: " + std::strerror(errno));
+  }
+  if (std::rename(a.c_str(), b.c_str()) != 0) {
+    const int err = errno;
+    std::rename(old.c_str(), b.c_str());
+    throw IoError(b + ": cannot publish: " + std::strerror(err));
+  }
+  std::rename(old.c_str(), a.c_str());
+}
+
 void RunFolderTransaction::Publish(nlohmann::json info, const std::vector<std::string>& keep) {
   if (published_) throw IoError(dir_ + ": published twice");
   info["format"] = "ftlab-manifest/1";
@@ -354,23 +373,7 @@ void RunFolderTransaction::Publish(nlohmann::json info, const std::vector<std::s
         throw IoError(dir_ + "/" + name + ": cannot carry it over: " + std::strerror(errno));
       }
     }
-    if (renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
-      if (errno != EINVAL && errno != ENOSYS) {
-        throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
-      }
-      // A file system without the exchange (NFS): two renames; the old set is kept until the
-      // new one is in place.
-      const std::string old = staging_ + ".old";
-      if (std::rename(dir_.c_str(), old.c_str()) != 0) {
-        throw IoError(dir_ + ": cannot publish: " + std::strerror(errno));
-      }
-      if (std::rename(staging_.c_str(), dir_.c_str()) != 0) {
-        const int err = errno;
-        std::rename(old.c_str(), dir_.c_str());
-        throw IoError(dir_ + ": cannot publish: " + std::strerror(err));
-      }
-      std::rename(old.c_str(), staging_.c_str());
-    }
+    ExchangeFolders(staging_, dir_);
     published_ = true;
     // staging_ holds the old set now: remove only what ftlab made; anything that appeared
     // meanwhile goes back beside the new set, or stays where it is, named in a warning.

@@ -1,5 +1,6 @@
 #include "metrics/metric_names.h"
 
+#include <iterator>
 #include <stdexcept>
 
 namespace ftlab {
@@ -56,10 +57,8 @@ std::vector<MetricInfo> CheckedInOrder(std::vector<MetricInfo> table) {
   return table;
 }
 
-}  // namespace
-
-const std::vector<MetricInfo>& KnownMetrics() {
-  static const std::vector<MetricInfo> kMetrics = CheckedInOrder({
+// The table: one entry per MetricId, in its order.
+const MetricInfo kMetricTable[] = {
       {M::kJointErrorMaxRad, "joint_error_max_rad", "rad", S::kPosition,
        "max over time and joints of |q_ref − q|, over the samples of phases with a joint "
        "reference (joint_pd, move, hold; `null` if none)"},
@@ -275,7 +274,13 @@ const std::vector<MetricInfo>& KnownMetrics() {
        "F_r (T_r): physics as the referee. With sensor feedback they differ from the `force_…` "
        "ones by the sensor's noise and filter; with computed feedback by what the joint torques "
        "cannot tell apart (a load on the arm, joint friction)"},
-  });
+};
+
+}  // namespace
+
+const std::vector<MetricInfo>& KnownMetrics() {
+  static const std::vector<MetricInfo> kMetrics =
+      CheckedInOrder({std::begin(kMetricTable), std::end(kMetricTable)});
   return kMetrics;
 }
 

@@ -94,7 +94,8 @@ std::vector<KeySpec> With(std::vector<KeySpec> keys, const std::vector<KeySpec>&
   return keys;
 }
 
-std::vector<SectionSpec> Phases() {
+// A phase and its keys per controller.
+std::vector<SectionSpec> PhaseKinds() {
   std::vector<SectionSpec> s;
   const auto target = [] {
     return std::vector<KeySpec>{
@@ -136,6 +137,12 @@ std::vector<SectionSpec> Phases() {
              K("screw", T::kMap, "", "screwing: turn the tool about the torque axis"),
              K("lift_off", T::kMap, "", "leave the surface at the phase's end"),
              K("approach", T::kMap, "", "start in free space and approach the surface")})});
+  return s;
+}
+
+// The maps inside a phase.
+std::vector<SectionSpec> Phases() {
+  std::vector<SectionSpec> s = PhaseKinds();
   AddPose(&s, "phases[].target_pose");
   s.push_back(
       {"phases[].law", "", "a users' law from a library (or one the embedding program registered)",
@@ -257,6 +264,42 @@ std::vector<SectionSpec> Plant() {
   };
 }
 
+// The drives and the FT sensor.
+std::vector<SectionSpec> Hardware() {
+  std::vector<SectionSpec> s;
+  s.push_back(
+      {"drives", "", "the joint drives",
+       {K("model", T::kString, "", "`ideal` (τ = τ*) or `dc_motor` (PI current loops)"),
+        K("motors", T::kString, "", "motor preset: size-3 on joints 1-3, size-1 on 4-6"),
+        K("current_bandwidth", T::kNumber, "rad/s", "PI current loop bandwidth"),
+        K("current_loop_period", T::kNumber, "s", "PI current loop sample time"),
+        K("resistance", T::kNumbers, "Ω", "per joint (6)"),
+        K("inductance", T::kNumbers, "H", "per joint (6)"),
+        K("torque_constant", T::kNumbers, "N·m/A", "per joint (6)"),
+        K("back_emf", T::kNumbers, "V·s/rad", "per joint (6)"),
+        K("gear_ratio", T::kNumbers, "", "per joint (6)"),
+        K("rotor_inertia", T::kNumbers, "kg·m²", "per joint (6); J_m·N² must match the armature"),
+        K("voltage_max", T::kNumbers, "V", "per joint (6)"),
+        K("current_max", T::kNumbers, "A", "per joint (6)")}});
+  s.push_back(
+      {"sensor", "", "the FT sensor's errors and limits (in the sensor frame)",
+       {K("force_bias", T::kNumbers, "N", "constant bias (3)"),
+        K("torque_bias", T::kNumbers, "N·m", "constant bias (3)"),
+        K("force_noise", T::kNumber, "N", "white Gaussian noise, standard deviation"),
+        K("torque_noise", T::kNumber, "N·m", "white Gaussian noise, standard deviation"),
+        K("filter_time_constant", T::kNumber, "s", "first-order low-pass"),
+        K("sample_time", T::kNumber, "s", "sample-and-hold (0 = every controller sample)"),
+        K("seed", T::kInteger, "", "the noise's seed"),
+        K("force_range", T::kNumber, "N", "per axis: beyond it the run stops (exit 3); 0 = no check"),
+        K("torque_range", T::kNumber, "N·m", "per axis: beyond it the run stops; 0 = no check"),
+        K("force_drift", T::kNumbers, "N/s", "a bias growing linearly with time (3)"),
+        K("torque_drift", T::kNumbers, "N·m/s", "a bias growing linearly with time (3)"),
+        K("scale_error_pct", T::kNumber, "%", "gain error of every axis"),
+        K("misalignment_deg", T::kNumbers, "deg",
+          "rotation vector of the sensing axes against the mounting frame (3, at most 30°)")}});
+  return s;
+}
+
 std::vector<SectionSpec> Rest() {
   std::vector<SectionSpec> s;
   s.push_back(
@@ -290,36 +333,7 @@ std::vector<SectionSpec> Rest() {
         K("relative_to", T::kString, "", "`run` or `touch`: `start` counts from the first touch"),
         K("duration", T::kNumber, "s", "how long it acts (default to the end)"),
         K("rise_time", T::kNumber, "s", "linear ramp up and down; 0 = a step")}});
-  s.push_back(
-      {"drives", "", "the joint drives",
-       {K("model", T::kString, "", "`ideal` (τ = τ*) or `dc_motor` (PI current loops)"),
-        K("motors", T::kString, "", "motor preset: size-3 on joints 1-3, size-1 on 4-6"),
-        K("current_bandwidth", T::kNumber, "rad/s", "PI current loop bandwidth"),
-        K("current_loop_period", T::kNumber, "s", "PI current loop sample time"),
-        K("resistance", T::kNumbers, "Ω", "per joint (6)"),
-        K("inductance", T::kNumbers, "H", "per joint (6)"),
-        K("torque_constant", T::kNumbers, "N·m/A", "per joint (6)"),
-        K("back_emf", T::kNumbers, "V·s/rad", "per joint (6)"),
-        K("gear_ratio", T::kNumbers, "", "per joint (6)"),
-        K("rotor_inertia", T::kNumbers, "kg·m²", "per joint (6); J_m·N² must match the armature"),
-        K("voltage_max", T::kNumbers, "V", "per joint (6)"),
-        K("current_max", T::kNumbers, "A", "per joint (6)")}});
-  s.push_back(
-      {"sensor", "", "the FT sensor's errors and limits (in the sensor frame)",
-       {K("force_bias", T::kNumbers, "N", "constant bias (3)"),
-        K("torque_bias", T::kNumbers, "N·m", "constant bias (3)"),
-        K("force_noise", T::kNumber, "N", "white Gaussian noise, standard deviation"),
-        K("torque_noise", T::kNumber, "N·m", "white Gaussian noise, standard deviation"),
-        K("filter_time_constant", T::kNumber, "s", "first-order low-pass"),
-        K("sample_time", T::kNumber, "s", "sample-and-hold (0 = every controller sample)"),
-        K("seed", T::kInteger, "", "the noise's seed"),
-        K("force_range", T::kNumber, "N", "per axis: beyond it the run stops (exit 3); 0 = no check"),
-        K("torque_range", T::kNumber, "N·m", "per axis: beyond it the run stops; 0 = no check"),
-        K("force_drift", T::kNumbers, "N/s", "a bias growing linearly with time (3)"),
-        K("torque_drift", T::kNumbers, "N·m/s", "a bias growing linearly with time (3)"),
-        K("scale_error_pct", T::kNumber, "%", "gain error of every axis"),
-        K("misalignment_deg", T::kNumbers, "deg",
-          "rotation vector of the sensing axes against the mounting frame (3, at most 30°)")}});
+  for (SectionSpec& h : Hardware()) s.push_back(std::move(h));
   for (SectionSpec& p : Plant()) s.push_back(std::move(p));
   s.push_back(
       {"environment", "", "contact and friction given to every geom (default: the MJCF's)",

@@ -1,0 +1,79 @@
+// Inverse kinematics of a TCP pose (ftlab ik).
+#include "app/cli.h"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/types.h"
+#include "ik/ik_json.h"
+#include "ik/ik_solver.h"
+#include "model/arm_model.h"
+#include "orientation/rotation.h"
+
+namespace ftlab::cli {
+namespace {
+
+struct IkCli {
+  explicit IkCli(Shared& s) : degrees(s.degrees), extrinsic(s.extrinsic) {}
+  bool& degrees;
+  bool& extrinsic;
+  std::string ik_model, ik_site, ik_mode = "analytic", ik_residual;
+  std::vector<double> ik_pos, ik_seed;
+  std::vector<std::string> ik_orient;
+  double ik_budget_ms = 50.0;
+
+  int Run() {
+    ftlab::ArmNames names;
+    names.mjcf = ik_model;
+    names.tcp_site = ik_site;
+    const ftlab::ArmModel arm = ftlab::ArmModel::Load(names);
+    const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(ik_orient[0], extrinsic);
+    std::vector<double> values;
+    for (size_t i = 1; i < ik_orient.size(); ++i) values.push_back(ParseNumber(ik_orient[i]));
+    ftlab::IkTarget target;
+    target.p_BT = ftlab::Vec3(ik_pos[0], ik_pos[1], ik_pos[2]);
+    target.R_BT = ftlab::FormToMatrix(f, values, degrees);
+    ftlab::IkOptions options;
+    options.derivatives = ftlab::ParseIkDerivatives(ik_mode);
+    options.form = ik_residual.empty() ? ftlab::DefaultIkResidualForm(f)
+                                       : ftlab::ParseIkResidualForm(ik_residual);
+    options.time_budget_s = ik_budget_ms * 1e-3;
+    ftlab::Vec6 seed;
+    for (size_t i = 0; i < ik_seed.size(); ++i) seed[i] = ik_seed[i] * (degrees ? M_PI / 180 : 1);
+    ftlab::IkSolver solver(arm);
+    const ftlab::IkResult r = solver.Solve(target, ik_seed.empty() ? nullptr : &seed, options);
+    std::printf("%s\n", ftlab::IkResultJson(r, arm, options).dump(2).c_str());
+    std::fflush(stdout);
+    if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
+    return r.converged ? 0 : 1;
+  }
+};
+
+}  // namespace
+
+Command AddIkCommand(CLI::App& app, Shared& shared) {
+  auto c = std::make_shared<IkCli>(shared);
+  CLI::App* ik = app.add_subcommand("ik", "Solve inverse kinematics for a TCP pose (JSON)");
+  ik->add_option("--model", c->ik_model, "MJCF file")->required();
+  ik->add_option("--site", c->ik_site, "TCP site name")->required();
+  ik->add_option("--pos", c->ik_pos, "Target position X Y Z in the base frame (m)")
+      ->expected(3)->required()
+      ->check(kFinite);
+  ik->add_option("--orient", c->ik_orient, "FORM VALUES...: target orientation (" + FormNames() + ")")
+      ->expected(2, 10)->required()->allow_extra_args(false)->type_name("FORM V1 [V2..V9]");
+  ik->add_flag("--deg", shared.degrees, "Angles (orientation and --seed) in degrees");
+  ik->add_flag("--extrinsic", shared.extrinsic, "euler-/cardan- sequences about fixed axes");
+  ik->add_option("--seed", c->ik_seed, "Initial joint positions q1..q6")->expected(6)->check(kFinite);
+  ik->add_option("--mode", c->ik_mode, "jacobian-free | analytic")
+      ->check(CLI::IsMember({"jacobian-free", "analytic"}));
+  ik->add_option("--residual", c->ik_residual,
+                 "oa | axis-angle | rpy | rotvec (default: follows the --orient form)")
+      ->check(CLI::IsMember({"oa", "axis-angle", "rpy", "rotvec"}));
+  ik->add_option("--budget-ms", c->ik_budget_ms, "Time budget for restarts (ms)")
+      ->check(kPositive);
+  return {ik, [c] { return c->Run(); }};
+}
+
+}  // namespace ftlab::cli
