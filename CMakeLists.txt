@@ -72,9 +72,13 @@ add_library(ftlab_lib STATIC
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
   src/scenario/yaml_reader.cc
+  src/scenario/overrides.cc
   src/scenario/key_spec.cc
   src/scenario/scenario_keys.cc
   src/scenario/scenario.cc
+  src/scenario/read_pose.cc
+  src/scenario/read_phase.cc
+  src/scenario/read_plant.cc
   src/scenario/run_plan.cc
   src/scenario/law_library.cc
   src/model/mujoco_errors.cc
@@ -92,6 +96,7 @@ add_library(ftlab_lib STATIC
   src/sim/timeseries_log.cc
   src/sim/runner.cc
   src/sim/batch.cc
+  src/sim/isolation.cc
   src/common/interrupt.cc
   src/tune/tune.cc
   src/study/study.cc

@@ -52,7 +52,8 @@ def test_the_reference_is_what_the_code_gives_now():
 
 
 def test_every_key_a_scenario_reader_reads_is_in_the_reference():
-    code = read_keys(["src/scenario/scenario.cc"])
+    code = read_keys(["src/scenario/scenario.cc", "src/scenario/read_pose.cc",
+                      "src/scenario/read_phase.cc", "src/scenario/read_plant.cc"])
     # The degrees twins are read as key + "_deg".
     code |= {k + "_deg" for k in ("q", "target_q", "seed")}
     documented = documented_keys(page("scenario.md"))

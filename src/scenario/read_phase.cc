@@ -1,0 +1,358 @@
+// The phases of a scenario: each controller's keys, force-torque setpoints, gains, motion,
+// screwing, lift-off and approach, and a users' law.
+#include "scenario/readers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "scenario/law_library.h"
+
+namespace ftlab::read {
+namespace {
+
+namespace fs = std::filesystem;
+
+}  // namespace
+
+PositionGains ReadPositionGains(MapReader& r) {
+  PositionGains g;
+  MapReader m = r.Map("gains", true);
+  g.bandwidth = m.Number("bandwidth", g.bandwidth, Range::Positive());
+  g.derivative_filter = m.Number("derivative_filter", g.derivative_filter, Range::NonNegative());
+  g.inertia_compensation = m.Bool("inertia_compensation", g.inertia_compensation);
+  m.Done();
+  return g;
+}
+
+MovePhase ReadMove(MapReader& r) {
+  MovePhase p;
+  p.path = r.String("path", "cartesian", {"cartesian", "joint"}) == "joint" ? MovePhase::Path::kJoint
+                                                                             : MovePhase::Path::kCartesian;
+  p.profile = Profile::ParseKind(r.String("profile", "quintic", {"quintic", "trapezoidal"}));
+  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
+  if (r.Has("target_pose")) {
+    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
+    MapReader pose = r.Map("target_pose");
+    p.target_pose = ReadPose(pose);
+  } else if (!p.target_q) {
+    r.Fail("target_pose", "missing; a move needs target_pose or target_q / target_q_deg");
+  }
+  p.approach_distance = r.Number("approach_distance", 0.0, Range::Closed(0.0, 1.0));
+  if (p.approach_distance > 0 && !p.target_pose) {
+    r.Fail("approach_distance", "needs a target_pose (the approach axis is the pose's a axis)");
+  }
+  {
+    MapReader l = r.Map("limits", true);
+    MoveLimits& m = p.limits;
+    m.linear_velocity = l.Number("linear_velocity", m.linear_velocity, Range::Positive());
+    m.linear_acceleration = l.Number("linear_acceleration", m.linear_acceleration, Range::Positive());
+    m.angular_velocity = l.Number("angular_velocity", m.angular_velocity, Range::Positive());
+    m.angular_acceleration = l.Number("angular_acceleration", m.angular_acceleration, Range::Positive());
+    m.joint_velocity = l.Vector("joint_velocity", 6, Eigen::VectorXd(m.joint_velocity), Range::Positive());
+    m.joint_acceleration =
+        l.Vector("joint_acceleration", 6, Eigen::VectorXd(m.joint_acceleration), Range::Positive());
+    l.Done();
+  }
+  p.gains = ReadPositionGains(r);
+  return p;
+}
+
+PidGains ReadPid(MapReader& r, const std::string& key, const PidGains& def, double ts) {
+  MapReader m = r.Map(key, true);
+  PidGains g = def;
+  g.kp = m.Number("kp", def.kp, Range::NonNegative());
+  g.ki = m.Number("ki", def.ki, Range::NonNegative());
+  g.kd = m.Number("kd", def.kd, Range::NonNegative());
+  g.tf = m.Number("tf", def.tf, Range::NonNegative());
+  g.ts = ts;
+  m.Done();
+  return g;
+}
+
+// motion: {path: [{line: [dx, dy, dz]} | {arc: {center: [..], angle: deg}}, ...], speed,
+// acceleration, start_after, orientation: hold | turn}. The path lies in the plane normal to the
+// force direction (both in the force's frame).
+MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
+  MapReader m = r.Map("motion");
+  MotionSpec mo;
+  if (!(force.magnitude > 0)) r.Fail("motion", "needs a force setpoint (the motion is normal to it)");
+  const Vec3 n = force.direction;
+  std::vector<MapReader> segs = m.MapList("path", true);
+  if (segs.empty()) m.Fail("path", "expected at least one segment ({line: [dx, dy, dz]} or {arc: ...})");
+  for (size_t i = 0; i < segs.size(); ++i) {
+    MapReader& s = segs[i];
+    PathSegment seg;
+    if (s.Has("line") == s.Has("arc")) {
+      s.Fail(s.Has("line") ? "arc" : "line", "expected exactly one of line: [dx, dy, dz] or arc: {center, angle}");
+    }
+    if (s.Has("line")) {
+      seg.kind = PathSegment::Kind::kLine;
+      seg.offset = Vec3(s.Vector("line", 3, std::nullopt, Range::Closed(-5, 5)));
+      if (seg.offset.norm() < 1e-9) s.Fail("line", "expected a non-zero offset (m)");
+      if (std::abs(seg.offset.dot(n)) > 1e-6) {
+        s.Fail("line", "has a component of " + std::to_string(seg.offset.dot(n)) +
+                           " m along the force direction; a path lies in the plane normal to it");
+      }
+    } else {
+      MapReader a = s.Map("arc");
+      seg.kind = PathSegment::Kind::kArc;
+      seg.center = Vec3(a.Vector("center", 3, std::nullopt, Range::Closed(-5, 5)));
+      if (seg.center.norm() < 1e-9) a.Fail("center", "expected a non-zero offset of the centre (m)");
+      if (std::abs(seg.center.dot(n)) > 1e-6) {
+        a.Fail("center", "is off the plane normal to the force direction by " +
+                             std::to_string(seg.center.dot(n)) + " m");
+      }
+      // Right-handed about the surface's outward normal (-force direction): counter-clockwise
+      // seen from outside the surface.
+      seg.angle = a.Number("angle", std::nullopt, Range::Closed(-3600, 3600)) * M_PI / 180.0;
+      if (seg.angle == 0) a.Fail("angle", "expected a non-zero angle (deg)");
+      a.Done();
+    }
+    s.Done();
+    mo.path.push_back(seg);
+  }
+  mo.speed = m.Number("speed", mo.speed, Range{0.0, 1.0, true});
+  mo.acceleration = m.Number("acceleration", mo.acceleration, Range{0.0, 100.0, true});
+  mo.start_after = m.Number("start_after", mo.start_after, Range::Closed(0, 1e4));
+  mo.turn_with_path = m.String("orientation", "hold", {"hold", "turn"}) == "turn";
+  mo.sensed_surface = m.String("surface", "plane", {"plane", "sensed"}) == "sensed";
+  mo.normal.time_constant =
+      m.Number("normal_time_constant", mo.normal.time_constant, Range{0.0, 10.0, true});
+  if (mo.sensed_surface && (mo.path.size() != 1 || mo.path[0].kind != PathSegment::Kind::kLine)) {
+    m.Fail("path", "with surface: sensed expected one line segment (it is followed in the plane of "
+                   "its direction and the touch's normal)");
+  }
+  const double length = PathProgram(Vec3::Zero(), -n, mo.path, mo.speed, mo.acceleration).length();
+  std::vector<MapReader> steps = m.MapList("force_program", false);
+  for (MapReader& st : steps) {
+    MotionSpec::ForceStep fs;
+    fs.at = st.Number("at", std::nullopt, Range::Closed(0, 1e3));
+    if (fs.at > length + 1e-9) {
+      st.Fail("at", "is beyond the path's length " + FormatNumber(length) + " m (expected 0 .. length)");
+    }
+    if (!mo.force_program.empty() && !(fs.at > mo.force_program.back().at)) {
+      st.Fail("at", "expected an arclength beyond the previous step's " +
+                        FormatNumber(mo.force_program.back().at) + " m (steps in increasing order)");
+    }
+    fs.magnitude = st.Number("magnitude", std::nullopt, Range{0.0, 1e4, true});
+    fs.ramp_time = st.Number("ramp_time", force.ramp_time, Range::NonNegative());
+    st.Done();
+    mo.force_program.push_back(fs);
+  }
+  m.Done();
+  return mo;
+}
+
+// lift_off: {after, ramp_time, speed, distance}: a force phase leaves the surface at its end.
+LiftOffSpec ReadLiftOff(MapReader& r, const ForceTorquePhase& p) {
+  MapReader m = r.Map("lift_off");
+  LiftOffSpec lo;
+  if (!(p.force.magnitude > 0)) r.Fail("lift_off", "needs a force setpoint (it retracts against it)");
+  if (p.screw) r.Fail("lift_off", "cannot follow screw: (the fixture's weld holds the tool)");
+  lo.after = m.Number("after", lo.after, Range::Closed(0, 1e4));
+  lo.ramp_time = m.Number("ramp_time", lo.ramp_time, Range::Closed(0, 100));
+  lo.speed = m.Number("speed", lo.speed, Range{0.0, 1.0, true});
+  lo.distance = m.Number("distance", lo.distance, Range{0.0, 1.0, true});
+  m.Done();
+  return lo;
+}
+
+// screw: {angle: deg, joint: the counted hinge}: a torque phase without motion.
+ScrewSpec ReadScrew(MapReader& r, const ForceTorquePhase& p) {
+  MapReader sc = r.Map("screw");
+  ScrewSpec screw;
+  if (!(p.torque.magnitude > 0)) r.Fail("screw", "needs a torque setpoint (it turns about it)");
+  screw.angle = sc.Number("angle", 360.0, Range{0.0, 3600.0, true}) * M_PI / 180.0;
+  screw.joint = sc.String("joint", std::nullopt);
+  sc.Done();
+  if (p.motion) r.Fail("screw", "cannot be combined with motion:");
+  return screw;
+}
+
+ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
+  ForceTorquePhase p;
+  p.force = ReadSetpoint(r, "force");
+  p.torque = ReadSetpoint(r, "torque");
+  p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
+  {
+    MapReader g = r.Map("gains", true);
+    const FtLawParams def;  // the defaults live in the law's parameter struct, once
+    FtLawParams& law = p.law;
+    law.gains.force = ReadPid(g, "force", def.gains.force, ts);
+    law.gains.torque = ReadPid(g, "torque", def.gains.torque, ts);
+    law.gains.feedforward = g.Bool("feedforward", def.gains.feedforward);
+    law.gains.reference_time_constant = g.Number(
+        "reference_time_constant", def.gains.reference_time_constant, Range::NonNegative());
+    law.gains.response_time_constant = g.Number(
+        "response_time_constant", def.gains.response_time_constant, Range::NonNegative());
+    law.translational_damping =
+        g.Number("translational_damping", def.translational_damping, Range::NonNegative());
+    law.rotational_damping =
+        g.Number("rotational_damping", def.rotational_damping, Range::NonNegative());
+    law.orientation_stiffness =
+        g.Number("orientation_stiffness", def.orientation_stiffness, Range::NonNegative());
+    law.approach_stiffness =
+        g.Number("approach_stiffness", def.approach_stiffness, Range::NonNegative());
+    law.approach_joint_stiffness = g.Number("approach_joint_stiffness", def.approach_joint_stiffness,
+                                            Range::NonNegative());
+    law.path_stiffness = g.Number("path_stiffness", def.path_stiffness, Range::NonNegative());
+    law.path_integral = g.Number("path_integral", def.path_integral, Range::NonNegative());
+    law.inertial_decoupling = g.Bool("inertial_decoupling", def.inertial_decoupling);
+    g.Done();
+  }
+  if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
+  if (r.Has("screw")) p.screw = ReadScrew(r, p);
+  if (r.Has("lift_off")) p.lift_off = ReadLiftOff(r, p);
+  if (r.Has("approach")) {
+    MapReader a = r.Map("approach");
+    p.approach = true;
+    p.approach_speed = a.Number("speed", p.approach_speed, Range::Positive());
+    p.touch_threshold = a.Number("touch_threshold", p.touch_threshold, Range::Positive());
+    p.tare = a.Bool("tare", false);
+    p.regulate_after_touch = a.Has("regulate_after")
+                                 ? a.Number("regulate_after", std::nullopt, Range::NonNegative())
+                                 : -1.0;  // resolved with the reference time constant
+    a.Done();
+    if (p.force.magnitude <= 0) r.Fail("approach", "needs a force setpoint (it moves along it)");
+  }
+  return p;
+}
+
+// law: {name, library, params: {...}}: a users' law from a library, for the phase's task, with
+// every declared parameter read as a number in its range.
+namespace {
+
+thread_local bool t_for_replay = false;  // LoadScenarioForReplay: laws are not loaded
+
+}  // namespace
+
+void SetReadingForReplay(bool on) { t_for_replay = on; }
+
+void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
+  ph->law = l.String("name", std::nullopt);
+  if (t_for_replay) {
+    // A replay needs no law: its library may be gone (the run's states are in the CSV).
+    for (const char* k : {"library", "params", "update_timeout_s"}) {
+      if (l.Has(k)) l.Raw(k);
+    }
+    l.Done();
+    return;
+  }
+  std::string error;
+  UserLaw law;
+  if (!l.Has("library")) {
+    // A law registered by the program embedding ftlab (a Python law).
+    law = FindHostLaw(ph->law, &error);
+    if (!law.factory) l.Fail("name", error);
+  } else {
+    const std::string library = l.String("library", std::nullopt);
+    // A path in the file resolves against the file's folder; one from --set against the
+    // working directory, as every command-line path.
+    const bool from_command_line = l.context().overrides.count(l.KeyPath("library")) > 0 ||
+                                   l.context().overrides.count(l.path()) > 0;
+    const std::string path = FindLawLibrary(library, from_command_line ? "." : scenario_dir);
+    if (path.empty()) {
+      l.Fail("library", "law library '" + library + "' not found (a path, absolute or relative "
+                        "to the scenario's folder, or a name looked up as lib<name>.so in "
+                        "$FTLAB_LAW_PATH and in laws/ beside the ftlab executable)");
+    }
+    law = LoadUserLaw(path, ph->law, &error);
+    if (!law.factory) {
+      l.Fail(error.find("has no law") != std::string::npos ? "name" : "library", error);
+    }
+    // One call of the law (make, reset, update) may take this long before the watchdog stops
+    // the run; generous: the controller period is a millisecond.
+    ph->law_timeout_s = l.Number("update_timeout_s", 5.0, Range{0.0, 3600.0, true});
+  }
+  const auto& tasks = law.factory->tasks;
+  if (std::find(tasks.begin(), tasks.end(), ph->controller) == tasks.end()) {
+    std::string served;
+    for (const std::string& t : tasks) served += (served.empty() ? "" : ", ") + t;
+    l.Fail("name", "law '" + ph->law + "' serves " + served + ", not a '" + ph->controller +
+                       "' phase");
+  }
+  MapReader p = l.Map("params", true);
+  for (const LawParam& lp : law.factory->params) {
+    ph->law_params[lp.name] = p.Number(lp.name, lp.def, Range::Closed(lp.min, lp.max));
+  }
+  p.Done();
+  l.Done();
+  ph->user_law = std::make_shared<const UserLaw>(std::move(law));
+}
+
+JointPdPhase ReadJointPd(MapReader& r) {
+  JointPdPhase p;
+  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
+  if (r.Has("target_pose")) {
+    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
+    MapReader pose = r.Map("target_pose");
+    p.target_pose = ReadPose(pose);
+  }
+  p.gains.kp = r.Vector("kp", 6, Eigen::VectorXd(p.gains.kp), Range::NonNegative());
+  p.gains.kd = r.Vector("kd", 6, Eigen::VectorXd(p.gains.kd), Range::NonNegative());
+  p.gains.bias_compensation = r.Bool("bias_compensation", p.gains.bias_compensation);
+  return p;
+}
+
+// Entry k of `phases:` (`last`: the final one), starting at *t_phase (advanced by its
+// duration); `resolved` is the whole resolved scenario.
+Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, const Scenario& s,
+                double* t_phase, YAML::Node& resolved) {
+  Phase ph;
+  ph.name = r.String("name", "phase" + std::to_string(k));
+  ph.controller =
+      r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
+  r.SetVariant(ph.controller);  // the task's keys
+  // The control law of the task: its built-in law (control/laws.h), or a users' law from a
+  // library with typed parameters (control/law_registry.h).
+  const std::string& law = BuiltInLawFor(ph.controller);
+  if (r.IsMap("law")) {
+    MapReader l = r.Map("law");
+    ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);
+    // The resolved copy names the library that was loaded, absolutely (as the model).
+    if (ph.user_law && !ph.user_law->library.empty()) {  // (null in a replay)
+      resolved["phases"][k]["law"]["library"] =
+          fs::absolute(ph.user_law->library).lexically_normal().string();
+    }
+  } else {
+    // A name: the task's built-in law, or one of ftlab's factory laws with its defaults.
+    std::vector<std::string> names = {law};
+    for (const std::string& n : BuiltInFactoryLaws(ph.controller)) names.push_back(n);
+    ph.law = r.String("law", law, names);
+    if (ph.law != law) {
+      std::string error;
+      auto u = std::make_shared<UserLaw>(FindHostLaw(ph.law, &error));
+      YAML::Node params(YAML::NodeType::Map);
+      for (const LawParam& lp : u->factory->params) {
+        ph.law_params[lp.name] = lp.def;
+        params[lp.name] = lp.def;
+      }
+      ph.user_law = std::move(u);
+      // The resolved copy states the parameters, as for `law: {name, params}`.
+      resolved["phases"][k]["law"] = YAML::Node(YAML::NodeType::Map);
+      resolved["phases"][k]["law"]["name"] = ph.law;
+      resolved["phases"][k]["law"]["params"] = params;
+    }
+  }
+  ph.start = *t_phase;
+  if (r.Has("duration") || !last) {
+    ph.duration = r.Number("duration", std::nullopt, Range::Positive());
+    *t_phase += *ph.duration;
+    if (*t_phase > s.duration + 1e-12) {
+      r.Fail("duration", "phases end at " + std::to_string(*t_phase) +
+                             " s, after the scenario's duration " + std::to_string(s.duration) +
+                             " s");
+    }
+  }
+  if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
+  if (ph.controller == "move") ph.spec = ReadMove(r);
+  if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
+  if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
+  r.Done();
+  return ph;
+}
+
+}  // namespace ftlab::read

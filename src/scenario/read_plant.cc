@@ -1,0 +1,115 @@
+// The FT sensor's, the imperfect plant's and the drives' sections of a scenario.
+#include "scenario/readers.h"
+
+#include <cmath>
+
+namespace ftlab::read {
+
+FtSensorSpec ReadSensor(MapReader& m) {
+  FtSensorSpec s;
+  s.force_bias = ReadVec3(m, "force_bias", s.force_bias);
+  s.torque_bias = ReadVec3(m, "torque_bias", s.torque_bias);
+  s.force_noise = m.Number("force_noise", 0.0, Range::NonNegative());
+  s.torque_noise = m.Number("torque_noise", 0.0, Range::NonNegative());
+  s.filter_time_constant = m.Number("filter_time_constant", 0.0, Range::NonNegative());
+  s.sample_time = m.Number("sample_time", 0.0, Range::NonNegative());
+  s.seed = static_cast<uint64_t>(m.Integer("seed", 1, Range::Count(0, 2e9)));
+  s.force_range = m.Number("force_range", 500.0, Range::NonNegative());
+  s.torque_range = m.Number("torque_range", 50.0, Range::NonNegative());
+  s.force_drift = ReadVec3(m, "force_drift", s.force_drift);
+  s.torque_drift = ReadVec3(m, "torque_drift", s.torque_drift);
+  s.scale_error_pct = m.Number("scale_error_pct", 0.0, Range::Closed(-50, 50));
+  const Vec3 mis_deg = ReadVec3(m, "misalignment_deg", Vec3::Zero());
+  if (mis_deg.norm() > 30) m.Fail("misalignment_deg", "expected a rotation of at most 30 deg");
+  s.misalignment = mis_deg * (M_PI / 180.0);
+  m.Done();
+  return s;
+}
+
+// plant: how the simulated robot differs from the controller's model (see PlantSpec).
+PlantSpec ReadPlant(MapReader& top) {
+  PlantSpec p;
+  p.separate_model = top.Has("plant");
+  MapReader r = top.Map("plant", true);
+  // A per-joint list of 6, or one number for all six.
+  auto six = [&](MapReader& m, const std::string& key, const Range& range) {
+    if (m.Has(key) && !m.IsMap(key)) {
+      const YAML::Node v = m.Raw(key);
+      if (v.IsScalar()) {
+        double x = 0;
+        try {
+          x = v.as<double>();
+        } catch (const YAML::Exception&) {
+          m.FailAt(key, v, "expected a number or a list of 6 numbers, got '" + v.Scalar() + "'");
+        }
+        if (!std::isfinite(x) || !range.Contains(x)) {
+          m.FailAt(key, v, "expected " + range.Describe() + ", got " + v.Scalar());
+        }
+        return Vec6(Vec6::Constant(x));
+      }
+    }
+    return Vec6(m.Vector(key, 6, Eigen::VectorXd(Vec6::Zero()), range));
+  };
+  {
+    MapReader t = r.Map("tool", true);
+    p.tool_mass_error_pct = t.Number("mass_error_pct", 0.0, Range{-90, 1000});
+    p.tool_inertia_error_pct = t.Number("inertia_error_pct", 0.0, Range{-90, 1000});
+    p.tool_com_offset = ReadVec3(t, "com_offset", Vec3::Zero());
+    if (p.tool_com_offset.norm() > 0.5) t.Fail("com_offset", "expected an offset of at most 0.5 m");
+    t.Done();
+  }
+  p.link_mass_error_pct = six(r, "link_mass_error_pct", Range{-90, 1000});
+  {
+    MapReader f = r.Map("joint_friction", true);
+    p.coulomb_friction = six(f, "coulomb", Range{0, 1000});
+    p.viscous_friction = six(f, "viscous", Range{0, 1000});
+    f.Done();
+  }
+  {
+    MapReader m = r.Map("motor", true);
+    p.torque_constant_error_pct = six(m, "torque_constant_error_pct", Range{-90, 1000});
+    p.resistance_error_pct = six(m, "resistance_error_pct", Range{-90, 1000});
+    m.Done();
+  }
+  {
+    MapReader d = r.Map("delay", true);
+    p.measurement_delay = d.Integer("measurement", 0, Range::Count(0, 100));
+    p.actuation_delay = d.Integer("actuation", 0, Range::Count(0, 100));
+    d.Done();
+  }
+  r.Done();
+  return p;
+}
+
+DriveSpec ReadDrives(MapReader& d) {
+  DriveSpec spec;
+  spec.dc_motor = d.String("model", "ideal", {"ideal", "dc_motor"}) == "dc_motor";
+  spec.current_bandwidth = d.Number("current_bandwidth", spec.current_bandwidth, Range::Positive());
+  spec.current_loop_period =
+      d.Number("current_loop_period", spec.current_loop_period, Range{0.0, 0.01, true});
+  d.String("motors", "ur5e", {"ur5e"});
+  for (int i = 0; i < 6; ++i) spec.motors[i] = i < 3 ? Ur5eSize3Motor() : Ur5eSize1Motor();
+  // Per-joint overrides of the preset, each a list of 6.
+  struct Field {
+    const char* key;
+    double MotorParams::*member;
+  };
+  const Field fields[] = {{"resistance", &MotorParams::resistance},
+                          {"inductance", &MotorParams::inductance},
+                          {"torque_constant", &MotorParams::torque_constant},
+                          {"back_emf", &MotorParams::back_emf},
+                          {"gear_ratio", &MotorParams::gear_ratio},
+                          {"rotor_inertia", &MotorParams::rotor_inertia},
+                          {"voltage_max", &MotorParams::voltage_max},
+                          {"current_max", &MotorParams::current_max}};
+  for (const Field& f : fields) {
+    Eigen::VectorXd preset(6);
+    for (int i = 0; i < 6; ++i) preset[i] = spec.motors[i].*f.member;
+    const Eigen::VectorXd v = d.Vector(f.key, 6, preset, Range::Positive());
+    for (int i = 0; i < 6; ++i) spec.motors[i].*f.member = v[i];
+  }
+  d.Done();
+  return spec;
+}
+
+}  // namespace ftlab::read
