@@ -22,6 +22,7 @@ endfunction()
 ftlab_add_test(math_tests
   orientation/rotation_test.cc
   metrics/step_metrics_test.cc
+  metrics/metric_names_test.cc
   metrics/streaming_test.cc
   common/progress_test.cc
   control/joint_pd_test.cc

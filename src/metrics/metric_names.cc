@@ -295,4 +295,12 @@ const MetricInfo* FindMetric(const std::string& name) {
 
 bool IsKnownMetric(const std::string& name) { return FindMetric(name) != nullptr; }
 
+std::string ContactTwinName(const std::string& name) {
+  const std::string twin = "contact_" + name;
+  if (!FindMetric(name) || !FindMetric(twin)) {
+    throw std::logic_error("ftlab: metric '" + name + "' has no ground-truth twin");
+  }
+  return twin;
+}
+
 }  // namespace ftlab

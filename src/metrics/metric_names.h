@@ -120,4 +120,8 @@ bool IsKnownMetric(const std::string& name);
 /// The metric named `name`, or null.
 const MetricInfo* FindMetric(const std::string& name);
 
+/// The name of the ground-truth twin of metric `name` (`contact_` + name: the same measure of
+/// the contact wrench the physics computes). Throws std::logic_error if it has none.
+std::string ContactTwinName(const std::string& name);
+
 }  // namespace ftlab

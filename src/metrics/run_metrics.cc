@@ -368,6 +368,7 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
 }
 
 nlohmann::json RunMetrics::Ranking() const {
+  using M = MetricId;
   const double ts = setup_.ts;
   Worst f_settle, f_rec, t_settle, t_rec, c_f_settle, c_f_rec, c_t_settle, c_t_rec;
   for (const ForceLog& fl : force_) {
@@ -389,14 +390,14 @@ nlohmann::json RunMetrics::Ranking() const {
     const PositioningMetrics pm = w.acc.Result();
     for (int c = 0; c < 3; ++c) xyz[c].Add(Scaled(pm.settling_xyz_interp_s[c], ts));
   }
-  return {{"force_settling_time_s", OrNull(f_settle.v)},
-          {"force_recovery_time_s", OrNull(f_rec.v)},
-          {"torque_settling_time_s", OrNull(t_settle.v)},
-          {"torque_recovery_time_s", OrNull(t_rec.v)},
-          {"contact_force_settling_time_s", OrNull(c_f_settle.v)},
-          {"contact_force_recovery_time_s", OrNull(c_f_rec.v)},
-          {"contact_torque_settling_time_s", OrNull(c_t_settle.v)},
-          {"contact_torque_recovery_time_s", OrNull(c_t_rec.v)},
+  return {{MetricName(M::kForceSettlingTimeS), OrNull(f_settle.v)},
+          {MetricName(M::kForceRecoveryTimeS), OrNull(f_rec.v)},
+          {MetricName(M::kTorqueSettlingTimeS), OrNull(t_settle.v)},
+          {MetricName(M::kTorqueRecoveryTimeS), OrNull(t_rec.v)},
+          {MetricName(M::kContactForceSettlingTimeS), OrNull(c_f_settle.v)},
+          {MetricName(M::kContactForceRecoveryTimeS), OrNull(c_f_rec.v)},
+          {MetricName(M::kContactTorqueSettlingTimeS), OrNull(c_t_settle.v)},
+          {MetricName(M::kContactTorqueRecoveryTimeS), OrNull(c_t_rec.v)},
           {"settling_time_xyz_s", {OrNull(xyz[0].v), OrNull(xyz[1].v), OrNull(xyz[2].v)}}};
 }
 

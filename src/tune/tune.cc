@@ -1,5 +1,7 @@
 #include "tune/tune.h"
 
+#include "metrics/metric_names.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,14 +56,13 @@ double Graded(double excess) { return excess <= 10 ? excess : 10 + std::log10(ex
 // overshoot and steady-state metric by its contact_* twin, the feedback's settling time telling
 // that the step exists; the axis spread stays the feedback's; the settling ratio has no twin.
 Criteria OnTheTruth(Criteria c) {
-  const std::string k = "contact_";
   for (TimedMetric& p : c.primary) {
     if (p.load_peak.empty()) p.step_twin = p.name;
-    p.name = k + p.name;
-    if (!p.load_peak.empty()) p.load_peak = k + p.load_peak;
+    p.name = ContactTwinName(p.name);
+    if (!p.load_peak.empty()) p.load_peak = ContactTwinName(p.load_peak);
   }
-  for (std::string& m : c.overshoot) m = k + m;
-  for (std::string& m : c.sse) m = k + m;
+  for (std::string& m : c.overshoot) m = ContactTwinName(m);
+  for (std::string& m : c.sse) m = ContactTwinName(m);
   c.ratio = false;
   return c;
 }
