@@ -100,6 +100,7 @@ add_library(ftlab_lib STATIC
   src/common/interrupt.cc
   src/tune/tune.cc
   src/study/study.cc
+  src/study/study_read.cc
   src/study/study_keys.cc
   src/ik/ik_solver.cc
   src/ik/ik_json.cc

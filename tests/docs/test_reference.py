@@ -62,7 +62,7 @@ def test_every_key_a_scenario_reader_reads_is_in_the_reference():
 
 
 def test_every_key_a_study_reader_reads_is_in_the_reference():
-    code = read_keys(["src/study/study.cc"])
+    code = read_keys(["src/study/study.cc", "src/study/study_read.cc"])
     # The axis keys a figure names by its kind (a const char* chosen at run time).
     code |= {"radius", "angle", "x", "y"}
     documented = documented_keys(page("study.md"))
