@@ -99,6 +99,8 @@ add_library(ftlab_lib STATIC
   src/sim/isolation.cc
   src/common/interrupt.cc
   src/tune/tune.cc
+  src/commands/ik_command.cc
+  src/commands/orient_command.cc
   src/study/study.cc
   src/study/study_read.cc
   src/study/study_keys.cc

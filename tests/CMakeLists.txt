@@ -43,6 +43,7 @@ ftlab_add_test(lib_tests
   scenario/scenario_test.cc
   scenario/scenario_mutation_test.cc
   scenario/key_spec_test.cc
+  commands/commands_test.cc
   scenario/law_library_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc

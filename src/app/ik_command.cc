@@ -6,11 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/types.h"
-#include "ik/ik_json.h"
-#include "ik/ik_solver.h"
-#include "model/arm_model.h"
-#include "orientation/rotation.h"
+#include "commands/ik_command.h"
 
 namespace ftlab::cli {
 namespace {
@@ -25,29 +21,23 @@ struct IkCli {
   double ik_budget_ms = 50.0;
 
   int Run() {
-    ftlab::ArmNames names;
-    names.mjcf = ik_model;
-    names.tcp_site = ik_site;
-    const ftlab::ArmModel arm = ftlab::ArmModel::Load(names);
-    const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(ik_orient[0], extrinsic);
-    std::vector<double> values;
-    for (size_t i = 1; i < ik_orient.size(); ++i) values.push_back(ParseNumber(ik_orient[i]));
-    ftlab::IkTarget target;
-    target.p_BT = ftlab::Vec3(ik_pos[0], ik_pos[1], ik_pos[2]);
-    target.R_BT = ftlab::FormToMatrix(f, values, degrees);
-    ftlab::IkOptions options;
-    options.derivatives = ftlab::ParseIkDerivatives(ik_mode);
-    options.form = ik_residual.empty() ? ftlab::DefaultIkResidualForm(f)
-                                       : ftlab::ParseIkResidualForm(ik_residual);
-    options.time_budget_s = ik_budget_ms * 1e-3;
-    ftlab::Vec6 seed;
-    for (size_t i = 0; i < ik_seed.size(); ++i) seed[i] = ik_seed[i] * (degrees ? M_PI / 180 : 1);
-    ftlab::IkSolver solver(arm);
-    const ftlab::IkResult r = solver.Solve(target, ik_seed.empty() ? nullptr : &seed, options);
-    std::printf("%s\n", ftlab::IkResultJson(r, arm, options).dump(2).c_str());
+    ftlab::IkCommandOptions o;
+    o.model = ik_model;
+    o.site = ik_site;
+    o.position = ik_pos;
+    o.form = ik_orient[0];
+    for (size_t i = 1; i < ik_orient.size(); ++i) o.values.push_back(ParseNumber(ik_orient[i]));
+    o.degrees = degrees;
+    o.extrinsic = extrinsic;
+    o.seed = ik_seed;
+    o.mode = ik_mode;
+    o.residual = ik_residual;
+    o.budget_ms = ik_budget_ms;
+    const ftlab::IkCommandResult r = ftlab::RunIkCommand(o);
+    std::printf("%s\n", r.json.dump(2).c_str());
     std::fflush(stdout);
-    if (!r.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.message.c_str());
-    return r.converged ? 0 : 1;
+    if (!r.result.converged) std::fprintf(stderr, "ftlab: ik: %s\n", r.result.message.c_str());
+    return r.result.converged ? 0 : 1;
   }
 };
 

@@ -6,9 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "common/types.h"
-#include "orientation/orientation_json.h"
-#include "orientation/rotation.h"
+#include "commands/orient_command.h"
 
 namespace ftlab::cli {
 namespace {
@@ -21,10 +19,13 @@ struct OrientCli {
   std::vector<double> orient_values;
 
   int Run() {
-    const ftlab::OrientationForm f = ftlab::OrientationForm::Parse(from_form, extrinsic);
-    if (!to_form.empty()) ftlab::OrientationForm::Parse(to_form, extrinsic);  // check the name
-    const ftlab::Mat3 R = ftlab::FormToMatrix(f, orient_values, degrees);
-    std::printf("%s\n", ftlab::OrientationReport(R, degrees, extrinsic, to_form).dump(2).c_str());
+    ftlab::OrientCommandOptions o;
+    o.from = from_form;
+    o.values = orient_values;
+    o.degrees = degrees;
+    o.extrinsic = extrinsic;
+    o.to = to_form;
+    std::printf("%s\n", ftlab::RunOrientCommand(o).dump(2).c_str());
     return 0;
   }
 };

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "commands/ik_command.h"
+#include "commands/orient_command.h"
 #include "common/interrupt.h"
 #include "control/law_registry.h"
 #include "ik/ik_json.h"
@@ -428,53 +430,37 @@ void RegisterPythonLaw(const std::string& name, py::object make,
 
 py::object Orient(const std::string& from, const std::vector<double>& values, bool degrees,
                   bool extrinsic, const std::string& to) {
-  const OrientationForm f = OrientationForm::Parse(from, extrinsic);
-  if (!to.empty()) OrientationForm::Parse(to, extrinsic);
-  const Mat3 R = FormToMatrix(f, values, degrees);
-  return ToPython(OrientationReport(R, degrees, extrinsic, to));
+  OrientCommandOptions o;
+  o.from = from;
+  o.values = values;
+  o.degrees = degrees;
+  o.extrinsic = extrinsic;
+  o.to = to;
+  return ToPython(RunOrientCommand(o));
 }
 
 py::object Ik(const std::string& model, const std::string& site, const std::vector<double>& pos,
               const std::string& form, const std::vector<double>& values, bool degrees,
               bool extrinsic, const std::vector<double>& seed, const std::string& mode,
               const std::string& residual, double budget_ms) {
-  if (pos.size() != 3) throw InputError("ik: pos needs 3 values (x, y, z in m)");
-  if (!seed.empty() && seed.size() != 6) throw InputError("ik: seed needs 6 joint values");
-  for (double x : pos) {
-    if (!std::isfinite(x)) throw InputError("ik: pos has a non-finite value");
-  }
-  // The CLI's checks (ftlab ik --seed, --orient values, --budget-ms), here too.
-  for (double x : seed) {
-    if (!std::isfinite(x)) throw InputError("ik: seed has a non-finite value (expected 6 finite joint values)");
-  }
-  for (double x : values) {
-    if (!std::isfinite(x)) throw InputError("ik: orient has a non-finite value");
-  }
-  if (!(budget_ms > 0) || !std::isfinite(budget_ms)) {
-    throw InputError("ik: budget_ms " + std::to_string(budget_ms) + ": expected a number > 0");
-  }
-  ArmNames names;
-  names.mjcf = model;
-  names.tcp_site = site;
-  const ArmModel arm = ArmModel::Load(names);
-  const OrientationForm f = OrientationForm::Parse(form, extrinsic);
-  IkTarget target;
-  target.p_BT = Vec3(pos[0], pos[1], pos[2]);
-  target.R_BT = FormToMatrix(f, values, degrees);
-  IkOptions options;
-  options.derivatives = ParseIkDerivatives(mode);
-  options.form = residual.empty() ? DefaultIkResidualForm(f) : ParseIkResidualForm(residual);
-  options.time_budget_s = budget_ms * 1e-3;
-  Vec6 q0;
-  for (size_t i = 0; i < seed.size(); ++i) q0[i] = seed[i] * (degrees ? M_PI / 180 : 1);
-  IkSolver solver(arm);
-  IkResult r;
+  IkCommandOptions o;  // the CLI's options and checks (commands/ik_command.h)
+  o.model = model;
+  o.site = site;
+  o.position = pos;
+  o.form = form;
+  o.values = values;
+  o.degrees = degrees;
+  o.extrinsic = extrinsic;
+  o.seed = seed;
+  o.mode = mode;
+  o.residual = residual;
+  o.budget_ms = budget_ms;
+  IkCommandResult r;
   {
     py::gil_scoped_release release;
-    r = solver.Solve(target, seed.empty() ? nullptr : &q0, options);
+    r = RunIkCommand(o);
   }
-  py::object j = ToPython(IkResultJson(r, arm, options));
-  return j;
+  return ToPython(r.json);
 }
 
 py::dict Render(const std::string& run_dir, const std::string& camera, double fps, double slowmo,

@@ -245,6 +245,17 @@ def test_ik_is_the_cli_json():
     assert got == want and got["converged"]
     with pytest.raises(ftlab.InputError):
         ftlab.ik(model, "tcp", [float("nan"), 0, 0.3], ("rpy", 0, 85, 0), degrees=True)
+    # The library's checks of the command (commands/ik_command.h), with their one line.
+    with pytest.raises(ftlab.InputError, match=r"^ik: pos needs 3 values \(x, y, z in m\), got 2$"):
+        ftlab.ik(model, "tcp", [0.5, 0.0], ("rpy", 0, 85, 0), degrees=True)
+    with pytest.raises(ftlab.InputError, match=r"^ik: seed needs 6 joint values, got 5$"):
+        ftlab.ik(model, "tcp", [0.5, 0.0, 0.3], ("rpy", 0, 85, 0), seed=[0, 0, 0, 0, 0])
+
+
+def test_orient_refuses_what_the_cli_refuses():
+    with pytest.raises(ftlab.InputError, match="non-finite"):
+        ftlab.orient("rpy", [0, float("nan"), 0], degrees=True)
+    assert ftlab.orient("rpy", [0, 0, 90], degrees=True, to="quat")["quat"][3] == pytest.approx(0.5 ** 0.5)
 
 
 def test_sweep_is_the_cli_table(tmp_path):
