@@ -490,11 +490,7 @@ std::vector<SweepAxis> Axes(
     const std::vector<std::pair<std::string, std::vector<std::string>>>& vary) {
   if (vary.empty()) throw InputError("sweep: at least one axis is required (vary={key: [values]})");
   std::vector<SweepAxis> axes;
-  for (const auto& [key, values] : vary) {
-    std::string spec = key + "=";
-    for (size_t i = 0; i < values.size(); ++i) spec += (i ? "," : "") + values[i];
-    axes.push_back(ParseSweepAxis(spec));
-  }
+  for (const auto& [key, values] : vary) axes.push_back(MakeSweepAxis(key, values));
   return axes;
 }
 

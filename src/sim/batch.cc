@@ -156,6 +156,15 @@ SweepAxis ParseSweepAxis(const std::string& spec) {
   return a;
 }
 
+SweepAxis MakeSweepAxis(const std::string& key, const std::vector<std::string>& values) {
+  if (key.empty()) throw ScenarioError("sweep: an axis with an empty key");
+  if (values.empty()) throw ScenarioError("sweep: axis " + key + ": no values");
+  for (const auto& v : values) {
+    if (v.empty()) throw ScenarioError("sweep: axis " + key + ": empty value");
+  }
+  return {key, values};
+}
+
 std::vector<std::string> AxisAssignments(const std::string& key, const std::string& value) {
   if (key.find('+') == std::string::npos) return {key + "=" + value};
   std::vector<std::string> keys;

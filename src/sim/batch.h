@@ -55,7 +55,12 @@ struct SweepAxis {
   std::string key;
   std::vector<std::string> values;
 };
-SweepAxis ParseSweepAxis(const std::string& spec);  ///< throws ScenarioError
+/// An axis from `--vary KEY.PATH=V1,V2,...` (commas inside [] and {} belong to a value).
+/// Throws ScenarioError.
+SweepAxis ParseSweepAxis(const std::string& spec);
+/// An axis from its key and values as given (ftlab.sweep's vary={key: [values]}): no text is
+/// split. Throws ScenarioError for an empty key, no values or an empty value.
+SweepAxis MakeSweepAxis(const std::string& key, const std::vector<std::string>& values);
 
 /// The overrides ("key=value") one value of an axis sets. An axis whose key is "k1+k2+..." pairs
 /// keys: each of its values is a list [v1, v2, ...] with one value per key (e.g. a contact time

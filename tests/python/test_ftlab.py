@@ -270,6 +270,16 @@ def test_sweep_is_the_cli_table(tmp_path):
     assert forked["csv"] == got["csv"]
 
 
+def test_a_sweep_value_is_taken_whole_not_split_at_its_commas():
+    # vary's values reach the sweep as they are (MakeSweepAxis): the text of a string with a
+    # comma was once joined into "key=v1,v2" and split again, into three variants.
+    got = ftlab.sweep(os.path.join(SRC, "scenarios", "hold.yaml"), {"description": ["x, y", "z"]},
+                      set={"duration": 0.6}, jobs=1)
+    assert [r["values"]["description"] for r in got["rows"]] == ['"x, y"', '"z"']
+    with pytest.raises(ftlab.InputError, match="sweep: axis description: no values"):
+        ftlab.sweep(os.path.join(SRC, "scenarios", "hold.yaml"), {"description": []})
+
+
 def test_sweep_of_a_python_law_in_processes_is_the_serial_table():
     pi_force_law.register()
     vary = {"phases.0.law.params.k_i": [400, 800, 1600]}
