@@ -60,7 +60,7 @@ ftlab_add_test(lib_tests
   LIBS ftlab_lib)
 
 ftlab_add_test(cli_tests app/cli_test.cc LIBS ftlab_lib)
-add_dependencies(cli_tests ftlab)
+add_dependencies(cli_tests ftlab ftlab_reference)
 
 ftlab_add_test(study_tests study/study_test.cc LIBS ftlab_lib)
 add_dependencies(study_tests ftlab)

@@ -104,8 +104,18 @@ int Metrics() {
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
+  const char* usage =
+      "usage: ftlab_reference keys FILE... | ftlab_reference metrics\n"
+      "  keys FILE...  every declared section of scenario and study files (JSON), each key with\n"
+      "                the default and range the readers applied while reading FILEs\n"
+      "  metrics       the metric table (JSON)\n"
+      "scripts/make_reference.py turns both, and the CLI's --help, into docs/reference/.\n";
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+    std::cout << usage;
+    return 0;
+  }
   if (!args.empty() && args[0] == "keys") return Keys({args.begin() + 1, args.end()});
   if (args.size() == 1 && args[0] == "metrics") return Metrics();
-  std::cerr << "usage: ftlab_reference keys FILE... | ftlab_reference metrics\n";
+  std::cerr << usage;
   return 2;
 }

@@ -118,6 +118,7 @@ TEST(Cli, EveryExecutableAndScriptAnswersHelp) {
       commands.push_back("PYTHONPATH='" + bin + "/python' /usr/bin/python3 " + py + " --help");
     }
   }
+  commands.push_back("'" + bin + "/ftlab_reference' --help");
   for (const char* b : {"ftlab_bench_loop", "ftlab_bench_sweep", "ftlab_bench_render", "ftlab_bench_ik"}) {
     if (fs::exists(bin + "/" + b)) commands.push_back("'" + bin + "/" + b + "' --help");  // not in ASan
   }
