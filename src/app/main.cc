@@ -2,7 +2,6 @@
 // (src/app/*_command.cc). Exit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 a
 // simulation diverged or faulted, 128 + signal interrupted.
 #include <CLI/CLI.hpp>
-
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -65,10 +64,10 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", "ftlab " FTLAB_VERSION);
   ftlab::cli::Shared shared;
   const std::vector<ftlab::cli::Command> commands = {
-      ftlab::cli::AddRunCommand(app, shared),   ftlab::cli::AddRenderCommand(app, shared),
+      ftlab::cli::AddRunCommand(app, shared),      ftlab::cli::AddRenderCommand(app, shared),
       ftlab::cli::AddValidateCommand(app, shared), ftlab::cli::AddOrientCommand(app, shared),
-      ftlab::cli::AddIkCommand(app, shared),    ftlab::cli::AddCheckCommand(app, shared),
-      ftlab::cli::AddSweepCommand(app, shared), ftlab::cli::AddStudyCommand(app, shared),
+      ftlab::cli::AddIkCommand(app, shared),       ftlab::cli::AddCheckCommand(app, shared),
+      ftlab::cli::AddSweepCommand(app, shared),    ftlab::cli::AddStudyCommand(app, shared),
       ftlab::cli::AddTuneCommand(app, shared)};
   // An unknown command is named as such (CLI11 would say only "A subcommand is required").
   std::string names;
@@ -92,7 +91,8 @@ int Main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // One line: what is wrong, and where help is.
-    std::fprintf(stderr, "ftlab: %s (ftlab %s --help)\n", e.what(), argv[1][0] != '-' ? argv[1] : "");
+    std::fprintf(stderr, "ftlab: %s (ftlab %s --help)\n", e.what(),
+                 argv[1][0] != '-' ? argv[1] : "");
     return kExitBadInput;
   }
   if (!NoEmptyValues(app)) return kExitBadInput;

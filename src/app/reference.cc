@@ -5,10 +5,9 @@
 //   ftlab_reference metrics        the metric table
 // scripts/make_reference.py turns both, and the CLI's own --help, into docs/reference/.
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "metrics/metric_names.h"
 #include "scenario/key_spec.h"
@@ -28,12 +27,9 @@ json SchemaJson(const DocumentSchema& schema, const KeyCapture& capture) {
   for (const SectionSpec& s : schema.sections) {
     json keys = json::array();
     for (const KeySpec& k : s.keys) {
-      json key = {{"name", k.name},
-                  {"type", KeyTypeName(k.type)},
-                  {"unit", k.unit},
-                  {"meaning", k.meaning},
-                  {"degrees_twin", k.degrees_twin},
-                  {"default_doc", k.default_doc}};
+      json key = {
+          {"name", k.name},       {"type", KeyTypeName(k.type)},    {"unit", k.unit},
+          {"meaning", k.meaning}, {"degrees_twin", k.degrees_twin}, {"default_doc", k.default_doc}};
       // A key read before the map's variant was chosen is captured under another variant of
       // the same path (a phase's name and controller, a cone's form).
       auto it = capture.end();
@@ -82,8 +78,8 @@ int Keys(const std::vector<std::string>& files) {
     }
   }
   SetKeyCapture(nullptr);
-  std::cout << json{SchemaJson(ScenarioSchema(), capture), SchemaJson(StudySchema(), capture)}
-                   .dump(1)
+  std::cout << json{SchemaJson(ScenarioSchema(), capture), SchemaJson(StudySchema(), capture)}.dump(
+                   1)
             << "\n";
   return 0;
 }

@@ -41,7 +41,8 @@ bool IkCommandOptions::IsValid(std::string* why) const {
 
 std::string IkCommandResult::BriefReport() const {
   char line[160];
-  std::snprintf(line, sizeof(line), "%s: position error %.3g m, orientation error %.3g rad, %d iterations",
+  std::snprintf(line, sizeof(line),
+                "%s: position error %.3g m, orientation error %.3g rad, %d iterations",
                 result.converged ? "converged" : "not converged", result.position_error_m,
                 result.orientation_error_rad, result.iterations);
   return line;

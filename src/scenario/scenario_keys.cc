@@ -29,15 +29,20 @@ std::vector<KeySpec> OrientationKeys() {
 
 // A pose target at `at` ("initial.pose", "phases[].target_pose").
 void AddPose(std::vector<SectionSpec>* s, const std::string& at) {
-  s->push_back({at, "", "a TCP pose, solved by the IK when the scenario is prepared",
-                {K("position", T::kNumbers, "m", "the TCP in the base frame (3)"),
-                 K("orientation", T::kMap, "", "the TCP's orientation in any form"),
-                 K("ik", T::kMap, "", "the IK's options"),
-                 Angles("seed", "IK seed (6): picks the arm's branch (elbow, wrist flip); default "
-                                "the previous target (or q0), for `initial.pose` the nominal pose")}});
+  s->push_back(
+      {at,
+       "",
+       "a TCP pose, solved by the IK when the scenario is prepared",
+       {K("position", T::kNumbers, "m", "the TCP in the base frame (3)"),
+        K("orientation", T::kMap, "", "the TCP's orientation in any form"),
+        K("ik", T::kMap, "", "the IK's options"),
+        Angles("seed", "IK seed (6): picks the arm's branch (elbow, wrist flip)")
+            .Default("the previous target (or q0); for `initial.pose` the nominal pose")}});
   s->push_back({at + ".orientation", "", "the pose's orientation", OrientationKeys()});
   s->push_back(
-      {at + ".ik", "", "options of the bounded least-squares IK",
+      {at + ".ik",
+       "",
+       "options of the bounded least-squares IK",
        {K("residual", T::kString, "",
           "the orientation residual: `oa` (6), `axis-angle`, `rpy`, `rotvec`")
             .Default("follows the form"),
@@ -51,28 +56,36 @@ void AddPose(std::vector<SectionSpec>* s, const std::string& at) {
 // A force or torque setpoint at `at` ("phases[].force").
 void AddSetpoint(std::vector<SectionSpec>* s, const std::string& at, const std::string& unit) {
   s->push_back(
-      {at, "", "a setpoint vector (F_p or T_p, the seed's eq. 11)",
-       {K("magnitude", T::kNumber, unit, "its modulus"),
-        K("initial", T::kNumber, unit, "the setpoint at the phase start (steps go initial → magnitude)"),
+      {at,
+       "",
+       "a setpoint vector (F_p or T_p, the seed's eq. 11)",
+       {K("magnitude", T::kNumber, unit, "its modulus: F_p or T_p (the seed's eq. 11)"),
+        K("initial", T::kNumber, unit,
+          "the setpoint at the phase start: in-contact steps go from initial to magnitude"),
         K("direction", T::kAny, "",
-          "a vector `[x, y, z]` (normalised), an axis of an orientation `{form, values, degrees, "
-          "extrinsic, axis}`, or a direction on a cone `{form: cone, normal, reference, "
-          "inclination, azimuth}`")
+          "a vector `[x, y, z]` (normalised); an axis of an orientation `{form, values, "
+          "degrees, extrinsic, axis: n | o | a}`, e.g. Fig. 4's `{form: rpy, degrees: true, "
+          "values: [0, 85, 0], axis: a}`; or a direction on a cone `{form: cone, normal, "
+          "reference, inclination, azimuth}` (below)")
             .Default("[1, 0, 0]"),
         K("frame", T::kString, "", "`base`, `world`, or `tool` (the TCP frame at the phase start)"),
         K("ramp_time", T::kNumber, "s",
-          "quintic ramp from the start (or from the force measured at touch), in whole samples")}});
+          "quintic ramp from the start (or from the force measured at the touch), rounded to "
+          "whole controller samples: the program is exactly at its final value after "
+          "round(ramp_time/Ts) samples")}});
   std::vector<KeySpec> axis = OrientationKeys();
   axis.push_back(K("axis", T::kString, "", "which axis of the orientation: `n`, `o` or `a`"));
   s->push_back({at + ".direction", "", "the direction as an axis of an orientation", axis});
-  s->push_back({at + ".direction", "cone", "the direction on a cone about a normal",
-                {K("form", T::kString, "", "`cone`"),
-                 K("normal", T::kNumbers, "", "the cone's axis (3)"),
-                 K("reference", T::kNumbers, "",
-                   "the zero of the azimuth: its part across the normal (3; not parallel to it)"),
-                 K("inclination", T::kNumber, "deg", "angle from the normal, in [0, 180]"),
-                 K("azimuth", T::kNumber, "deg",
-                   "about the normal from the reference, +90° towards normal × reference")}});
+  s->push_back(
+      {at + ".direction",
+       "cone",
+       "the direction on a cone about a normal",
+       {K("form", T::kString, "", "`cone`"), K("normal", T::kNumbers, "", "the cone's axis (3)"),
+        K("reference", T::kNumbers, "",
+          "the zero of the azimuth: its part across the normal (3; not parallel to it)"),
+        K("inclination", T::kNumber, "deg", "angle from the normal, in [0, 180]"),
+        K("azimuth", T::kNumber, "deg",
+          "about the normal from the reference, +90° towards normal × reference")}});
 }
 
 std::vector<KeySpec> PhaseCommonKeys() {
@@ -85,7 +98,8 @@ std::vector<KeySpec> PhaseCommonKeys() {
         "the control law: a name (the task's built-in law, or a factory law of ftlab with its "
         "defaults), or `{name, library, params}` for a users' law")
           .Default("the task's built-in law: `joint_pd`, `joint_pid` (move, hold), `ft_pid`"),
-      K("duration", T::kNumber, "s", "the phase's length; required except for the last phase"),
+      K("duration", T::kNumber, "s", "the phase's length; the last phase runs to the end")
+          .Default("required, except in the last phase"),
   };
 }
 
@@ -97,28 +111,30 @@ std::vector<KeySpec> With(std::vector<KeySpec> keys, const std::vector<KeySpec>&
 // A phase and its keys per controller.
 std::vector<SectionSpec> PhaseKinds() {
   std::vector<SectionSpec> s;
-  const auto target = [] {
+  // joint_pd: default q at the phase start; move: one of them required.
+  const auto target = [](const std::string& def) {
     return std::vector<KeySpec>{
-        Angles("target_q", "joint target (6)"),
-        K("target_pose", T::kMap, "", "a pose target, solved by the IK"),
+        Angles("target_q", "joint target (6)").Default(def),
+        K("target_pose", T::kMap, "", "a pose target, solved by the IK (instead of target_q)")
+            .Default(def),
     };
   };
   s.push_back({"phases[]", "", "one phase: a task with its control law", PhaseCommonKeys()});
-  s.push_back(
-      {"phases[]", "joint_pd",
-       "joint-space PD, derivative on the measurement, output clamped to the motor limits",
-       With(With(PhaseCommonKeys(), target()),
-            {K("kp", T::kNumbers, "N·m/rad", "stiffness per joint (6)"),
-             K("kd", T::kNumbers, "N·m·s/rad", "damping per joint (6)"),
-             K("bias_compensation", T::kBool, "",
-               "adds MuJoCo's gravity and Coriolis torques `qfrc_bias`")})});
+  s.push_back({"phases[]", "joint_pd",
+               "joint-space PD, derivative on the measurement, output clamped to the motor limits",
+               With(With(PhaseCommonKeys(), target("q at the phase start")),
+                    {K("kp", T::kNumbers, "N·m/rad", "stiffness per joint (6)"),
+                     K("kd", T::kNumbers, "N·m·s/rad", "damping per joint (6)"),
+                     K("bias_compensation", T::kBool, "",
+                       "adds MuJoCo's gravity and Coriolis torques `qfrc_bias`")})});
   s.push_back(
       {"phases[]", "move", "position control along a program planned when the scenario is prepared",
-       With(With(PhaseCommonKeys(), target()),
+       With(With(PhaseCommonKeys(), target("required: target_q or target_pose")),
             {K("path", T::kString, "",
                "`cartesian`: a straight TCP line with the orientation on the SO(3) geodesic; "
                "`joint`: joint-space interpolation"),
-             K("profile", T::kString, "", "`quintic` or `trapezoidal`: one s(t) for all coordinates"),
+             K("profile", T::kString, "",
+               "`quintic` or `trapezoidal`: one s(t) for all coordinates"),
              K("approach_distance", T::kNumber, "m",
                "stop short of a pose target, backed off along its approach axis a"),
              K("limits", T::kMap, "", "the program's speed and acceleration limits"),
@@ -131,12 +147,20 @@ std::vector<SectionSpec> PhaseKinds() {
             {K("force", T::kMap, "", "the force setpoint F_p"),
              K("torque", T::kMap, "", "the torque setpoint T_p"),
              K("feedback", T::kString, "",
-               "`sensor` (the FT sensor) or `computed` ((J^T)⁻¹ Q_r from the drives' torques, eq. 12)"),
+               "`sensor` (the FT sensor) or `computed` ((J^T)⁻¹ Q_r from the drives' torques, the "
+               "seed's eq. 12)"),
              K("gains", T::kMap, "", "the force-torque law's gains"),
              K("motion", T::kMap, "", "force control with motion along a path on the surface"),
-             K("screw", T::kMap, "", "screwing: turn the tool about the torque axis"),
-             K("lift_off", T::kMap, "", "leave the surface at the phase's end"),
-             K("approach", T::kMap, "", "start in free space and approach the surface")})});
+             K("screw", T::kMap, "",
+               "screwing: the torque turns the tool about the torque axis until it has turned "
+               "`angle`; needs a torque setpoint, not with `motion:`"),
+             K("lift_off", T::kMap, "",
+               "leaving the surface at the phase's end: the wrench ramps to 0 while the tool holds "
+               "its place, then it retracts along the outward normal; needs a force setpoint, not "
+               "with `screw:` (the weld holds the tool); its start ends the step metrics' window"),
+             K("approach", T::kMap, "",
+               "start in free space: move along the force direction until the touch, then ramp the "
+               "force from the measured value; a phase that never touches fails the run")})});
   return s;
 }
 
@@ -145,32 +169,46 @@ std::vector<SectionSpec> Phases() {
   std::vector<SectionSpec> s = PhaseKinds();
   AddPose(&s, "phases[].target_pose");
   s.push_back(
-      {"phases[].law", "", "a users' law from a library (or one the embedding program registered)",
+      {"phases[].law",
+       "",
+       "a users' law from a library (or one the embedding program registered)",
        {K("name", T::kString, "", "the law's registered name"),
         K("library", T::kString, "",
           "a shared library: a path (relative to the scenario's folder) or a name looked up as "
-          "lib<name>.so in $FTLAB_LAW_PATH and laws/ beside ftlab; absent for a host law"),
+          "lib<name>.so in $FTLAB_LAW_PATH and laws/ beside ftlab")
+            .Default("none: a law the embedding program registered (a Python law)"),
         K("params", T::kMap, "", "the law's declared parameters, each a number in its range"),
         K("update_timeout_s", T::kNumber, "s",
           "one call of the law may take this long before the watchdog stops the run")}});
-  s.push_back({"phases[].law.params", "", "the law's parameters, as the law declares them", {}, true});
   s.push_back(
-      {"phases[].limits", "", "limits of a planned move",
-       {K("linear_velocity", T::kNumber, "m/s", "TCP speed"),
-        K("linear_acceleration", T::kNumber, "m/s²", "TCP acceleration"),
-        K("angular_velocity", T::kNumber, "rad/s", "TCP angular speed"),
-        K("angular_acceleration", T::kNumber, "rad/s²", "TCP angular acceleration"),
-        K("joint_velocity", T::kNumbers, "rad/s", "per joint (6); programs are stretched until they hold"),
-        K("joint_acceleration", T::kNumbers, "rad/s²", "per joint (6)")}});
+      {"phases[].law.params", "", "the law's parameters, as the law declares them", {}, true});
+  s.push_back({"phases[].limits",
+               "",
+               "limits of a planned move",
+               {K("linear_velocity", T::kNumber, "m/s", "TCP speed"),
+                K("linear_acceleration", T::kNumber, "m/s²", "TCP acceleration"),
+                K("angular_velocity", T::kNumber, "rad/s", "TCP angular speed"),
+                K("angular_acceleration", T::kNumber, "rad/s²", "TCP angular acceleration"),
+                K("joint_velocity", T::kNumbers, "rad/s",
+                  "per joint (6); programs are stretched until they hold"),
+                K("joint_acceleration", T::kNumbers, "rad/s²", "per joint (6)")}});
   s.push_back(
-      {"phases[].gains", "", "joint position regulators: a triple real pole at −ω per joint",
+      {"phases[].gains",
+       "",
+       "joint position regulators: a triple real pole at −ω per joint",
        {K("bandwidth", T::kNumber, "rad/s", "ω: k_d = 3ω, k_p = 3ω², k_i = ω³"),
         K("derivative_filter", T::kNumber, "s", "derivative low-pass time constant"),
         K("inertia_compensation", T::kBool, "", "τ* = M(q)·u + bias; false: diag(M)·u + bias")}});
   s.push_back(
-      {"phases[].gains", "force_torque", "the force-torque law `ft_pid`",
-       {K("force", T::kMap, "", "the force PID, the same on each axis"),
-        K("torque", T::kMap, "", "the torque PID, the same on each axis"),
+      {"phases[].gains",
+       "force_torque",
+       "the force-torque law `ft_pid`",
+       {K("force", T::kMap, "",
+          "the force PID `{kp, ki, kd, tf}`: the same on each axis (identical X/Y/Z dynamics), "
+          "on the reference-model error"),
+        K("torque", T::kMap, "",
+          "the torque PID `{kp, ki, kd, tf}`: the same on each axis, on the reference-model "
+          "error"),
         K("feedforward", T::kBool, "", "J^T·(shaped) setpoint feed-forward"),
         K("reference_time_constant", T::kNumber, "s",
           "τ_m: the force response to a J^T command modelled as 1/(τ_m s+1)²; 0 = plain eq. 13"),
@@ -178,87 +216,159 @@ std::vector<SectionSpec> Phases() {
         K("translational_damping", T::kNumber, "N·s/m", "Cartesian damping (zero at rest)"),
         K("rotational_damping", T::kNumber, "N·m·s/rad", "Cartesian angular damping"),
         K("orientation_stiffness", T::kNumber, "N·m/rad",
-          "holds the start orientation in rotations the environment leaves free"),
+          "holds the start orientation in rotations the environment leaves free (a point "
+          "contact)"),
         K("approach_stiffness", T::kNumber, "N/m",
-          "K_a: before the touch, integral action on the lag behind the approach's advance"),
+          "K_a: before the touch U_F = D_t (v_p − v) + K_a ∫(v_p − v) dt on the lag behind the "
+          "approach's planned advance, so dry joint friction cannot stall it"),
         K("approach_joint_stiffness", T::kNumber, "N·m/rad",
-          "K_q: before the touch, a critically damped PD per joint on its lag"),
-        K("path_stiffness", T::kNumber, "N/m", "with motion: K_p of the motion directions"),
-        K("path_integral", T::kNumber, "1/s", "with motion: K_i across the path"),
+          "K_q: before the touch each joint pushes with a critically damped PD on its own lag "
+          "behind the planned advance, τ = K_q ∫(q̇_p − q̇) dt + 2√(K_q M_jj)(q̇_p − q̇) with "
+          "q̇_p = J⁻¹(v_p; 0), commanded as the wrench J⁻ᵀτ, so each joint breaks its own "
+          "stiction"),
+        K("path_stiffness", T::kNumber, "N/m",
+          "with motion: K_p of the motion directions' PD + I, K_p (e + K_i ∫e_across) + "
+          "`translational_damping` (v_p − v)"),
+        K("path_integral", T::kNumber, "1/s",
+          "with motion: K_i, the integral across the path while it moves (all of the error at "
+          "rest)"),
         K("inertial_decoupling", T::kBool, "",
-          "with motion: remove the push the net wrench off the force axis gives along n")}});
+          "with motion: subtract from the normal command the push c^T L W / c^T L c that the "
+          "net wrench outside the force axis, W = (P_t (U_F − F_r); U_T − T_r), gives along n "
+          "through the arm's inertia (L = J M⁻¹ Jᵀ, c = (n; 0)); only while n · F_r ≥ |F_p| / "
+          "2")}});
   for (const char* pid : {"phases[].gains.force", "phases[].gains.torque"}) {
-    s.push_back({pid, "", "a digital PID (derivative filtered by tf)",
-                 {K("kp", T::kNumber, "", "proportional gain"),
-                  K("ki", T::kNumber, "1/s", "integral gain"),
-                  K("kd", T::kNumber, "s", "derivative gain"),
-                  K("tf", T::kNumber, "s", "derivative filter time constant")}});
+    s.push_back(
+        {pid,
+         "",
+         "a digital PID (derivative filtered by tf)",
+         {K("kp", T::kNumber, "", "proportional gain"), K("ki", T::kNumber, "1/s", "integral gain"),
+          K("kd", T::kNumber, "s", "derivative gain"),
+          K("tf", T::kNumber, "s", "derivative filter time constant")}});
   }
   AddSetpoint(&s, "phases[].force", "N");
   AddSetpoint(&s, "phases[].torque", "N·m");
   s.push_back(
-      {"phases[].approach", "", "approach the surface from free space along the force direction",
-       {K("speed", T::kNumber, "m/s", "approach speed (the impact is about m_eff·v/τ_c)"),
+      {"phases[].approach",
+       "",
+       "approach the surface from free space along the force direction",
+       {K("speed", T::kNumber, "m/s",
+          "the approach's speed along the force direction; the impact is about m_eff·v/τ_c (2 "
+          "mm/s ≈ 5 N at τ_c 5 ms)"),
         K("touch_threshold", T::kNumber, "N", "the touch: |F_r| reaches this"),
-        K("tare", T::kBool, "", "zero the feedback at the approach's first sample"),
+        K("tare", T::kBool, "",
+          "zero the feedback at the approach's first sample (in free space, as an FT sensor is "
+          "tared before contact): the wrench read then is subtracted for the rest of the phase, "
+          "so a payload error, a bias or a drift up to then no longer reads as a touch; "
+          "`feedback_error_sensor_N` still judges the untared sensor path"),
         K("regulate_after", T::kNumber, "s",
-          "the PIDs start this long after the touch (default: the ramp + 4 τ_d)")}});
+          "the PIDs start this long after the touch, in whole samples (the feed-forward alone "
+          "takes the impact); default the force ramp + 4 τ_d")
+            .Default("the force ramp + 4 τ_d")}});
   s.push_back(
-      {"phases[].motion", "", "force control with motion along a path in the plane normal to the force",
-       {K("path", T::kMaps, "", "segments `{line: [dx, dy, dz]}` or `{arc: {center, angle}}`"),
-        K("speed", T::kNumber, "m/s", "cruise speed of the trapezoidal profile along the arclength"),
+      {"phases[].motion",
+       "",
+       "force control with motion along a path in the plane normal to the force",
+       {K("path", T::kMaps, "",
+          "segments `{line: [dx, dy, dz]}` or `{arc: {center, angle}}` in the force direction's "
+          "frame, all normal to the force direction (a line or centre more than 1 µm along it "
+          "is an error)"),
+        K("speed", T::kNumber, "m/s",
+          "cruise speed of the path's rest-to-rest trapezoidal profile along its arclength"),
         K("acceleration", T::kNumber, "m/s²", "its acceleration"),
-        K("start_after", T::kNumber, "s", "from the touch (or the start in contact) until the motion"),
-        K("orientation", T::kString, "", "`hold` the start orientation or `turn` it with the path"),
+        K("start_after", T::kNumber, "s",
+          "from the touch (or the phase's start in contact) the TCP holds its touch position in "
+          "the motion directions this long, then follows the path"),
+        K("orientation", T::kString, "",
+          "`hold` the phase's start orientation, or `turn` it with the path's tangent about the "
+          "normal"),
         K("surface", T::kString, "",
-          "`plane`: the force axis is fixed; `sensed`: the normal is estimated from the sensed force"),
-        K("normal_time_constant", T::kNumber, "s", "`surface: sensed`: τ of the normal's estimator"),
-        K("force_program", T::kMaps, "", "F_p's magnitude as a program along the path")}});
-  s.push_back({"phases[].motion.path[]", "", "one segment of the path (in the force's frame)",
+          "`plane`: the force axis is fixed; `sensed`: the surface may curve and is unknown to "
+          "the controller: its normal is estimated from the sensed force with the friction "
+          "removed, the force acts along it, and the path's tangent and the tool turn with it "
+          "(the path is then one `line`)"),
+        K("normal_time_constant", T::kNumber, "s",
+          "`surface: sensed`: τ of the normal's estimator (its tracker's 1/natural frequency; "
+          "the force and velocity pre-filter is τ/5); 0.02 s diverges on the dome, 0.05–0.2 s "
+          "hold"),
+        K("force_program", T::kMaps, "",
+          "F_p's magnitude as a program along the path: when the planned arclength reaches a "
+          "step's `at`, the magnitude ramps (quintic) from its value then to the step's")}});
+  s.push_back({"phases[].motion.path[]",
+               "",
+               "one segment of the path (in the force's frame)",
                {K("line", T::kNumbers, "m", "a straight segment's offset (3)"),
                 K("arc", T::kMap, "", "an arc about a centre")}});
-  s.push_back({"phases[].motion.path[].arc", "", "an arc, counter-clockwise about the outward normal",
+  s.push_back({"phases[].motion.path[].arc",
+               "",
+               "an arc, counter-clockwise about the outward normal",
                {K("center", T::kNumbers, "m", "the centre relative to the segment's start (3)"),
                 K("angle", T::kNumber, "deg", "the arc's angle")}});
   s.push_back(
-      {"phases[].motion.force_program[]", "", "one step of the force program",
+      {"phases[].motion.force_program[]",
+       "",
+       "one step of the force program",
        {K("at", T::kNumber, "m", "the planned arclength at which the step starts (increasing)"),
         K("magnitude", T::kNumber, "N", "the force's new modulus"),
         K("ramp_time", T::kNumber, "s", "quintic ramp to it (default `force.ramp_time`)")}});
   s.push_back(
-      {"phases[].screw", "", "screwing: the torque turns the tool until it has turned this far",
-       {K("angle", T::kNumber, "deg", "the turn, then the torque ramps to 0"),
-        K("joint", T::kString, "", "the MJCF hinge outside the arm that the screw metrics count")}});
+      {"phases[].screw",
+       "",
+       "screwing: the torque turns the tool until it has turned this far",
+       {K("angle", T::kNumber, "deg",
+          "the tool turns with the torque about the torque axis until it has turned this far "
+          "(measured by the controller from its own orientation); from that sample the torque "
+          "ramps to 0 over `torque.ramp_time`"),
+        K("joint", T::kString, "",
+          "the MJCF hinge outside the arm whose ground-truth turns the `screw_*` metrics count, "
+          "and which a video replays (`nut_hinge`)")}});
   s.push_back(
-      {"phases[].lift_off", "", "leaving the surface at the phase's end",
-       {K("after", T::kNumber, "s", "after the motion's end (the touch without motion)"),
-        K("ramp_time", T::kNumber, "s", "F_p and T_p ramp to 0 over this while the tool holds"),
-        K("speed", T::kNumber, "m/s", "then it retracts along the outward normal at this speed"),
+      {"phases[].lift_off",
+       "",
+       "leaving the surface at the phase's end",
+       {K("after", T::kNumber, "s", "after the motion's end (the touch without `motion:`)"),
+        K("ramp_time", T::kNumber, "s",
+          "F_p and T_p ramp (quintic) to 0 over this while the tool holds its place"),
+        K("speed", T::kNumber, "m/s",
+          "then it retracts along the outward normal (the force axis's opposite; the estimate "
+          "with `surface: sensed`) at this speed, under the law's free-space velocity control"),
         K("distance", T::kNumber, "m", "and stops this far out")}});
   return s;
 }
 
 std::vector<SectionSpec> Plant() {
   return {
-      {"plant", "",
+      {"plant",
+       "",
        "the simulated robot differs from the controller's model (present, even `{}`: the "
        "controller computes its dynamics on its own copy of the nominal model)",
        {K("tool", T::kMap, "", "the payload beyond the sensor"),
-        K("link_mass_error_pct", T::kNumbers, "%", "per arm link (6, or one number): mass and inertia"),
+        K("link_mass_error_pct", T::kNumbers, "%",
+          "per arm link (6, or one number): mass and inertia"),
         K("joint_friction", T::kMap, "", "friction added to the plant's joints"),
         K("motor", T::kMap, "", "errors of the plant's motors"),
         K("delay", T::kMap, "", "measurement and actuation delays")}},
-      {"plant.tool", "", "the tool's (the FT body's subtree) errors in the plant",
+      {"plant.tool",
+       "",
+       "the tool's (the FT body's subtree) errors in the plant",
        {K("mass_error_pct", T::kNumber, "%", "mass error"),
         K("inertia_error_pct", T::kNumber, "%", "inertia error"),
         K("com_offset", T::kNumbers, "m", "the centre of mass shifted in its body frame (3)")}},
-      {"plant.joint_friction", "", "joint friction of the plant only",
-       {K("coulomb", T::kNumbers, "N·m", "dry friction per joint (6, or one number), MuJoCo's frictionloss"),
+      {"plant.joint_friction",
+       "",
+       "joint friction of the plant only",
+       {K("coulomb", T::kNumbers, "N·m",
+          "dry friction per joint (6, or one number), MuJoCo's frictionloss"),
         K("viscous", T::kNumbers, "N·m·s/rad", "viscous friction per joint (6, or one number)")}},
-      {"plant.motor", "", "the plant's motors (needs `drives.model: dc_motor`)",
-       {K("torque_constant_error_pct", T::kNumbers, "%", "per joint (6, or one number); k_e follows"),
+      {"plant.motor",
+       "",
+       "the plant's motors (needs `drives.model: dc_motor`)",
+       {K("torque_constant_error_pct", T::kNumbers, "%",
+          "per joint (6, or one number); k_e follows"),
         K("resistance_error_pct", T::kNumbers, "%", "per joint (6, or one number)")}},
-      {"plant.delay", "", "delays in whole controller samples",
+      {"plant.delay",
+       "",
+       "delays in whole controller samples",
        {K("measurement", T::kInteger, "samples", "the controller sees sample k − n"),
         K("actuation", T::kInteger, "samples", "a command of sample k acts from k + n")}},
   };
@@ -268,7 +378,9 @@ std::vector<SectionSpec> Plant() {
 std::vector<SectionSpec> Hardware() {
   std::vector<SectionSpec> s;
   s.push_back(
-      {"drives", "", "the joint drives",
+      {"drives",
+       "",
+       "the joint drives",
        {K("model", T::kString, "", "`ideal` (τ = τ*) or `dc_motor` (PI current loops)"),
         K("motors", T::kString, "", "motor preset: size-3 on joints 1-3, size-1 on 4-6"),
         K("current_bandwidth", T::kNumber, "rad/s", "PI current loop bandwidth"),
@@ -282,7 +394,9 @@ std::vector<SectionSpec> Hardware() {
         K("voltage_max", T::kNumbers, "V", "per joint (6)"),
         K("current_max", T::kNumbers, "A", "per joint (6)")}});
   s.push_back(
-      {"sensor", "", "the FT sensor's errors and limits (in the sensor frame)",
+      {"sensor",
+       "",
+       "the FT sensor's errors and limits (in the sensor frame)",
        {K("force_bias", T::kNumbers, "N", "constant bias (3)"),
         K("torque_bias", T::kNumbers, "N·m", "constant bias (3)"),
         K("force_noise", T::kNumber, "N", "white Gaussian noise, standard deviation"),
@@ -290,7 +404,8 @@ std::vector<SectionSpec> Hardware() {
         K("filter_time_constant", T::kNumber, "s", "first-order low-pass"),
         K("sample_time", T::kNumber, "s", "sample-and-hold (0 = every controller sample)"),
         K("seed", T::kInteger, "", "the noise's seed"),
-        K("force_range", T::kNumber, "N", "per axis: beyond it the run stops (exit 3); 0 = no check"),
+        K("force_range", T::kNumber, "N",
+          "per axis: beyond it the run stops (exit 3); 0 = no check"),
         K("torque_range", T::kNumber, "N·m", "per axis: beyond it the run stops; 0 = no check"),
         K("force_drift", T::kNumbers, "N/s", "a bias growing linearly with time (3)"),
         K("torque_drift", T::kNumbers, "N·m/s", "a bias growing linearly with time (3)"),
@@ -303,27 +418,35 @@ std::vector<SectionSpec> Hardware() {
 std::vector<SectionSpec> Rest() {
   std::vector<SectionSpec> s;
   s.push_back(
-      {"model", "", "the MJCF model and the names in it",
+      {"model",
+       "",
+       "the MJCF model and the names in it",
        {K("mjcf", T::kString, "", "the MJCF path, relative to the scenario's folder"),
         K("tcp_site", T::kString, "", "the TCP site"),
         K("ft_site", T::kString, "", "the FT site, on a welded body between flange and tool"),
         K("force_sensor", T::kString, "", "the MJCF `force` sensor on the FT site"),
         K("torque_sensor", T::kString, "", "the MJCF `torque` sensor on the FT site"),
         K("joints", T::kStrings, "", "the 6 hinges base→TCP; empty: found from the chain")}});
-  s.push_back(
-      {"physics", "", "the simulation's steps",
-       {K("timestep", T::kNumber, "s", "physics step (overrides the MJCF's)"),
-        K("controller_period", T::kNumber, "s",
-          "controller sample time Ts, a whole multiple of the timestep; zero-order hold")
-            .Default("2 · timestep"),
-        K("max_joint_speed", T::kNumber, "rad/s", "a faster joint stops the run (exit 3); 0 = no check")}});
-  s.push_back({"initial", "", "the initial state",
-               {Angles("q", "initial joint positions (6)"),
+  s.push_back({"physics",
+               "",
+               "the simulation's steps",
+               {K("timestep", T::kNumber, "s", "physics step (overrides the MJCF's)"),
+                K("controller_period", T::kNumber, "s",
+                  "controller sample time Ts, a whole multiple of the timestep; zero-order hold")
+                    .Default("2 · timestep"),
+                K("max_joint_speed", T::kNumber, "rad/s",
+                  "a faster joint stops the run (exit 3); 0 = no check")}});
+  s.push_back({"initial",
+               "",
+               "the initial state",
+               {Angles("q", "initial joint positions (6)").Default("required, or `pose`"),
                 K("pose", T::kMap, "", "an initial TCP pose instead of q"),
                 K("qd", T::kNumbers, "rad/s", "initial joint velocities (6)")}});
   AddPose(&s, "initial.pose");
   s.push_back(
-      {"loads[]", "", "an external wrench on a site's body (`xfrc_applied`), acting at the site",
+      {"loads[]",
+       "",
+       "an external wrench on a site's body (`xfrc_applied`), acting at the site",
        {K("name", T::kString, "", "its label").Default("`loadN`"),
         K("force", T::kNumbers, "N", "the force (3)"),
         K("torque", T::kNumbers, "N·m", "the torque (3)"),
@@ -336,16 +459,25 @@ std::vector<SectionSpec> Rest() {
   for (SectionSpec& h : Hardware()) s.push_back(std::move(h));
   for (SectionSpec& p : Plant()) s.push_back(std::move(p));
   s.push_back(
-      {"environment", "", "contact and friction given to every geom (default: the MJCF's)",
-       {K("contact_time_constant", T::kNumber, "s", "solref time constant (≥ 2 physics steps)"),
-        K("friction", T::kNumber, "", "sliding friction coefficient"),
-        K("impratio", T::kNumber, "", "MuJoCo's frictional-to-normal impedance ratio")}});
+      {"environment",
+       "",
+       "contact and friction given to every geom (default: the MJCF's)",
+       {K("contact_time_constant", T::kNumber, "s", "solref time constant (≥ 2 physics steps)")
+            .Default("the MJCF's"),
+        K("friction", T::kNumber, "", "sliding friction coefficient").Default("the MJCF's"),
+        K("impratio", T::kNumber, "", "MuJoCo's frictional-to-normal impedance ratio")
+            .Default("the MJCF's")}});
+  s.push_back({"outputs",
+               "",
+               "where runs go",
+               {K("dir", T::kString, "",
+                  "runs without --out go to a new `<timestamp>/` in it, with a `latest` link")
+                    .Default("`runs/<name>`"),
+                K("log_decimation", T::kInteger, "", "log every Nth controller sample")}});
   s.push_back(
-      {"outputs", "", "where runs go",
-       {K("dir", T::kString, "", "runs without --out go to a new `<timestamp>/` in it, with a `latest` link").Default("`runs/<name>`"),
-        K("log_decimation", T::kInteger, "", "log every Nth controller sample")}});
-  s.push_back(
-      {"render", "", "the video",
+      {"render",
+       "",
+       "the video",
        {K("camera", T::kMap, "", "an MJCF camera or a preset"),
         K("width", T::kInteger, "px", "frame width"),
         K("height", T::kInteger, "px", "frame height"),
@@ -358,19 +490,25 @@ std::vector<SectionSpec> Rest() {
         K("shadows", T::kBool, "", "MuJoCo's shadows (5× slower on llvmpipe)"),
         K("reflections", T::kBool, "", "floor reflections"),
         K("smooth_textures", T::kBool, "", "trilinear mipmapped texture filtering")}});
-  s.push_back(
-      {"render.camera", "", "the camera",
-       {K("name", T::kString, "", "an MJCF camera"),
-        K("preset", T::kString, "", "`side` (auto-framed), `oblique`, `path`, `cell`, `free`, `track`")
-            .Default("`side`; `free` when a placement key is given"),
-        K("lookat", T::kNumbers, "m", "a free camera's look-at point (3)"),
-        K("distance", T::kNumber, "m", "its distance"),
-        K("azimuth", T::kNumber, "deg", "its azimuth"),
-        K("elevation", T::kNumber, "deg", "its elevation")}});
+  s.push_back({"render.camera",
+               "",
+               "the camera",
+               {K("name", T::kString, "", "an MJCF camera"),
+                K("preset", T::kString, "",
+                  "`side` (auto-framed), `oblique`, `path`, `cell`, `free`, `track`")
+                    .Default("`side`; `free` when a placement key is given"),
+                K("lookat", T::kNumbers, "m", "a free camera's look-at point (3)"),
+                K("distance", T::kNumber, "m", "its distance"),
+                K("azimuth", T::kNumber, "deg", "its azimuth"),
+                K("elevation", T::kNumber, "deg", "its elevation")}});
   s.push_back({"expect", "", "`METRIC: {min, max}`: checks of the run's metrics", {}, true});
-  s.push_back({"expect.*", "", "a metric's bounds",
-               {K("min", T::kNumber, "", "the metric is at least this"),
-                K("max", T::kNumber, "", "the metric is at most this")}});
+  s.push_back({"expect.*",
+               "",
+               "a metric's bounds",
+               {K("min", T::kNumber, "", "the metric is at least this")
+                    .Default("none (give min, max or both)"),
+                K("max", T::kNumber, "", "the metric is at most this")
+                    .Default("none (give min, max or both)")}});
   return s;
 }
 
@@ -381,23 +519,21 @@ const DocumentSchema& ScenarioSchema() {
     DocumentSchema d;
     d.name = "scenario";
     d.sections.push_back(
-        {"", "", "a scenario file",
+        {"",
+         "",
+         "a scenario file",
          {K("name", T::kString, "", "names the output folder").Default("the file's stem"),
-          K("description", T::kString, "", "free text"),
-          K("model", T::kMap, "", "the MJCF model"),
-          K("physics", T::kMap, "", "time steps"),
-          K("duration", T::kNumber, "s", "simulated time"),
+          K("description", T::kString, "", "free text"), K("model", T::kMap, "", "the MJCF model"),
+          K("physics", T::kMap, "", "time steps"), K("duration", T::kNumber, "s", "simulated time"),
           K("initial", T::kMap, "", "the initial state"),
           K("phases", T::kMaps, "", "ordered list; each phase starts where the arm is"),
           K("loads", T::kMaps, "", "external wrenches"),
-          K("drives", T::kMap, "", "the joint drives"),
-          K("sensor", T::kMap, "", "the FT sensor"),
+          K("drives", T::kMap, "", "the joint drives"), K("sensor", T::kMap, "", "the FT sensor"),
           K("plant", T::kMap, "", "an imperfect plant"),
           K("fixture", T::kString, "",
             "a weld equality of the MJCF engaged from the start (the tool seated in a fixture)"),
           K("environment", T::kMap, "", "contact and friction"),
-          K("outputs", T::kMap, "", "where runs go"),
-          K("render", T::kMap, "", "the video"),
+          K("outputs", T::kMap, "", "where runs go"), K("render", T::kMap, "", "the video"),
           K("expect", T::kMap, "", "checks of the metrics")}});
     for (SectionSpec& s : Rest()) d.sections.push_back(std::move(s));
     for (SectionSpec& s : Phases()) d.sections.push_back(std::move(s));

@@ -178,12 +178,20 @@ void MapReader::Capture(const std::string& key, const std::string& default_text,
   if (!capture || !section_) return;
   const std::string id = CaptureKey(*section_, section_->open ? "*" : key);
   auto [it, fresh] = capture->emplace(id, CapturedKey{default_text, expected});
-  if (fresh || default_text.empty()) return;  // (Raw: a value of any shape, no default)
-  if (it->second.default_text.empty()) {
-    it->second = CapturedKey{default_text, expected};
-  } else if (it->second.default_text != default_text) {
+  if (fresh) return;
+  CapturedKey& c = it->second;
+  if (c.expected.empty()) c.expected = expected;
+  // What the readers show of a key, weakest first: nothing (Raw: any shape), "required" (read
+  // without a default), "none" (a key a reader asked for with Has() in a document without it:
+  // optional), a default value.
+  auto rank = [](const std::string& d) {
+    return d.empty() ? 0 : d == "required" ? 1 : d == "none" ? 2 : 3;
+  };
+  if (rank(default_text) > rank(c.default_text)) {
+    c.default_text = default_text;
+  } else if (rank(default_text) == 3 && c.default_text != default_text) {
     // A default that depends on the document (a file's stem, another key) is not one value.
-    it->second.default_text = "(varies)";
+    c.default_text = "(varies)";
   }
 }
 
@@ -221,7 +229,9 @@ YAML::Node MapReader::Raw(const std::string& key) {
 bool MapReader::Has(const std::string& key) const {
   CheckDeclared(key);
   const YAML::Node v = Get(key);
-  return v.IsDefined() && !v.IsNull();
+  const bool has = v.IsDefined() && !v.IsNull();
+  if (!has) Capture(key, "none", "");  // asked for and absent: an optional key
+  return has;
 }
 
 void MapReader::FailAt(const std::string& key, const YAML::Node& at,

@@ -30,7 +30,8 @@ inline int AxisIndex(const StudyOperation& op, const std::string& key) {
   return -1;
 }
 
-inline const StudyOperation* FindOperation(const Study& st, const std::string& name, size_t* index) {
+inline const StudyOperation* FindOperation(const Study& st, const std::string& name,
+                                           size_t* index) {
   for (size_t i = 0; i < st.operations.size(); ++i) {
     if (st.operations[i].name == name) {
       if (index) *index = i;

@@ -12,9 +12,12 @@ KeySpec K(std::string name, T type, std::string meaning) {
 }
 
 SectionSpec Bounds(const std::string& at) {
-  return {at, "", "a metric's bounds",
-          {K("min", T::kNumber, "the metric is at least this"),
-           K("max", T::kNumber, "the metric is at most this")}};
+  return {
+      at,
+      "",
+      "a metric's bounds",
+      {K("min", T::kNumber, "the metric is at least this").Default("none (give min, max or both)"),
+       K("max", T::kNumber, "the metric is at most this").Default("none (give min, max or both)")}};
 }
 
 KeySpec Kind() {
@@ -26,7 +29,8 @@ SectionSpec Figure(const std::string& kind, const std::string& meaning,
                    const std::vector<KeySpec>& axes) {
   SectionSpec f{"operations[].figures[]", kind, meaning, {Kind()}};
   f.keys.insert(f.keys.end(), axes.begin(), axes.end());
-  for (KeySpec k : {K("by", T::kString, "an axis: one column of panels, or one line, per value"),
+  for (KeySpec k : {K("by", T::kString, "an axis: one column of panels, or one line, per value")
+                        .Default("none: one panel"),
                     K("metrics", T::kStrings, "the metrics, one row each"),
                     K("where", T::kMap, "fixes every other axis with more than one value"),
                     K("title", T::kString, "the figure's title")}) {
@@ -42,27 +46,38 @@ const DocumentSchema& StudySchema() {
     DocumentSchema d;
     d.name = "study";
     d.sections = {
-        {"", "", "a study file",
-         {K("name", T::kString, "the output folder `runs/<name>_study/`").Default("the file's stem"),
+        {"",
+         "",
+         "a study file",
+         {K("name", T::kString, "the output folder `runs/<name>_study/`")
+              .Default("the file's stem"),
           K("description", T::kString, "the report's first paragraph"),
           K("operations", T::kMaps, "the base scenarios and their grids of variants"),
           K("claims", T::kMaps, "conclusions checked over the variants"),
           K("comparisons", T::kMaps, "min / median / max of metrics per value of an axis")}},
-        {"operations[]", "", "an operation: a base scenario and the grid of its variants",
-         {K("name", T::kString, "letters, digits, `_`, `-`: names the figures and the parts' folder"),
+        {"operations[]",
+         "",
+         "an operation: a base scenario and the grid of its variants",
+         {K("name", T::kString,
+            "letters, digits, `_`, `-`: names the figures and the parts' folder"),
           K("scenario", T::kString, "the base scenario (relative to the study's folder)"),
           K("set", T::kMap, "`{key.path: value}`: overrides of every variant, as `--set`"),
           K("axes", T::kMaps, "the grid is their Cartesian product (first axis fastest)"),
           K("figures", T::kMaps, "figures of the operation's metrics")}},
         {"operations[].set", "", "scenario key paths and their values", {}, true},
-        {"operations[].axes[]", "", "one axis of the grid",
+        {"operations[].axes[]",
+         "",
+         "one axis of the grid",
          {K("key", T::kString, "a scenario key path (e.g. `phases.0.feedback`)"),
           K("keys", T::kStrings, "instead of `key`: two or more keys set together"),
           K("values", T::kAny,
-            "a list of YAML values (with `keys`, lists of one value per key), or `{from, to, step}`")
+            "a list of YAML values (with `keys`, lists of one value per key), or `{from, to, "
+            "step}`")
               .Default("required"),
           K("label", T::kString, "the axis's label in figures").Default("the key")}},
-        {"operations[].axes[].values", "", "evenly spaced numbers",
+        {"operations[].axes[].values",
+         "",
+         "evenly spaced numbers",
          {K("from", T::kNumber, "the first value"), K("to", T::kNumber, "the last value (at most)"),
           K("step", T::kNumber, "the spacing (at most 1000 values)")}},
         {"operations[].figures[]", "", "a figure", {Kind()}},
@@ -74,7 +89,9 @@ const DocumentSchema& StudySchema() {
         Figure("lines", "lines: each metric over x, one line per value of `by`",
                {K("x", T::kString, "the x axis (logarithmic when it spans 20× or more)")}),
         {"operations[].figures[].where", "", "`{axis key: value or [values]}`", {}, true},
-        {"claims[]", "", "a claim: every selected variant meets every goal",
+        {"claims[]",
+         "",
+         "a claim: every selected variant meets every goal",
          {K("statement", T::kString, "the claim in words"),
           K("operation", T::kString, "the operation it is about"),
           K("where", T::kMap, "`{axis key: value or [values]}`: the variants it is about"),
@@ -83,7 +100,9 @@ const DocumentSchema& StudySchema() {
         {"claims[].where", "", "`{axis key: value or [values]}`", {}, true},
         {"claims[].goals", "", "`{metric: {min, max}}`", {}, true},
         Bounds("claims[].goals.*"),
-        {"comparisons[]", "", "a comparison",
+        {"comparisons[]",
+         "",
+         "a comparison",
          {K("operation", T::kString, "the operation"),
           K("by", T::kString, "the axis whose values are compared"),
           K("metrics", T::kStrings, "the metrics compared")}},

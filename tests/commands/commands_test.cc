@@ -2,15 +2,15 @@
 // against independent references (a known rotation; the arm's own forward kinematics).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 
 #include "commands/ik_command.h"
 #include "commands/orient_command.h"
 #include "common/errors.h"
-#include "model/arm_model.h"
 #include "ik/ik_solver.h"
-#include <Eigen/Geometry>
-#include <functional>
+#include "model/arm_model.h"
 #include "test_util.h"
 
 namespace ftlab {
@@ -35,12 +35,20 @@ TEST(IkCommand, IsValidNamesTheOptionAndTheValue) {
     std::string expect;
   };
   const std::vector<Case> cases = {
-      {[](IkCommandOptions* o) { o->position = {0.5, 0.1}; }, "ik: pos needs 3 values (x, y, z in m), got 2"},
+      {[](IkCommandOptions* o) {
+         o->position = {0.5, 0.1};
+       },
+       "ik: pos needs 3 values (x, y, z in m), got 2"},
       {[](IkCommandOptions* o) { o->position[1] = NAN; }, "ik: pos has a non-finite value"},
-      {[](IkCommandOptions* o) { o->seed = {0, 0, 0, 0, 0}; }, "ik: seed needs 6 joint values, got 5"},
-      {[](IkCommandOptions* o) { o->seed = {0, 0, 0, 0, 0, INFINITY}; }, "ik: seed has a non-finite value"},
+      {[](IkCommandOptions* o) {
+         o->seed = {0, 0, 0, 0, 0};
+       },
+       "ik: seed needs 6 joint values, got 5"},
+      {[](IkCommandOptions* o) { o->seed = {0, 0, 0, 0, 0, INFINITY}; },
+       "ik: seed has a non-finite value"},
       {[](IkCommandOptions* o) { o->values[0] = NAN; }, "ik: orient has a non-finite value"},
-      {[](IkCommandOptions* o) { o->budget_ms = 0; }, "ik: budget_ms 0.000000: expected a number > 0"},
+      {[](IkCommandOptions* o) { o->budget_ms = 0; },
+       "ik: budget_ms 0.000000: expected a number > 0"},
   };
   for (const Case& c : cases) {
     IkCommandOptions o = ValidIk();

@@ -6,8 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 #include "scenario/scenario.h"
 #include "scenario/scenario_keys.h"
@@ -80,14 +80,16 @@ std::string Join(const std::vector<std::string>& names) {
 // A misspelling of `key` whose nearest declared key is `key` (dropping a letter, or doubling
 // one for short keys); empty if none in the section is unambiguous.
 std::string Typo(const std::string& key, const std::vector<std::string>& names) {
-  std::vector<std::string> tries = {key.size() > 4 ? key.substr(0, key.size() - 1) : key + key.back(),
-                                    key.substr(0, 1) + key};
+  std::vector<std::string> tries = {
+      key.size() > 4 ? key.substr(0, key.size() - 1) : key + key.back(), key.substr(0, 1) + key};
   for (const std::string& t : tries) {
     size_t best = 99, count = 0;
     for (const auto& n : names) {
       const size_t d = EditDistance(t, n);
-      if (d < best) best = d, count = 1;
-      else if (d == best) ++count;
+      if (d < best)
+        best = d, count = 1;
+      else if (d == best)
+        ++count;
     }
     if (count == 1 && EditDistance(t, key) == best && t != key &&
         std::find(names.begin(), names.end(), t) == names.end()) {
@@ -183,7 +185,8 @@ TEST(KeySpec, AMisspeltRequiredKeyIsNamedWithEveryKeyOfItsSection) {
         } catch (const ScenarioError& e) {
           const std::string msg = e.what();
           EXPECT_NE(msg.find(typo + ": unknown key; did you mean '" + k.name + "'?"),
-                    std::string::npos) << msg;
+                    std::string::npos)
+              << msg;
           // Without the key that selects the variant, the keys of every variant of the map.
           const bool selects = k.name == "controller" || k.name == "form" || k.name == "kind";
           const std::vector<std::string> listed =
@@ -254,8 +257,11 @@ TEST(KeySpec, AJointTargetOnAHoldOrForcePhaseIsRefusedNotIgnored) {
 DocumentSchema TinySchema() {
   DocumentSchema d;
   d.name = "tiny";
-  d.sections = {{"", "", "top", {{"a", KeyType::kNumber, "s", "an a", false, ""},
-                                 {"sub", KeyType::kMap, "", "a map", false, ""}}}};
+  d.sections = {{"",
+                 "",
+                 "top",
+                 {{"a", KeyType::kNumber, "s", "an a", false, ""},
+                  {"sub", KeyType::kMap, "", "a map", false, ""}}}};
   return d;
 }
 
