@@ -15,16 +15,11 @@ struct OrientCli {
   explicit OrientCli(Shared& s) : degrees(s.degrees), extrinsic(s.extrinsic) {}
   bool& degrees;
   bool& extrinsic;
-  std::string from_form, to_form;
-  std::vector<double> orient_values;
+  ftlab::OrientCommandOptions o;  // the options CLI11 fills
 
   int Run() {
-    ftlab::OrientCommandOptions o;
-    o.from = from_form;
-    o.values = orient_values;
     o.degrees = degrees;
     o.extrinsic = extrinsic;
-    o.to = to_form;
     std::printf("%s\n", ftlab::RunOrientCommand(o).dump(2).c_str());
     return 0;
   }
@@ -35,11 +30,11 @@ struct OrientCli {
 Command AddOrientCommand(CLI::App& app, Shared& shared) {
   auto c = std::make_shared<OrientCli>(shared);
   CLI::App* orient = app.add_subcommand("orient", "Print a rotation in every orientation form (JSON)");
-  orient->add_option("--from", c->from_form, "Form of VALUES: " + FormNames())->required();
-  orient->add_option("--to", c->to_form, "Print only this form");
+  orient->add_option("--from", c->o.from, "Form of VALUES: " + FormNames())->required();
+  orient->add_option("--to", c->o.to, "Print only this form");
   orient->add_flag("--deg", shared.degrees, "Angles in degrees (input and output)");
   orient->add_flag("--extrinsic", shared.extrinsic, "euler-/cardan- sequences about fixed axes");
-  orient->add_option("values", c->orient_values, "The rotation's values in --from form")
+  orient->add_option("values", c->o.values, "The rotation's values in --from form")
       ->required()
       ->check(kFinite);
   return {orient, [c] { return c->Run(); }};
