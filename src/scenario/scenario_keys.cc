@@ -33,7 +33,9 @@ void AddPose(std::vector<SectionSpec>* s, const std::string& at) {
       {at,
        "",
        "a TCP pose, solved by the IK when the scenario is prepared",
-       {K("position", T::kNumbers, "m", "the TCP in the base frame (3)"),
+       {K("position", T::kNumbers, "m",
+          "the TCP in the base frame (3); an unreachable pose is bad input naming its key (exit "
+          "2), and the IK's outcome goes to metrics.json under `ik`"),
         K("orientation", T::kMap, "", "the TCP's orientation in any form"),
         K("ik", T::kMap, "", "the IK's options"),
         Angles("seed", "IK seed (6): picks the arm's branch (elbow, wrist flip)")
@@ -49,7 +51,8 @@ void AddPose(std::vector<SectionSpec>* s, const std::string& at) {
         K("mode", T::kString, "", "`analytic` derivatives or `jacobian-free` (numeric)"),
         K("position_tolerance", T::kNumber, "m", "converged below this position error"),
         K("orientation_tolerance", T::kNumber, "rad", "converged below this rotation angle"),
-        K("max_restarts", T::kInteger, "", "seeded restarts (results stay deterministic)"),
+        K("max_restarts", T::kInteger, "",
+          "seeded restarts: results are deterministic unless the time budget runs out"),
         K("time_budget_s", T::kNumber, "s", "wall-time budget of the solve")}});
 }
 
@@ -129,16 +132,21 @@ std::vector<SectionSpec> PhaseKinds() {
                        "adds MuJoCo's gravity and Coriolis torques `qfrc_bias`")})});
   s.push_back(
       {"phases[]", "move", "position control along a program planned when the scenario is prepared",
-       With(With(PhaseCommonKeys(), target("required: target_q or target_pose")),
-            {K("path", T::kString, "",
-               "`cartesian`: a straight TCP line with the orientation on the SO(3) geodesic; "
-               "`joint`: joint-space interpolation"),
-             K("profile", T::kString, "",
-               "`quintic` or `trapezoidal`: one s(t) for all coordinates"),
-             K("approach_distance", T::kNumber, "m",
-               "stop short of a pose target, backed off along its approach axis a"),
-             K("limits", T::kMap, "", "the program's speed and acceleration limits"),
-             K("gains", T::kMap, "", "the joint regulators' gains")})});
+       With(
+           With(PhaseCommonKeys(), target("required: target_q or target_pose")),
+           {K("path", T::kString, "",
+              "`cartesian`: a straight TCP line with the orientation on the SO(3) geodesic, the IK "
+              "solved each controller sample (its branch kept); `joint`: joint-space "
+              "interpolation"),
+            K("profile", T::kString, "",
+              "`quintic` or `trapezoidal`: one s(t) for all coordinates, so every axis arrives "
+              "together"),
+            K("approach_distance", T::kNumber, "m",
+              "stop short of a pose target, backed off along its approach axis a (the pre-contact "
+              "approach pose); a following `move` to the same pose (a YAML anchor avoids repeating "
+              "it) goes straight in"),
+            K("limits", T::kMap, "", "the program's speed and acceleration limits"),
+            K("gains", T::kMap, "", "the joint regulators' gains")})});
   s.push_back({"phases[]", "hold", "holds the previous phase's final joint target",
                With(PhaseCommonKeys(), {K("gains", T::kMap, "", "the joint regulators' gains")})});
   s.push_back(
