@@ -172,9 +172,9 @@ std::vector<SectionSpec> PhaseKinds() {
   return s;
 }
 
-// The maps inside a phase.
-std::vector<SectionSpec> Phases() {
-  std::vector<SectionSpec> s = PhaseKinds();
+// A phase's pose target, users' law and position control.
+std::vector<SectionSpec> PositionParts() {
+  std::vector<SectionSpec> s;
   AddPose(&s, "phases[].target_pose");
   s.push_back(
       {"phases[].law",
@@ -207,6 +207,12 @@ std::vector<SectionSpec> Phases() {
        {K("bandwidth", T::kNumber, "rad/s", "ω: k_d = 3ω, k_p = 3ω², k_i = ω³"),
         K("derivative_filter", T::kNumber, "s", "derivative low-pass time constant"),
         K("inertia_compensation", T::kBool, "", "τ* = M(q)·u + bias; false: diag(M)·u + bias")}});
+  return s;
+}
+
+// The force-torque law's gains and PIDs.
+std::vector<SectionSpec> ForceGains() {
+  std::vector<SectionSpec> s;
   s.push_back(
       {"phases[].gains",
        "force_torque",
@@ -254,6 +260,12 @@ std::vector<SectionSpec> Phases() {
           K("kd", T::kNumber, "s", "derivative gain"),
           K("tf", T::kNumber, "s", "derivative filter time constant")}});
   }
+  return s;
+}
+
+// A force phase's setpoints, approach, motion, screwing and lift-off.
+std::vector<SectionSpec> ForceParts() {
+  std::vector<SectionSpec> s;
   AddSetpoint(&s, "phases[].force", "N");
   AddSetpoint(&s, "phases[].torque", "N·m");
   s.push_back(
@@ -341,6 +353,15 @@ std::vector<SectionSpec> Phases() {
           "then it retracts along the outward normal (the force axis's opposite; the estimate "
           "with `surface: sensed`) at this speed, under the law's free-space velocity control"),
         K("distance", T::kNumber, "m", "and stops this far out")}});
+  return s;
+}
+
+// The maps inside a phase, after the phase itself.
+std::vector<SectionSpec> Phases() {
+  std::vector<SectionSpec> s = PhaseKinds();
+  for (auto part : {PositionParts, ForceGains, ForceParts}) {
+    for (SectionSpec& x : part()) s.push_back(std::move(x));
+  }
   return s;
 }
 

@@ -454,6 +454,7 @@ std::vector<std::string> MapReader::Keys() const {
 }
 
 void MapReader::Done(const std::vector<std::string>& also_valid) {
+  static const std::vector<KeySpec> kNoKeys;
   std::vector<std::string> valid;
   const std::vector<std::string>* lists[] = {&used_, &also_valid};
   for (const std::vector<std::string>* list : lists) {
@@ -462,7 +463,7 @@ void MapReader::Done(const std::vector<std::string>& also_valid) {
     }
   }
   // A key read in radians or degrees was read as either (the reader refuses both together).
-  for (const KeySpec& k : section_ ? section_->keys : std::vector<KeySpec>{}) {
+  for (const KeySpec& k : section_ ? section_->keys : kNoKeys) {
     const bool read = std::find(used_.begin(), used_.end(), k.name) != used_.end() ||
                       std::find(used_.begin(), used_.end(), k.name + "_deg") != used_.end();
     if (!k.degrees_twin || !read) continue;
