@@ -63,6 +63,9 @@ target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 
+# The operations' parts: one folder each under src/ops/ (ops/registry.cc lists them).
+file(GLOB FTLAB_OPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ops/*/*.cc)
+
 # Everything that touches MuJoCo, files or scenarios.
 add_library(ftlab_lib STATIC
   src/io/atomic_file.cc
@@ -71,9 +74,11 @@ add_library(ftlab_lib STATIC
   src/io/input_file.cc
   src/orientation/orientation_json.cc
   src/io/timeseries_writer.cc
-  src/scenario/yaml_reader.cc
-  src/scenario/overrides.cc
-  src/scenario/key_spec.cc
+  src/schema/yaml_reader.cc
+  src/schema/overrides.cc
+  src/schema/key_spec.cc
+  src/ops/registry.cc
+  ${FTLAB_OPS_SOURCES}
   src/scenario/scenario_keys.cc
   src/scenario/scenario.cc
   src/scenario/read_pose.cc

@@ -38,8 +38,13 @@ ftlab_add_test(math_tests
   plan/path_test.cc
   LIBS ftlab_math)
 
+# The operations' parts: one folder each under ops/ (a new part's tests are found by the glob).
+file(GLOB FTLAB_OPS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ops/*/*_test.cc)
+
 ftlab_add_test(lib_tests
   io/atomic_file_test.cc
+  ops/registry_test.cc
+  ${FTLAB_OPS_TESTS}
   scenario/scenario_test.cc
   scenario/scenario_mutation_test.cc
   scenario/key_spec_test.cc

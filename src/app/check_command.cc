@@ -14,7 +14,7 @@
 #include "io/input_file.h"
 #include "io/output_path.h"
 #include "metrics/baseline.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "sim/batch.h"
 
 namespace ftlab::cli {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "metrics/metric_names.h"
-#include "scenario/key_spec.h"
+#include "ops/registry.h"
+#include "schema/key_spec.h"
 #include "scenario/scenario.h"
 #include "scenario/scenario_keys.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "study/study.h"
 #include "study/study_keys.h"
 
@@ -86,11 +86,8 @@ int Keys(const std::vector<std::string>& files) {
 
 int Metrics() {
   json out = json::array();
-  for (const MetricInfo& m : KnownMetrics()) {
-    out.push_back({{"name", m.name},
-                   {"unit", m.unit},
-                   {"applies", MetricScopeText(m.scope)},
-                   {"meaning", m.meaning}});
+  for (const ops::MetricDoc& m : ops::AllMetrics()) {
+    out.push_back({{"name", m.name}, {"unit", m.unit}, {"applies", m.scope}, {"meaning", m.meaning}});
   }
   std::cout << out.dump(1) << "\n";
   return 0;

@@ -12,7 +12,7 @@
 #include "io/input_file.h"
 #include "io/output_path.h"
 #include "io/run_folder.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "sim/batch.h"
 #include "study/study.h"
 

@@ -13,7 +13,7 @@
 #include "io/output_path.h"
 #include "io/run_folder.h"
 #include "scenario/scenario.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "sim/batch.h"
 
 namespace ftlab::cli {

@@ -12,7 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/output_path.h"
 #include "scenario/scenario.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "tune/tune.h"
 
 namespace ftlab::cli {

@@ -3,6 +3,8 @@
 // S FT sensor site, T TCP; wrenches are those the tool exerts on the environment, about the TCP.
 #pragma once
 
+#include <array>
+
 #include "common/types.h"
 
 namespace ftlab {
@@ -16,6 +18,11 @@ struct ContactReading {
   double normal_force = 0;      ///< N: sum of the normal components (>= 0)
   double tangential_force = 0;  ///< N: |force_B - (force_B . normal_B) normal_B| (friction)
 };
+
+/// What the operations' parts (ops/) record per sample, each part in its own slots: ops/registry.h
+/// assigns them in registration order, and timeseries.csv writes them, in that order, last.
+constexpr int kPartSlots = 16;
+using PartRecord = std::array<double, kPartSlots>;
 
 /// The task kind of a phase (the scenario's `controller:`).
 enum class TaskKind { kJointPd, kMove, kHold, kForceTorque };
@@ -66,10 +73,10 @@ struct Sample {
   double screw_angle = 0;       ///< rad
   bool screw_released = false;
   double screw_q = 0, screw_qd = 0;  ///< rad, rad/s: the nut's hinge
-  int lift_off = 0;  ///< the force phase's lift-off: 0 before, 1 releasing, 2 retracting
   // Ground truth of the tool's contacts (the last physics step's, like `truth`).
   ContactReading contact;
   double t_touch = 0.0;  ///< s: the run's first touch of a force phase (NaN before it)
+  PartRecord parts{};    ///< the operations' parts' own values (ops/registry.h)
 };
 
 }  // namespace ftlab

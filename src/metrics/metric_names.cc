@@ -31,8 +31,6 @@ const char* MetricScopeText(MetricScope scope) {
       return "force control with motion";
     case MetricScope::kScrew:
       return "screwing";
-    case MetricScope::kLiftOff:
-      return "lift-off";
   }
   return "";
 }
@@ -227,17 +225,6 @@ const MetricInfo kMetricTable[] = {
       {M::kScrewForceErrorRmsPct, "screw_force_error_rms_pct", "%", S::kScrew,
        "over the same samples: 100 · RMS of (F_r · f − |F_p|) / |F_p|, f = F_p / |F_p| (the "
        "axial force)"},
-      {M::kLiftOffReleaseTimeS, "lift_off_release_time_s", "s", S::kLiftOff,
-       "a force phase with `lift_off:`: from its first sample k₀ (`lift_off` ≥ 1) to the first "
-       "sample after which `F_contact_n` stays below 0.1 N to the last force-phase sample, "
-       "(k_last_contact + 1 − k₀)·Ts. `null`, and a run failure (exit 1, one line), if the "
-       "contact has not ended by then"},
-      {M::kLiftOffSlipMaxM, "lift_off_slip_max_m", "m", S::kLiftOff,
-       "over the force-phase samples from k₀ that are in contact (`F_contact_n` ≥ 0.1 N): max "
-       "|(I − n nᵀ)(p − p₀)|, p the TCP, p₀ its position at k₀, n = −F_p/|F_p| at k₀ (the "
-       "outward normal): how far the tool slid while the force went"},
-      {M::kLiftOffClearanceM, "lift_off_clearance_m", "m", S::kLiftOff,
-       "lift-off: the TCP's distance out along the normal from its start, at the phase's end"},
       {M::kContactForceOvershootPct, "contact_force_overshoot_pct", "%", S::kForce,
        "the step's overshoot, steady-state error and settling judged, with the same windows and "
        "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "
@@ -292,8 +279,6 @@ const MetricInfo* FindMetric(const std::string& name) {
   }
   return nullptr;
 }
-
-bool IsKnownMetric(const std::string& name) { return FindMetric(name) != nullptr; }
 
 std::string ContactTwinName(const std::string& name) {
   const std::string twin = "contact_" + name;

@@ -65,9 +65,6 @@ enum class MetricId {
   kScrewTorqueErrorRmsPct,
   kScrewTorqueErrorMaxPct,
   kScrewForceErrorRmsPct,
-  kLiftOffReleaseTimeS,
-  kLiftOffSlipMaxM,
-  kLiftOffClearanceM,
   kContactForceOvershootPct,
   kContactForceSteadyStateErrorPct,
   kContactForceSettlingTimeS,
@@ -91,7 +88,6 @@ enum class MetricScope {
   kContact,         ///< force-torque phases in contact, per feedback path
   kMotion,          ///< force control with motion
   kScrew,           ///< screwing
-  kLiftOff,         ///< lift-off
 };
 
 /// The scope in words, for the reference ("force-torque phases with a force setpoint").
@@ -114,10 +110,8 @@ const std::vector<MetricInfo>& KnownMetrics();
 /// The name of metric `id`.
 const char* MetricName(MetricId id);
 
-/// True if `name` is in KnownMetrics().
-bool IsKnownMetric(const std::string& name);
-
-/// The metric named `name`, or null.
+/// The core metric named `name`, or null (ops/registry.h's IsKnownMetric knows the operations'
+/// parts' metrics too).
 const MetricInfo* FindMetric(const std::string& name);
 
 /// The name of the ground-truth twin of metric `name` (`contact_` + name: the same measure of

@@ -94,41 +94,6 @@ MotionMetrics MotionAccumulator::Result() const {
   return m;
 }
 
-void LiftOffAccumulator::Add(const Sample& s, long k, double ts) {
-  if (s.lift_off == 0 && !started_) return;
-  if (!started_) {
-    const double F = s.F_p.norm();
-    if (!(F > 0)) return;  // the ramp starts from the programmed force, never 0 (checked at load)
-    started_ = true;
-    k0_ = k;
-    t0_ = s.t;
-    ts_ = ts;
-    p0_ = s.p_BT;
-    n_ = -s.F_p / F;
-  }
-  const Vec3 d = s.p_BT - p0_;
-  in_contact_ = s.contact.normal_force >= kContactForceThreshold;
-  if (in_contact_) {
-    k_last_contact_ = k;
-    slip_max_ = std::max(slip_max_, (d - d.dot(n_) * n_).norm());
-  }
-  clearance_ = d.dot(n_);
-}
-
-LiftOffMetrics LiftOffAccumulator::Result() const {
-  LiftOffMetrics m;
-  if (!started_) return m;
-  m.t_start = t0_;
-  m.clearance_m = clearance_;
-  m.slip_max_m = slip_max_;
-  if (in_contact_) {
-    m.never_released = true;
-  } else {
-    m.release_time_s = (k_last_contact_ < 0 ? 0 : k_last_contact_ + 1 - k0_) * ts_;
-  }
-  return m;
-}
-
 // The hinge turns below this speed do not count as turning (rad/s).
 constexpr double kTurningSpeed = 0.1;
 

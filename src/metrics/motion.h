@@ -60,31 +60,4 @@ class ScrewAccumulator {
   double t_sq_ = 0, t_max_ = 0, f_sq_ = 0;
 };
 
-/// Metrics of leaving the surface (a force phase's `lift_off:`), from the contact's ground truth
-/// and the TCP, measured from the lift-off's first sample (position p0, outward normal n = the
-/// force axis's opposite there).
-struct LiftOffMetrics {
-  /// s from the lift-off's start to the first sample after which the ground-truth normal
-  /// contact force stays below 0.1 N to the end (null: the contact never ended)
-  std::optional<double> release_time_s;
-  std::optional<double> slip_max_m;    ///< max |(I - n n^T)(p - p0)| while still in contact
-  std::optional<double> clearance_m;   ///< (p_end - p0) . n at the run's last lift-off sample
-  bool never_released = false;         ///< lifted, but still in contact at the end
-  double t_start = 0.0;                ///< s, the lift-off's start
-};
-
-class LiftOffAccumulator {
- public:
-  /// Samples of a force phase (k: the controller sample index, ts: its period).
-  void Add(const Sample& s, long k, double ts);
-  LiftOffMetrics Result() const;
-
- private:
-  bool started_ = false;
-  long k0_ = 0, k_last_contact_ = -1;
-  double ts_ = 0, t0_ = 0, slip_max_ = 0, clearance_ = 0;
-  bool in_contact_ = false;
-  Vec3 p0_ = Vec3::Zero(), n_ = Vec3::UnitX();
-};
-
 }  // namespace ftlab

@@ -118,7 +118,7 @@ void RunMetrics::OnSample(const Sample& s) {
   if (s.kind == TaskKind::kForceTorque && std::isfinite(s.screw_q)) {
     screw_.Add(s, setup_.phases[s.phase].T_magnitude);
   }
-  if (s.kind == TaskKind::kForceTorque) lift_off_.Add(s, k, setup_.ts);
+  for (const Part& p : parts_) p.acc->Add(s, s.parts.data() + p.offset, setup_.ts);
   bool at_limit = false;
   for (int j = 0; j < 6; ++j) {
     if (s.q[j] <= setup_.q_max[j] && s.q[j] >= setup_.q_min[j]) continue;
@@ -249,7 +249,8 @@ void RunMetrics::AddForce(const Sample& s) {
   }
   if (fl.k0 < 0) StartForceLog(s);
   // A screw's release (the turn reached) is an event: the step is judged up to the sample before.
-  const bool stepping = !s.screw_released && s.lift_off == 0;  // events that end the step
+  bool stepping = !s.screw_released;  // events that end the step
+  for (const Part& p : parts_) stepping = stepping && !p.acc->EndsStep(s.parts.data() + p.offset);
   if (stepping) {
     fl.F.Add(static_cast<double>(s.k), s.feedback.f, s.F_p);
     fl.T.Add(static_cast<double>(s.k), s.feedback.t, s.T_p);
@@ -293,15 +294,14 @@ std::vector<std::string> RunMetrics::Failures() const {
                   limit_samples_ * setup_.ts);
     out.push_back(buf);
   }
-  if (const LiftOffMetrics lo = lift_off_.Result(); lo.never_released) {
-    char buf[240];
-    std::snprintf(buf, sizeof(buf),
-                  "the lift-off from t = %.4f s never left the surface: the contact's normal force "
-                  "was still >= %.3g N at the force phase's end",
-                  lo.t_start, kContactForceThreshold);
-    out.push_back(buf);
+  for (const Part& p : parts_) {
+    for (std::string& f : p.acc->Failures()) out.push_back(std::move(f));
   }
   return out;
+}
+
+void RunMetrics::AddPart(std::unique_ptr<PartAccumulator> acc, int offset) {
+  parts_.push_back({std::move(acc), offset});
 }
 
 nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
@@ -310,6 +310,7 @@ nlohmann::json RunMetrics::Result(const std::optional<Vec6>& current_peak,
   PutRunLevel(current_peak, voltage_peak, &mt);
   PutMoves(&mt);
   PutForcePhases(&mt);
+  for (const Part& p : parts_) p.acc->Put(&mt);
   return mt;
 }
 
@@ -352,10 +353,6 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kScrewTorqueErrorRmsPct, OrNull(sc.torque_error_rms_pct));
   Set(out, M::kScrewTorqueErrorMaxPct, OrNull(sc.torque_error_max_pct));
   Set(out, M::kScrewForceErrorRmsPct, OrNull(sc.force_error_rms_pct));
-  const LiftOffMetrics lo = lift_off_.Result();
-  Set(out, M::kLiftOffReleaseTimeS, OrNull(lo.release_time_s));
-  Set(out, M::kLiftOffSlipMaxM, OrNull(lo.slip_max_m));
-  Set(out, M::kLiftOffClearanceM, OrNull(lo.clearance_m));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

@@ -8,12 +8,14 @@
 #include <nlohmann/json.hpp>
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/sample.h"
 #include "metrics/motion.h"
+#include "metrics/part_metrics.h"
 #include "metrics/streaming.h"
 
 namespace ftlab {
@@ -55,9 +57,6 @@ struct RunMetricsSetup {
   std::vector<std::string> joint_names;
 };
 
-/// A sample's ground-truth contact: |F_true| at or above this (N).
-constexpr double kContactForceThreshold = 0.1;
-
 class RunMetrics : public SampleObserver {
  public:
   explicit RunMetrics(RunMetricsSetup setup);
@@ -77,6 +76,9 @@ class RunMetrics : public SampleObserver {
                   double duration);
   /// Reasons the run failed that are no bound (a force phase that never touched), one line each.
   std::vector<std::string> Failures() const;
+  /// Feeds `acc` every sample with the record slots from `offset` of s.parts on: its metrics go
+  /// into Result() and its failures into Failures(), after the core's (in the order added).
+  void AddPart(std::unique_ptr<PartAccumulator> acc, int offset);
 
  private:
   // One move phase's positioning window [k0, k_end).
@@ -140,7 +142,12 @@ class RunMetrics : public SampleObserver {
   // Force control with motion.
   MotionAccumulator motion_;
   ScrewAccumulator screw_;
-  LiftOffAccumulator lift_off_;
+  // The operations' parts (ops/registry.h), each with the offset of its record slots.
+  struct Part {
+    std::unique_ptr<PartAccumulator> acc;
+    int offset = 0;
+  };
+  std::vector<Part> parts_;
   // Moves.
   std::vector<MoveLog> moves_;
   std::vector<Vec3> planned_path_;

@@ -104,4 +104,10 @@ double Profile::peak_acceleration() const {
   return kind_ == Kind::kQuintic ? kQuinticPeakA / (T_ * T_) : 1.0 / (T_ * T_ * r_ * (1 - r_));
 }
 
+double QuinticRamp(double m0, double m1, long n, long N) {
+  if (N <= 0 || n >= N) return m1;
+  const double u = std::max(0.0, static_cast<double>(n) / static_cast<double>(N));
+  return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
+}
+
 }  // namespace ftlab

@@ -47,4 +47,8 @@ class Profile {
   double r_ = 0.5;  // accel fraction (trapezoidal)
 };
 
+/// A quintic ramp m0 -> m1 over N samples, evaluated n samples after its start: exactly m1 from
+/// n >= N on (N <= 0: a step). A ramp time is rounded to whole controller samples.
+double QuinticRamp(double m0, double m1, long n, long N);
+
 }  // namespace ftlab

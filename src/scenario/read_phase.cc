@@ -1,5 +1,5 @@
 // The phases of a scenario: each controller's keys, force-torque setpoints, gains, motion,
-// screwing, lift-off and approach, and a users' law.
+// screwing, the operations' parts (ops/) and approach, and a users' law.
 #include "scenario/readers.h"
 
 #include <algorithm>
@@ -146,20 +146,6 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
   return mo;
 }
 
-// lift_off: {after, ramp_time, speed, distance}: a force phase leaves the surface at its end.
-LiftOffSpec ReadLiftOff(MapReader& r, const ForceTorquePhase& p) {
-  MapReader m = r.Map("lift_off");
-  LiftOffSpec lo;
-  if (!(p.force.magnitude > 0)) r.Fail("lift_off", "needs a force setpoint (it retracts against it)");
-  if (p.screw) r.Fail("lift_off", "cannot follow screw: (the fixture's weld holds the tool)");
-  lo.after = m.Number("after", lo.after, Range::Closed(0, 1e4));
-  lo.ramp_time = m.Number("ramp_time", lo.ramp_time, Range::Closed(0, 100));
-  lo.speed = m.Number("speed", lo.speed, Range{0.0, 1.0, true});
-  lo.distance = m.Number("distance", lo.distance, Range{0.0, 1.0, true});
-  m.Done();
-  return lo;
-}
-
 // screw: {angle: deg, joint: the counted hinge}: a torque phase without motion.
 ScrewSpec ReadScrew(MapReader& r, const ForceTorquePhase& p) {
   MapReader sc = r.Map("screw");
@@ -205,7 +191,10 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
   if (r.Has("screw")) p.screw = ReadScrew(r, p);
-  if (r.Has("lift_off")) p.lift_off = ReadLiftOff(r, p);
+  const ops::ForceCore core{p.force.magnitude, p.torque.magnitude};
+  for (const ops::RegisteredPart& part : ops::ForceParts()) {
+    if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, core)});
+  }
   if (r.Has("approach")) {
     MapReader a = r.Map("approach");
     p.approach = true;

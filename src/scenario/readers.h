@@ -7,7 +7,7 @@
 #include <string>
 
 #include "scenario/scenario.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 
 namespace ftlab::read {
 

@@ -12,7 +12,7 @@
 #include <limits>
 #include <sstream>
 
-#include "metrics/metric_names.h"
+#include "ops/registry.h"
 
 namespace ftlab {
 namespace {
@@ -289,10 +289,10 @@ std::vector<Bound> ReadBounds(MapReader& parent, const std::string& key) {
   std::vector<Bound> expect;
   MapReader e = parent.Map(key, true);
   for (const std::string& metric : e.Keys()) {
-    if (!IsKnownMetric(metric)) {
+    if (!ops::IsKnownMetric(metric)) {
       std::string hint;
       size_t best = 4;
-      for (const auto& m : KnownMetrics()) {
+      for (const auto& m : ops::AllMetrics()) {
         if (EditDistance(metric, m.name) < best) best = EditDistance(metric, m.name), hint = m.name;
       }
       e.Fail(metric, "unknown metric" + (hint.empty() ? "" : "; did you mean '" + hint + "'?") +

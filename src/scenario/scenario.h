@@ -20,8 +20,9 @@
 #include "plan/program.h"
 #include "scenario/law_library.h"
 #include "scenario/render_spec.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "model/arm_model.h"
+#include "ops/registry.h"
 
 namespace ftlab {
 
@@ -103,17 +104,6 @@ struct ScrewSpec {
   std::string joint;
 };
 
-/// Leaving the surface (a force phase's `lift_off:`): `after` seconds after the motion's end (the
-/// touch without motion) F_p and T_p ramp (quintic) to 0 over `ramp_time` while the tool holds its
-/// place; then the tool retracts along the outward normal (the force axis's opposite) at `speed`
-/// until it has travelled `distance`, and stays there.
-struct LiftOffSpec {
-  double after = 0.1;      ///< s
-  double ramp_time = 0.1;  ///< s
-  double speed = 0.01;     ///< m/s
-  double distance = 0.01;  ///< m
-};
-
 /// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
 struct ForceTorquePhase {
   SetpointSpec force, torque;
@@ -130,7 +120,8 @@ struct ForceTorquePhase {
   double regulate_after_touch = -1.0;
   std::optional<MotionSpec> motion;  ///< force control with motion (none: the tool holds still)
   std::optional<ScrewSpec> screw;    ///< screwing: turn the torque axis this far, then release
-  std::optional<LiftOffSpec> lift_off;  ///< leave the surface at the end of the operation
+  /// The operations' parts the phase names (ops/registry.h: `lift_off:`), in registration order.
+  std::vector<ops::PartUse> parts;
 };
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").

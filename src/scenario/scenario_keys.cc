@@ -2,13 +2,15 @@
 // and meaning. Defaults and ranges are the readers' own (captured by the reference generator).
 #include "scenario/scenario_keys.h"
 
+#include "ops/registry.h"
+
 namespace ftlab {
 namespace {
 
 using T = KeyType;
 
 KeySpec K(std::string name, T type, std::string unit, std::string meaning) {
-  return KeySpec{std::move(name), type, std::move(unit), std::move(meaning), false, ""};
+  return DeclareKey(std::move(name), type, std::move(unit), std::move(meaning));
 }
 // A key in radians that also takes `name_deg` in degrees.
 KeySpec Angles(std::string name, std::string meaning) {
@@ -162,13 +164,10 @@ std::vector<SectionSpec> PhaseKinds() {
              K("screw", T::kMap, "",
                "screwing: the torque turns the tool about the torque axis until it has turned "
                "`angle`; needs a torque setpoint, not with `motion:`"),
-             K("lift_off", T::kMap, "",
-               "leaving the surface at the phase's end: the wrench ramps to 0 while the tool holds "
-               "its place, then it retracts along the outward normal; needs a force setpoint, not "
-               "with `screw:` (the weld holds the tool); its start ends the step metrics' window"),
              K("approach", T::kMap, "",
                "start in free space: move along the force direction until the touch, then ramp the "
                "force from the measured value; a phase that never touches fails the run")})});
+  for (const ops::RegisteredPart& part : ops::ForceParts()) s.back().keys.push_back(part.part->Key());
   return s;
 }
 
@@ -342,17 +341,6 @@ std::vector<SectionSpec> ForceParts() {
         K("joint", T::kString, "",
           "the MJCF hinge outside the arm whose ground-truth turns the `screw_*` metrics count, "
           "and which a video replays (`nut_hinge`)")}});
-  s.push_back(
-      {"phases[].lift_off",
-       "",
-       "leaving the surface at the phase's end",
-       {K("after", T::kNumber, "s", "after the motion's end (the touch without `motion:`)"),
-        K("ramp_time", T::kNumber, "s",
-          "F_p and T_p ramp (quintic) to 0 over this while the tool holds its place"),
-        K("speed", T::kNumber, "m/s",
-          "then it retracts along the outward normal (the force axis's opposite; the estimate "
-          "with `surface: sensed`) at this speed, under the law's free-space velocity control"),
-        K("distance", T::kNumber, "m", "and stops this far out")}});
   return s;
 }
 
@@ -361,6 +349,13 @@ std::vector<SectionSpec> Phases() {
   std::vector<SectionSpec> s = PhaseKinds();
   for (auto part : {PositionParts, ForceGains, ForceParts}) {
     for (SectionSpec& x : part()) s.push_back(std::move(x));
+  }
+  // The operations' parts (ops/registry.h) declare their own sections inside a phase.
+  for (const ops::RegisteredPart& part : ops::ForceParts()) {
+    for (SectionSpec& x : part.part->Sections()) {
+      x.path = "phases[]." + x.path;
+      s.push_back(std::move(x));
+    }
   }
   return s;
 }

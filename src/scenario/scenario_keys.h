@@ -1,7 +1,7 @@
 // The declared sections and keys of a scenario file (key_spec.h).
 #pragma once
 
-#include "scenario/key_spec.h"
+#include "schema/key_spec.h"
 
 namespace ftlab {
 

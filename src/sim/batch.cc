@@ -9,7 +9,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 
 #include "io/input_file.h"
 

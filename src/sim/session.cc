@@ -7,6 +7,7 @@
 
 #include "common/interrupt.h"
 #include "model/mujoco_errors.h"
+#include "ops/registry.h"
 #include "orientation/rotation.h"
 
 namespace ftlab {
@@ -164,6 +165,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   for (int i = 0; i < kArmDof; ++i) joint_friction_ = joint_friction_ || m_->dof_frictionloss[arm_.dof_adr(i)] > 0;
   state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
   fb_ring_.assign(state_ring_.size(), FtFeedback{});
+  ops::AddPartAccumulators(&metrics_);
   AddObserver(&metrics_);
   for (const Phase& ph : s.phases) {
     phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
@@ -409,7 +411,7 @@ void RunSession::Regulate() {
   task_status_.R_ref.setConstant(kNaN);
   task_status_.screw_angle = kNaN;
   task_status_.screw_released = false;
-  task_status_.lift_off = 0;
+  task_status_.parts = ops::IdleRecord();
   task_->Program(seen, &in_, &task_status_);
   if (task_status_.touched_now) {
     loads_.Touch(step_);
@@ -494,7 +496,7 @@ void RunSession::Observe(double t) {
   x.t_touch = t_touch_;
   x.screw_angle = ts.screw_angle;
   x.screw_released = ts.screw_released;
-  x.lift_off = ts.lift_off;
+  x.parts = ts.parts;
   const PhasePlan& pp = plan_.phases[phase_];
   x.screw_q = pp.screw_qpos >= 0 ? d_->qpos[pp.screw_qpos] : kNaN;
   x.screw_qd = pp.screw_dof >= 0 ? d_->qvel[pp.screw_dof] : kNaN;

@@ -74,7 +74,11 @@ class ForceTorqueTask : public Task {
         regulate_after_samples_(std::lround(regulate_after_touch / dt)),
         ramp_F_samples_(std::lround(spec.force.ramp_time / dt)),
         ramp_T_samples_(std::lround(spec.torque.ramp_time / dt)),
-        R_WB_(R_WB) {}
+        R_WB_(R_WB) {
+    for (const ops::PartUse& use : spec.parts) {
+      parts_.push_back({use.registered->part->MakeProgram(*use.spec, dt), use.registered->offset});
+    }
+  }
   TaskKind kind() const override { return TaskKind::kForceTorque; }
 
   void Start(const ArmState& state, LawInput* in) override {
@@ -91,7 +95,7 @@ class ForceTorqueTask : public Task {
     turned_ = 0.0;
     k_release_ = -1;
     next_step_ = 0;
-    k_lift_ = -1;
+    for (Part& p : parts_) p.program->Start();
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
@@ -140,13 +144,18 @@ class ForceTorqueTask : public Task {
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
     if (spec_.screw) Screw(state, in, st);
-    const bool lifting = Lifting(in->k);
-    if (lifting) Release(F_last, T_last, in);
+    ops::ForceStep step{in, k_contact_, F_last, T_last, F_now_, T_now_, dir_F_, 0.0, nullptr};
+    for (Part& p : parts_) p.program->Magnitudes(p.On(&step, st));
+    F_now_ = step.F_now;
+    T_now_ = step.T_now;
     in->F_p = F_now_ * dir_F_;
     in->T_p = T_now_ * dir_T_;
     in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
     if (spec_.motion) Move(state, in, st);
-    if (spec_.lift_off) LiftOff(state, lifting, in, st);
+    step.F_now = F_now_;
+    step.T_now = T_now_;
+    step.program_end = spec_.motion && path_ ? spec_.motion->start_after + path_->duration() : 0.0;
+    for (Part& p : parts_) p.program->Finish(p.On(&step, st));
   }
 
  private:
@@ -177,50 +186,22 @@ class ForceTorqueTask : public Task {
   size_t next_step_ = 0;
   long k_step_ = 0, step_samples_ = 0;
   double F_step_from_ = 0.0;
-  // Lift-off: its first sample (-1: not yet known), the magnitudes it ramps from, the ramp's
-  // length, the retraction's start and direction.
-  long k_lift_ = -1, lift_samples_ = 0;
-  double F_lift_from_ = 0.0, T_lift_from_ = 0.0;
-  Vec3 p_retract_ = Vec3::Zero(), outward_lift_ = Vec3::UnitX();
-
-  bool Lifting(long k) const { return k_lift_ >= 0 && k >= k_lift_; }
-
-  // The wrench's ramp to 0 from the magnitudes programmed when the lift-off began.
-  void Release(double F_last, double T_last, LawInput* in) {
-    if (in->k == k_lift_) {
-      F_lift_from_ = F_last;
-      T_lift_from_ = T_last;
+  // The operations' parts the phase composes, each with the offset of its record slots.
+  struct Part {
+    std::unique_ptr<ops::PartProgram> program;
+    int offset = 0;
+    ops::ForceStep* On(ops::ForceStep* step, TaskStatus* st) const {
+      step->record = st->parts.data() + offset;
+      return step;
     }
-    F_now_ = QuinticRamp(F_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
-    T_now_ = QuinticRamp(T_lift_from_, 0.0, in->k - k_lift_, lift_samples_);
-  }
+  };
+  std::vector<Part> parts_;
 
-  // Lift-off: when it starts (known once the touch, and the path's duration, are); while the
-  // wrench ramps to 0 the tool holds its place (the path's end with motion); then it leaves the
-  // surface along the outward normal under the law's free-space velocity control, and stops
-  // `distance` out.
-  void LiftOff(const ArmState& state, bool lifting, LawInput* in, TaskStatus* st) {
-    const LiftOffSpec& lo = *spec_.lift_off;
-    if (k_lift_ < 0) {
-      double t = lo.after;
-      if (spec_.motion && path_) t += spec_.motion->start_after + path_->duration();
-      k_lift_ = k_contact_ + std::lround(t / in->dt);
-      lift_samples_ = std::lround(lo.ramp_time / in->dt);
-      return;
+  bool PartsRuleMagnitudes(long k) const {
+    for (const Part& p : parts_) {
+      if (p.program->RulesMagnitudes(k)) return true;
     }
-    if (!lifting) return;
-    st->lift_off = 1;
-    if (in->k == k_lift_) outward_lift_ = -(in->follow_path ? in->force_axis : dir_F_);
-    if (in->k - k_lift_ < lift_samples_) return;
-    st->lift_off = 2;
-    if (in->k - k_lift_ == lift_samples_) p_retract_ = state.p_BT;  // the retraction's start
-    in->in_contact = false;
-    in->follow_path = false;
-    in->F_p.setZero();
-    in->T_p.setZero();
-    in->regulate = false;
-    const double out = (state.p_BT - p_retract_).dot(outward_lift_);
-    in->v_p = out < lo.distance ? Vec3(lo.speed * outward_lift_) : Vec3::Zero();
+    return false;
   }
 
   // Force control with motion: hold the touch position in the motion directions, then follow
@@ -268,7 +249,7 @@ class ForceTorqueTask : public Task {
   // step's `at`, a quintic ramp from the magnitude then to the step's.
   void ForceProgram(const MotionSpec& mo, const PathSample& ps, bool moving, LawInput* in) {
     const auto& steps = mo.force_program;
-    if (Lifting(in->k)) return;  // the lift-off's ramp rules
+    if (PartsRuleMagnitudes(in->k)) return;  // a part's program rules (the lift-off's ramp)
     auto programmed = [&] {  // the running step's ramp, else the phase's own program
       return next_step_ == 0 ? F_now_
                              : QuinticRamp(F_step_from_, steps[next_step_ - 1].magnitude,
@@ -339,12 +320,6 @@ Mat3 FrameRotation(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
 
 Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB) {
   return FrameRotation(sp, R_BT, R_WB) * sp.direction;
-}
-
-double QuinticRamp(double m0, double m1, long n, long N) {
-  if (N <= 0 || n >= N) return m1;
-  const double u = std::max(0.0, static_cast<double>(n) / static_cast<double>(N));
-  return m0 + (m1 - m0) * u * u * u * (10 + u * (-15 + 6 * u));
 }
 
 std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bool after_force,

@@ -9,6 +9,7 @@
 #include "common/sample.h"
 #include "control/control_law.h"
 #include "model/arm_state.h"
+#include "plan/profile.h"
 #include "scenario/run_plan.h"
 #include "scenario/scenario.h"
 
@@ -31,8 +32,8 @@ struct TaskStatus {
   // as the controller measures it, and whether the torque has been released (the turn reached).
   double screw_angle = 0;
   bool screw_released = false;
-  // Lift-off: 0 before it, 1 while the wrench ramps to 0, 2 while (and after) it retracts.
-  int lift_off = 0;
+  // The operations' parts' own values (ops/registry.h), each part in its slots.
+  PartRecord parts{};
 };
 
 class Task {
@@ -63,9 +64,5 @@ bool KeepsLaw(const Phase& prev, const Phase& next);
 Mat3 FrameRotation(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB = Mat3::Identity());
 /// The force-torque task's setpoint direction (unit, B) at the phase start.
 Vec3 SetpointDirection(const SetpointSpec& sp, const Mat3& R_BT, const Mat3& R_WB = Mat3::Identity());
-
-/// A quintic ramp m0 -> m1 over N samples, evaluated n samples after its start: exactly m1 from
-/// n >= N on (N <= 0: a step). A ramp time is rounded to whole controller samples.
-double QuinticRamp(double m0, double m1, long n, long N);
 
 }  // namespace ftlab

@@ -1,7 +1,9 @@
 #include "sim/timeseries_log.h"
 
+#include <algorithm>
 #include <limits>
 
+#include "ops/registry.h"
 #include "orientation/rotation.h"
 
 namespace ftlab {
@@ -104,8 +106,6 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
       {{"screw_released"}, "", [](const Sample& s, double* o) { o[0] = s.screw_released ? 1.0 : 0.0; }},
       {{"screw_q"}, "rad", [](const Sample& s, double* o) { o[0] = s.screw_q; }},
       {{"screw_qd"}, "rad/s", [](const Sample& s, double* o) { o[0] = s.screw_qd; }},
-      // Lift-off: 0 before, 1 while the wrench ramps to 0, 2 while and after it retracts.
-      {{"lift_off"}, "", [](const Sample& s, double* o) { o[0] = s.lift_off; }},
   };
   return kGroups;
 }
@@ -115,6 +115,7 @@ std::vector<Column> LogColumns() {
   for (const ColumnGroup& g : LogColumnGroups()) {
     for (const std::string& n : g.names) c.push_back({n, g.unit});
   }
+  for (const ops::PartColumn& p : ops::PartColumns()) c.push_back({p.name, p.unit});
   return c;
 }
 
@@ -122,7 +123,8 @@ TimeseriesLog::TimeseriesLog(const std::string& path, int decimation, Timeseries
     : writer_(path.empty() ? nullptr : std::make_unique<TimeseriesWriter>(path, LogColumns())),
       table_(table),
       decimation_(decimation),
-      row_(LogColumns().size()) {
+      row_(LogColumns().size()),
+      parts_(ops::PartColumns().size()) {
   if (table_) table_->columns = LogColumns();
 }
 
@@ -133,6 +135,7 @@ void TimeseriesLog::OnSample(const Sample& s) {
     g.get(s, r);
     r += g.names.size();
   }
+  std::copy(s.parts.begin(), s.parts.begin() + parts_, r);  // the parts' slots, in order
   if (writer_) writer_->WriteRow(row_.data());
   if (table_) table_->values.insert(table_->values.end(), row_.begin(), row_.end());
 }

@@ -18,9 +18,9 @@ struct ColumnGroup {
   void (*get)(const Sample& s, double* out);
 };
 
-/// The column table of timeseries.csv, in order (docs/guide/outputs.md).
+/// The core's column table of timeseries.csv, in order (docs/guide/outputs.md).
 const std::vector<ColumnGroup>& LogColumnGroups();
-/// The table expanded to CSV columns.
+/// The table expanded to CSV columns, then the operations' parts' columns (ops/registry.h).
 std::vector<Column> LogColumns();
 
 /// The time series in memory: the columns and their values, row after row.
@@ -48,6 +48,7 @@ class TimeseriesLog : public SampleObserver {
   TimeseriesTable* table_;
   int decimation_;
   std::vector<double> row_;
+  size_t parts_;  // the operations' parts' columns, last (ops/registry.h)
 };
 
 }  // namespace ftlab

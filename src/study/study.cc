@@ -11,7 +11,7 @@
 
 #include "io/input_file.h"
 #include "metrics/metric_names.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 
 namespace ftlab {
 

@@ -8,7 +8,7 @@ namespace {
 using T = KeyType;
 
 KeySpec K(std::string name, T type, std::string meaning) {
-  return KeySpec{std::move(name), type, "", std::move(meaning), false, ""};
+  return DeclareKey(std::move(name), type, "", std::move(meaning));
 }
 
 SectionSpec Bounds(const std::string& at) {

@@ -1,7 +1,7 @@
-// The declared sections and keys of a study file (scenario/key_spec.h).
+// The declared sections and keys of a study file (schema/key_spec.h).
 #pragma once
 
-#include "scenario/key_spec.h"
+#include "schema/key_spec.h"
 
 namespace ftlab {
 

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "io/input_file.h"
-#include "metrics/metric_names.h"
-#include "scenario/yaml_reader.h"
+#include "ops/registry.h"
+#include "schema/yaml_reader.h"
 #include "study/study_detail.h"
 #include "study/study_keys.h"
 
@@ -84,7 +84,7 @@ std::vector<std::string> MetricList(MapReader& r, const std::string& key) {
   const std::vector<std::string> names = r.StringList(key, std::nullopt);
   if (names.empty()) r.Fail(key, "expected at least one metric");
   for (const auto& n : names) {
-    if (!IsKnownMetric(n)) r.Fail(key, "unknown metric '" + n + "' (docs/reference/metrics.md lists them)");
+    if (!ops::IsKnownMetric(n)) r.Fail(key, "unknown metric '" + n + "' (docs/reference/metrics.md lists them)");
   }
   return names;
 }

@@ -45,6 +45,24 @@ def read_keys(paths):
     return keys
 
 
+def part_sources():
+    """The operations' parts' sources (src/ops/<part>/*.cc): each reads its own keys and declares
+    its own metrics."""
+    ops = os.path.join(SRC, "src", "ops")
+    return sorted(os.path.join("src", "ops", d, f) for d in os.listdir(ops)
+                  if os.path.isdir(os.path.join(ops, d))
+                  for f in os.listdir(os.path.join(ops, d)) if f.endswith(".cc"))
+
+
+def part_metric_names():
+    """The names of the metrics the parts declare: the PartMetricInfo entries {"name", "unit", ...}."""
+    names = []
+    for p in part_sources():
+        with open(os.path.join(SRC, p), encoding="utf-8") as f:
+            names += re.findall(r'^\s+\{"([a-z_0-9]+)", "[^"]*", "[^"]*",\s*$', f.read(), re.M)
+    return names
+
+
 def test_the_reference_is_what_the_code_gives_now():
     out = subprocess.run([sys.executable, os.path.join(SRC, "scripts", "make_reference.py"),
                           "--build", BUILD, "--check"], capture_output=True, text=True)
@@ -53,7 +71,7 @@ def test_the_reference_is_what_the_code_gives_now():
 
 def test_every_key_a_scenario_reader_reads_is_in_the_reference():
     code = read_keys(["src/scenario/scenario.cc", "src/scenario/read_pose.cc",
-                      "src/scenario/read_phase.cc", "src/scenario/read_plant.cc"])
+                      "src/scenario/read_phase.cc", "src/scenario/read_plant.cc"] + part_sources())
     # The degrees twins are read as key + "_deg".
     code |= {k + "_deg" for k in ("q", "target_q", "seed")}
     documented = documented_keys(page("scenario.md"))
@@ -76,12 +94,16 @@ def test_every_metric_id_and_every_metric_a_run_writes_is_in_the_reference(tmp_p
     enum = header[header.index("enum class MetricId"):header.index("kCount")]
     ids = re.findall(r"^\s+k[A-Z]\w+,", enum, re.M)
     rows = [l for l in page("metrics.md").splitlines() if l.startswith("| `")]
-    assert len(rows) == len(ids) > 60
+    parts = part_metric_names()
+    assert len(parts) >= 3, parts
+    assert len(rows) == len(ids) + len(parts) > 60
     documented = {re.match(r"\| `([a-zA-Z_0-9]+)`", l).group(1) for l in rows}
+    assert set(parts) <= documented
     written = set()
-    for scenario in ("hold.yaml", "fig4_force.yaml", "screw.yaml"):
-        out = tmp_path / scenario
-        subprocess.run([FTLAB, "run", os.path.join(SRC, "scenarios", scenario), "--out", str(out)],
+    for scenario in ("scenarios/hold.yaml", "scenarios/fig4_force.yaml", "scenarios/screw.yaml",
+                     "examples/scenarios/follow_line_program.yaml"):
+        out = tmp_path / os.path.basename(scenario)
+        subprocess.run([FTLAB, "run", os.path.join(SRC, scenario), "--out", str(out)],
                        check=True, capture_output=True, cwd=SRC,
                        env=dict(os.environ, FTLAB_LAW_PATH=os.path.join(BUILD, "laws")))
         metrics = json.loads((out / "metrics.json").read_text())["metrics"]

@@ -1,6 +1,6 @@
 // Declared keys: every map of every shipped scenario and study is a declared section, and a
 // misspelt key in any of them is refused with all of the section's keys and the nearest one.
-#include "scenario/key_spec.h"
+#include "schema/key_spec.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include "scenario/scenario.h"
 #include "scenario/scenario_keys.h"
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 #include "study/study.h"
 #include "study/study_keys.h"
 #include "test_util.h"
@@ -220,7 +220,7 @@ TEST(KeySpec, TheIssuesThreeMessagesNameEveryKeyAndTheNearest) {
        "contact_time_constant, friction, impratio)"},
       {"phases.0.durration=1",
        "phases.0.durration: unknown key; did you mean 'duration'? (valid keys: name, controller, "
-       "law, duration, force, torque, feedback, gains, motion, screw, lift_off, approach)"},
+       "law, duration, force, torque, feedback, gains, motion, screw, approach, lift_off)"},
       {"phases.0.approach.regulate_aftr=0.1",
        "phases.0.approach.regulate_aftr: unknown key; did you mean 'regulate_after'? (valid keys: "
        "speed, touch_threshold, tare, regulate_after)"},

@@ -276,41 +276,6 @@ TEST(Scenario, ForceProgramAlongThePathIsChecked) {
   }
 }
 
-// lift_off: needs a force, not after a screw (the weld holds the tool), positive speed and
-// distance; defaults stated.
-TEST(Scenario, LiftOffIsChecked) {
-  const std::string line = test::SourcePath("scenarios/follow_line.yaml");
-  const Scenario s = LoadScenario(line, {"phases.0.lift_off={}"});
-  const LiftOffSpec& lo = *std::get<ForceTorquePhase>(s.phases[0].spec).lift_off;
-  EXPECT_EQ(lo.after, 0.1);
-  EXPECT_EQ(lo.distance, 0.01);
-  auto error = [](const std::string& file, const std::vector<std::string>& sets) {
-    try {
-      LoadScenario(test::SourcePath(file), sets);
-    } catch (const ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  for (const char* bad : {"phases.0.lift_off={speed: 0}", "phases.0.lift_off={distance: -0.01}",
-                          "phases.0.lift_off={after: -1}", "phases.0.lift_off={ramp_time: nan}",
-                          "phases.0.lift_off={height: 0.01}"}) {
-    EXPECT_NE(error("scenarios/follow_line.yaml", {bad}).find("phases.0.lift_off."),
-              std::string::npos)
-        << bad << ": " << error("scenarios/follow_line.yaml", {bad});
-  }
-  EXPECT_NE(error("scenarios/screw.yaml", {"phases.0.lift_off={}"})
-                .find("phases.0.lift_off: cannot follow screw:"),
-            std::string::npos)
-      << error("scenarios/screw.yaml", {"phases.0.lift_off={}"});
-  EXPECT_NE(error("scenarios/follow_line.yaml", {"phases.0.motion=null", "phases.0.force.magnitude=0",
-                                                 "phases.0.approach=null", "phases.0.lift_off={}"})
-                .find("phases.0.lift_off: needs a force setpoint"),
-            std::string::npos)
-      << error("scenarios/follow_line.yaml", {"phases.0.motion=null", "phases.0.force.magnitude=0",
-                                              "phases.0.approach=null", "phases.0.lift_off={}"});
-}
-
 // A screw phase's keys: it needs a torque, a hinge outside the arm, and no motion.
 TEST(Scenario, ScrewIsChecked) {
   const std::string screw = test::SourcePath("scenarios/screw.yaml");

@@ -9,39 +9,14 @@
 
 #include "orientation/rotation.h"
 #include "sim/runner.h"
+#include "test_run_table.h"
 #include "test_util.h"
 
 namespace ftlab {
 namespace {
 
-struct Table {
-  TimeseriesTable t;
-  int Col(const std::string& name) const {
-    for (size_t i = 0; i < t.columns.size(); ++i) {
-      if (t.columns[i].name == name) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  double At(size_t row, const std::string& name) const {
-    return t.values[row * t.columns.size() + Col(name)];
-  }
-  Vec3 At3(size_t row, const std::string& a, const std::string& b, const std::string& c) const {
-    return Vec3(At(row, a), At(row, b), At(row, c));
-  }
-};
-
-Table RunTable(const std::string& rel, const std::vector<std::string>& sets = {}) {
-  Scenario s = LoadScenario(test::SourcePath(rel), sets);
-  const RunPlan plan = PlanScenario(s);
-  Table tab;
-  RunOptions o;
-  o.write_outputs = false;
-  o.table = &tab.t;
-  const RunResult r = RunScenario(s, plan, o);
-  EXPECT_LE(r.ExitCode(), 1) << r.diagnostic;
-  return tab;
-}
+using test::RunTable;
+using test::Table;
 
 // Checks every row of a contact run; returns the number of rows in contact.
 long CheckContactRows(const Table& tab, const Vec3& normal, double surface, int axis) {
@@ -173,45 +148,6 @@ TEST(ForceWithMotion, TheForceIsAProgramAlongThePath) {
     EXPECT_NEAR(F.dot(a), st.to, 0.002 * st.to) << st.at;
     i += 301;
   }
-}
-
-// Leaving the surface (the same scenario's lift_off: 0.2 s after the line's end, a 0.2 s ramp of
-// the force to 0, then 1 cm out along the normal at 1 cm/s): the logged program is the quintic
-// from 25 N to 0, the contact's own normal force is gone once the ramp ends and stays gone, the
-// tool hardly slides while the force goes, and it ends 1 cm out along -a.
-TEST(ForceWithMotion, LiftOffReleasesTheForceAndLeavesAlongTheNormal) {
-  const Table tab = RunTable("examples/scenarios/follow_line_program.yaml");
-  const Vec3 out(-std::sin(85 * M_PI / 180), 0, -std::cos(85 * M_PI / 180));  // -a
-  size_t k0 = 0;
-  while (k0 < tab.t.rows() && tab.At(k0, "lift_off") == 0) ++k0;
-  ASSERT_LT(k0 + 1000, tab.t.rows());
-  EXPECT_NEAR(tab.At3(k0, "F_px", "F_py", "F_pz").norm(), 25.0, 1e-9);
-  EXPECT_NEAR(tab.At3(k0 + 100, "F_px", "F_py", "F_pz").norm(), 12.5, 1e-9);
-  EXPECT_EQ(tab.At(k0 + 199, "lift_off"), 1);
-  EXPECT_EQ(tab.At(k0 + 200, "lift_off"), 2);
-  EXPECT_EQ(tab.At3(k0 + 200, "F_px", "F_py", "F_pz").norm(), 0.0);
-  const Vec3 p0 = tab.At3(k0, "tcp_x", "tcp_y", "tcp_z");
-  double slip = 0;
-  for (size_t i = k0; i < tab.t.rows(); ++i) {
-    const Vec3 d = tab.At3(i, "tcp_x", "tcp_y", "tcp_z") - p0;
-    if (tab.At(i, "F_contact_n") >= 0.1) slip = std::max(slip, (d - d.dot(out) * out).norm());
-    if (i >= k0 + 205) EXPECT_LT(tab.At(i, "F_contact_n"), 0.1) << "t " << tab.At(i, "t");
-  }
-  EXPECT_LT(slip, 2e-4);  // m (measured 8e-5)
-  const Vec3 d_end = tab.At3(tab.t.rows() - 1, "tcp_x", "tcp_y", "tcp_z") - p0;
-  EXPECT_GT(d_end.dot(out), 0.01);
-  EXPECT_LT(d_end.dot(out), 0.011);
-  // A lift-off the phase ends before it is done is a failure of the run, with one line.
-  Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_program.yaml"),
-                            {"phases.0.lift_off.after=1.9"});
-  const RunPlan plan = PlanScenario(s);
-  RunOptions o;
-  o.write_outputs = false;
-  const RunResult r = RunScenario(s, plan, o);
-  EXPECT_EQ(r.ExitCode(), 1);
-  ASSERT_EQ(r.failures.size(), 1u);
-  EXPECT_NE(r.failures[0].find("never left the surface"), std::string::npos) << r.failures[0];
-  EXPECT_TRUE(r.metrics.at("lift_off_release_time_s").is_null());
 }
 
 // A move after a lift-off starts where the lift-off left the arm: its first reference is the

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "common/errors.h"
-#include "scenario/key_spec.h"
+#include "schema/key_spec.h"
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>

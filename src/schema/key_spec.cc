@@ -1,4 +1,4 @@
-#include "scenario/key_spec.h"
+#include "schema/key_spec.h"
 
 namespace ftlab {
 namespace {
@@ -6,6 +6,10 @@ namespace {
 thread_local KeyCapture* t_capture = nullptr;
 
 }  // namespace
+
+KeySpec DeclareKey(std::string name, KeyType type, std::string unit, std::string meaning) {
+  return KeySpec{std::move(name), type, std::move(unit), std::move(meaning), false, ""};
+}
 
 const char* KeyTypeName(KeyType type) {
   switch (type) {

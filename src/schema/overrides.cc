@@ -1,5 +1,5 @@
 // --set key.path=value: an assignment applied to a scenario's YAML before it is read.
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 
 #include <cstdlib>
 #include <string>

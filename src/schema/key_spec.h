@@ -46,6 +46,10 @@ struct KeySpec {
   }
 };
 
+/// A key of `type` with its unit ("" for none) and meaning: no degrees twin, the reader's own
+/// default.
+KeySpec DeclareKey(std::string name, KeyType type, std::string unit, std::string meaning);
+
 /// The keys of one map of a document.
 struct SectionSpec {
   /// The map's path with list indices as `[]` and data keys as `*`: "" is the document,

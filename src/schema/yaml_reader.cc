@@ -1,4 +1,4 @@
-#include "scenario/yaml_reader.h"
+#include "schema/yaml_reader.h"
 
 #include <cstdio>
 

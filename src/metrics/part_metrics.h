@@ -1,0 +1,44 @@
+// The metrics of an operation's part (ops/): the metrics it declares, and the accumulator the
+// run's metric observer (RunMetrics) feeds with every sample and the part's own record slots.
+// Pure math, like the rest of metrics/.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/sample.h"
+
+namespace ftlab {
+
+/// A sample's ground-truth contact: |F_true| (a contact's normal force) at or above this (N).
+constexpr double kContactForceThreshold = 0.1;
+
+/// One metric a part declares, as the core's MetricInfo does (docs/reference/metrics.md lists
+/// both): its name in metrics.json and `expect:`, unit, where it applies and what it means.
+struct PartMetricInfo {
+  const char* name;
+  const char* unit;
+  const char* scope;  ///< where it applies, in words (elsewhere it is null)
+  const char* meaning;
+};
+
+/// A part's metric accumulator: one per run, fed every sample of it.
+class PartAccumulator {
+ public:
+  virtual ~PartAccumulator() = default;
+  /// Sample `s` (ts: the controller period); `record` is the part's slots of s.parts.
+  virtual void Add(const Sample& s, const double* record, double ts) = 0;
+  /// True if a sample with this record lies past an event of the part that ends the force
+  /// step's window (its metrics are judged up to the sample before).
+  virtual bool EndsStep(const double* record) const {
+    (void)record;
+    return false;
+  }
+  /// Writes every metric the part declares into `out` (null where it does not apply).
+  virtual void Put(nlohmann::json* out) const = 0;
+  /// Reasons the run failed that are no bound, one line each.
+  virtual std::vector<std::string> Failures() const { return {}; }
+};
+
+}  // namespace ftlab

@@ -1,0 +1,94 @@
+// An operation's part of a force-torque phase: one folder under ops/ declares the part's keys,
+// reads them, programs its samples, names its record's columns and measures its metrics, and
+// ops/registry.cc lists it. A phase composes the parts it names (`lift_off:` ...) explicitly: the
+// force task calls each at fixed points of its sample, in registration order.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/types.h"
+#include "control/control_law.h"
+#include "metrics/part_metrics.h"
+#include "schema/key_spec.h"
+#include "schema/yaml_reader.h"
+
+namespace ftlab::ops {
+
+/// What a part may check of the force phase it is composed into, when it is read.
+struct ForceCore {
+  double force_magnitude = 0;   ///< N: the force setpoint's final magnitude
+  double torque_magnitude = 0;  ///< N*m: the torque setpoint's
+};
+
+/// A part's keys as read, one per phase that names the part (each part derives its own).
+class PartSpec {
+ public:
+  virtual ~PartSpec() = default;
+};
+
+/// One controller sample of a force phase in contact, as the force task shares it with a part.
+struct ForceStep {
+  LawInput* in = nullptr;         ///< the law's input: setpoints, velocity program, flags
+  long k_contact = 0;             ///< the touch's sample
+  double F_last = 0, T_last = 0;  ///< N, N*m: the magnitudes programmed at the last sample
+  double F_now = 0, T_now = 0;    ///< this sample's (Magnitudes may change them)
+  Vec3 dir_F = Vec3::UnitX();     ///< unit, B: the force setpoint's direction at the touch
+  double program_end = 0;         ///< s from the touch to the end of the phase's motion (0: none)
+  double* record = nullptr;       ///< the part's own slots of this sample's record
+};
+
+/// A part's program over one phase.
+class PartProgram {
+ public:
+  virtual ~PartProgram() = default;
+  /// The phase's first sample: the part starts afresh.
+  virtual void Start() {}
+  /// After the setpoints' own ramps, before F_p and T_p are set: may change F_now and T_now.
+  virtual void Magnitudes(ForceStep* step) { (void)step; }
+  /// True if at sample k this part's magnitudes rule over the phase's force program along a path.
+  virtual bool RulesMagnitudes(long k) const {
+    (void)k;
+    return false;
+  }
+  /// Last in the sample, after the setpoints and the motion: may change any of the law's input.
+  virtual void Finish(ForceStep* step) { (void)step; }
+};
+
+/// One slot of a part's record: its timeseries.csv column.
+struct PartColumn {
+  std::string name;
+  std::string unit;
+  double idle = 0;      ///< the value outside the part (before it, other phases, runs without it)
+  std::string meaning;  ///< for docs/guide/outputs.md
+};
+
+/// An operation's part: everything ftlab knows of it.
+class ForcePart {
+ public:
+  virtual ~ForcePart() = default;
+  /// The force_torque phase's key that composes the part into the phase ("lift_off").
+  virtual KeySpec Key() const = 0;
+  /// The part's own sections, their paths relative to the phase ("lift_off").
+  virtual std::vector<SectionSpec> Sections() const = 0;
+  /// Reads the part's map from the phase's reader (the key is present), checking that it can be
+  /// composed with the phase (ScenarioError naming the key if not).
+  virtual std::shared_ptr<const PartSpec> Read(MapReader& phase, const ForceCore& core) const = 0;
+  /// The part's program for one phase (dt: the controller period).
+  virtual std::unique_ptr<PartProgram> MakeProgram(const PartSpec& spec, double dt) const = 0;
+  /// The record's slots, in order (at most a few; ops/registry.cc checks they fit).
+  virtual std::vector<PartColumn> Columns() const = 0;
+  /// The metrics the part writes to metrics.json.
+  virtual std::vector<PartMetricInfo> Metrics() const = 0;
+  /// A run's accumulator of those metrics.
+  virtual std::unique_ptr<PartAccumulator> MakeAccumulator() const = 0;
+};
+
+/// A part's spec as the part's own type (for the part that read it).
+template <typename T>
+const T& SpecAs(const PartSpec& spec) {
+  return dynamic_cast<const T&>(spec);
+}
+
+}  // namespace ftlab::ops

@@ -1,0 +1,55 @@
+// The list of operations' parts (ops/registry.cc: one line each) and what derives from it: each
+// part's record slots, the record's columns, the metrics beside the core's, the accumulators.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/sample.h"
+#include "ops/force_part.h"
+
+namespace ftlab {
+class RunMetrics;
+}
+
+namespace ftlab::ops {
+
+/// A registered part and the first of its record slots in Sample::parts.
+struct RegisteredPart {
+  const ForcePart* part = nullptr;
+  int offset = 0;
+};
+
+/// Every part, in registration order (their keys, columns, metrics and calls keep it).
+const std::vector<RegisteredPart>& ForceParts();
+
+/// The part composed by phase key `key`, or null.
+const RegisteredPart* FindForcePart(const std::string& key);
+
+/// A record with every slot at its column's idle value.
+const PartRecord& IdleRecord();
+
+/// Every part's columns, in slot order (timeseries.csv's last columns).
+std::vector<PartColumn> PartColumns();
+
+/// One metric of metrics.json, the core's (metrics/metric_names.h) or a part's.
+struct MetricDoc {
+  std::string name, unit, scope, meaning;
+};
+
+/// The core's metrics, then each part's.
+const std::vector<MetricDoc>& AllMetrics();
+
+/// True if `name` is one of AllMetrics().
+bool IsKnownMetric(const std::string& name);
+
+/// Gives `metrics` every part's accumulator, each with its slots.
+void AddPartAccumulators(RunMetrics* metrics);
+
+/// A phase's composed part: the registered part and its keys as read.
+struct PartUse {
+  const RegisteredPart* registered = nullptr;
+  std::shared_ptr<const PartSpec> spec;
+};
+
+}  // namespace ftlab::ops
