@@ -68,11 +68,6 @@ struct Sample {
   Vec6 tau_ikine = Vec6::Zero();  ///< N*m: ikine-FT J^T W_L of the active loads (NaN: no loads)
   Vec6 tau_load = Vec6::Zero();   ///< N*m: static estimate bias - tau_act (NaN: no loads)
   bool loads_settled = false;     ///< a load is fully on and 100 ms old (ikine-FT comparison)
-  // Screwing (NaN / false outside a screw phase): the tool's turn about the torque axis as the
-  // controller measures it, whether the torque is released, and the counted hinge's ground truth.
-  double screw_angle = 0;       ///< rad
-  bool screw_released = false;
-  double screw_q = 0, screw_qd = 0;  ///< rad, rad/s: the nut's hinge
   // Ground truth of the tool's contacts (the last physics step's, like `truth`).
   ContactReading contact;
   double t_touch = 0.0;  ///< s: the run's first touch of a force phase (NaN before it)

@@ -29,8 +29,6 @@ const char* MetricScopeText(MetricScope scope) {
       return "force-torque phases in contact (per feedback path)";
     case MetricScope::kMotion:
       return "force control with motion";
-    case MetricScope::kScrew:
-      return "screwing";
   }
   return "";
 }
@@ -211,20 +209,6 @@ const MetricInfo kMetricTable[] = {
        "axis F_p / |F_p| and the ground-truth inward normal −`contact_n*`. On a plane it is the "
        "force's inclination (fig. 4's 5°: 0.0873); with `surface: sensed` it is the estimate's "
        "error"},
-      {M::kScrewTurns, "screw_turns", "", S::kScrew,
-       "a force phase with `screw:`: |q_last − q_first| / 2π of `screw_q` over the phase (ground "
-       "truth; the release's ramp included)"},
-      {M::kScrewTorqueErrorRmsPct, "screw_torque_error_rms_pct", "%", S::kScrew,
-       "over the samples that turn at the programmed torque (|T_p| at `torque.magnitude`, not "
-       "released, |`screw_qd`| ≥ 0.1 rad/s): 100 · RMS and max of (T_r · t − |T_p|) / |T_p|, t = "
-       "T_p / |T_p| (loads included). The release is an event that ends the step metrics' window"},
-      {M::kScrewTorqueErrorMaxPct, "screw_torque_error_max_pct", "%", S::kScrew,
-       "over the samples that turn at the programmed torque (|T_p| at `torque.magnitude`, not "
-       "released, |`screw_qd`| ≥ 0.1 rad/s): 100 · RMS and max of (T_r · t − |T_p|) / |T_p|, t = "
-       "T_p / |T_p| (loads included). The release is an event that ends the step metrics' window"},
-      {M::kScrewForceErrorRmsPct, "screw_force_error_rms_pct", "%", S::kScrew,
-       "over the same samples: 100 · RMS of (F_r · f − |F_p|) / |F_p|, f = F_p / |F_p| (the "
-       "axial force)"},
       {M::kContactForceOvershootPct, "contact_force_overshoot_pct", "%", S::kForce,
        "the step's overshoot, steady-state error and settling judged, with the same windows and "
        "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "

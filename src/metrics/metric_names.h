@@ -61,10 +61,6 @@ enum class MetricId {
   kMotionFrictionForceMeanN,
   kMotionFrictionRatio,
   kMotionNormalAngleMaxRad,
-  kScrewTurns,
-  kScrewTorqueErrorRmsPct,
-  kScrewTorqueErrorMaxPct,
-  kScrewForceErrorRmsPct,
   kContactForceOvershootPct,
   kContactForceSteadyStateErrorPct,
   kContactForceSettlingTimeS,
@@ -87,7 +83,6 @@ enum class MetricScope {
   kForceAndTorque,  ///< a run in which both a force and a torque step
   kContact,         ///< force-torque phases in contact, per feedback path
   kMotion,          ///< force control with motion
-  kScrew,           ///< screwing
 };
 
 /// The scope in words, for the reference ("force-torque phases with a force setpoint").

@@ -17,10 +17,6 @@ double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
   return (a + u * ab - x).norm();
 }
 
-// y's component along y_p (|y_p| = norm > 0) less |y_p|: a regulated vector's error along its
-// setpoint's axis.
-double ErrorAlong(const Vec3& y, const Vec3& y_p, double norm) { return y.dot(y_p / norm) - norm; }
-
 }  // namespace
 
 void MotionAccumulator::Add(const Sample& s, double ts, long samples_left) {
@@ -91,37 +87,6 @@ MotionMetrics MotionAccumulator::Result() const {
   m.orientation_error_max_rad = orient_max_;
   m.contact_lost_s = lost_ * ts_;
   if (normal_seen_) m.normal_angle_max_rad = normal_max_;
-  return m;
-}
-
-// The hinge turns below this speed do not count as turning (rad/s).
-constexpr double kTurningSpeed = 0.1;
-
-void ScrewAccumulator::Add(const Sample& s, double T_magnitude) {
-  if (!started_) q0_ = s.screw_q, started_ = true;
-  q_last_ = s.screw_q;
-  const double T = s.T_p.norm(), F = s.F_p.norm();
-  // Turning at the programmed torque: the program at its magnitude, not released, the nut moving.
-  if (s.screw_released || T != T_magnitude || !(T > 0) || std::abs(s.screw_qd) < kTurningSpeed) return;
-  ++turning_;
-  const double e_t = ErrorAlong(s.feedback.t, s.T_p, T) / T;
-  t_sq_ += e_t * e_t;
-  t_max_ = std::max(t_max_, std::abs(e_t));
-  if (F > 0) {
-    const double e_f = ErrorAlong(s.feedback.f, s.F_p, F) / F;
-    f_sq_ += e_f * e_f;
-  }
-}
-
-ScrewMetrics ScrewAccumulator::Result() const {
-  ScrewMetrics m;
-  if (!started_) return m;
-  m.turns = std::abs(q_last_ - q0_) / (2 * M_PI);
-  if (turning_ > 0) {
-    m.torque_error_rms_pct = 100 * std::sqrt(t_sq_ / turning_);
-    m.torque_error_max_pct = 100 * t_max_;
-    m.force_error_rms_pct = 100 * std::sqrt(f_sq_ / turning_);
-  }
   return m;
 }
 

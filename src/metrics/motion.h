@@ -40,24 +40,4 @@ class MotionAccumulator {
   std::vector<Vec3> tcp_, ref_, axis_;
 };
 
-/// Metrics of screwing (a force phase's `screw:`), from the counted hinge's ground truth: the
-/// turns, and the torque and axial force errors while it turns at the programmed torque.
-struct ScrewMetrics {
-  std::optional<double> turns;                        ///< |q_end - q_start| / 2 pi
-  std::optional<double> torque_error_rms_pct, torque_error_max_pct, force_error_rms_pct;
-};
-
-class ScrewAccumulator {
- public:
-  /// Samples of a screw phase (finite screw_q); T_magnitude: the torque program's (N*m).
-  void Add(const Sample& s, double T_magnitude);
-  ScrewMetrics Result() const;
-
- private:
-  bool started_ = false;
-  double q0_ = 0, q_last_ = 0;
-  long turning_ = 0;
-  double t_sq_ = 0, t_max_ = 0, f_sq_ = 0;
-};
-
 }  // namespace ftlab

@@ -14,6 +14,12 @@ namespace ftlab {
 /// A sample's ground-truth contact: |F_true| (a contact's normal force) at or above this (N).
 constexpr double kContactForceThreshold = 0.1;
 
+/// y's component along y_p (|y_p| = norm > 0) less |y_p|: a regulated vector's error along its
+/// setpoint's axis.
+inline double ErrorAlong(const Vec3& y, const Vec3& y_p, double norm) {
+  return y.dot(y_p / norm) - norm;
+}
+
 /// One metric a part declares, as the core's MetricInfo does (docs/reference/metrics.md lists
 /// both): its name in metrics.json and `expect:`, unit, where it applies and what it means.
 struct PartMetricInfo {

@@ -115,9 +115,6 @@ void RunMetrics::OnSample(const Sample& s) {
     joint_err_final_.reset();
   }
   if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts, setup_.n_samples - k);
-  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.screw_q)) {
-    screw_.Add(s, setup_.phases[s.phase].T_magnitude);
-  }
   for (const Part& p : parts_) p.acc->Add(s, s.parts.data() + p.offset, setup_.ts);
   bool at_limit = false;
   for (int j = 0; j < 6; ++j) {
@@ -248,8 +245,9 @@ void RunMetrics::AddForce(const Sample& s) {
     return;
   }
   if (fl.k0 < 0) StartForceLog(s);
-  // A screw's release (the turn reached) is an event: the step is judged up to the sample before.
-  bool stepping = !s.screw_released;  // events that end the step
+  // A part's event (a screw's release, a lift-off) ends the step: it is judged up to the sample
+  // before.
+  bool stepping = true;
   for (const Part& p : parts_) stepping = stepping && !p.acc->EndsStep(s.parts.data() + p.offset);
   if (stepping) {
     fl.F.Add(static_cast<double>(s.k), s.feedback.f, s.F_p);
@@ -348,11 +346,6 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kMotionFrictionForceMeanN, OrNull(mo.friction_force_mean_N));
   Set(out, M::kMotionFrictionRatio, OrNull(mo.friction_ratio));
   Set(out, M::kMotionNormalAngleMaxRad, OrNull(mo.normal_angle_max_rad));
-  const ScrewMetrics sc = screw_.Result();
-  Set(out, M::kScrewTurns, OrNull(sc.turns));
-  Set(out, M::kScrewTorqueErrorRmsPct, OrNull(sc.torque_error_rms_pct));
-  Set(out, M::kScrewTorqueErrorMaxPct, OrNull(sc.torque_error_max_pct));
-  Set(out, M::kScrewForceErrorRmsPct, OrNull(sc.force_error_rms_pct));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

@@ -141,7 +141,6 @@ class RunMetrics : public SampleObserver {
   bool any_sample_ = false;
   // Force control with motion.
   MotionAccumulator motion_;
-  ScrewAccumulator screw_;
   // The operations' parts (ops/registry.h), each with the offset of its record slots.
   struct Part {
     std::unique_ptr<PartAccumulator> acc;

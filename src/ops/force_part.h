@@ -20,6 +20,7 @@ namespace ftlab::ops {
 struct ForceCore {
   double force_magnitude = 0;   ///< N: the force setpoint's final magnitude
   double torque_magnitude = 0;  ///< N*m: the torque setpoint's
+  double torque_ramp_time = 0;  ///< s: the torque setpoint's ramp
 };
 
 /// A part's keys as read, one per phase that names the part (each part derives its own).
@@ -34,7 +35,8 @@ struct ForceStep {
   long k_contact = 0;             ///< the touch's sample
   double F_last = 0, T_last = 0;  ///< N, N*m: the magnitudes programmed at the last sample
   double F_now = 0, T_now = 0;    ///< this sample's (Magnitudes may change them)
-  Vec3 dir_F = Vec3::UnitX();     ///< unit, B: the force setpoint's direction at the touch
+  Vec3 dir_F = Vec3::UnitX();     ///< unit, B: the force setpoint's direction at the phase start
+  Vec3 dir_T = Vec3::UnitX();     ///< unit, B: the torque setpoint's
   double program_end = 0;         ///< s from the touch to the end of the phase's motion (0: none)
   double* record = nullptr;       ///< the part's own slots of this sample's record
 };
@@ -43,8 +45,8 @@ struct ForceStep {
 class PartProgram {
  public:
   virtual ~PartProgram() = default;
-  /// The phase's first sample: the part starts afresh.
-  virtual void Start() {}
+  /// The phase's first sample (the TCP's orientation then, B): the part starts afresh.
+  virtual void Start(const Mat3& R_BT) { (void)R_BT; }
   /// After the setpoints' own ramps, before F_p and T_p are set: may change F_now and T_now.
   virtual void Magnitudes(ForceStep* step) { (void)step; }
   /// True if at sample k this part's magnitudes rule over the phase's force program along a path.
@@ -64,6 +66,17 @@ struct PartColumn {
   std::string meaning;  ///< for docs/guide/outputs.md
 };
 
+/// A joint of the model outside the arm that a part watches (a nut's hinge): each sample of the
+/// phase its position and velocity (the physics' ground truth) go into two of the part's record
+/// slots, and a video replays the joint from the position's column.
+struct JointProbe {
+  std::string key;       ///< the part's key that names the joint ("joint"), for messages
+  std::string joint;     ///< its MJCF name
+  std::string expected;  ///< what a wrong name is told to give ("the nut's, e.g. nut_hinge")
+  int q_slot = 0;        ///< the record slot of its position (relative to the part's first)
+  int qd_slot = 1;       ///< and of its velocity
+};
+
 /// An operation's part: everything ftlab knows of it.
 class ForcePart {
  public:
@@ -81,8 +94,15 @@ class ForcePart {
   virtual std::vector<PartColumn> Columns() const = 0;
   /// The metrics the part writes to metrics.json.
   virtual std::vector<PartMetricInfo> Metrics() const = 0;
-  /// A run's accumulator of those metrics.
-  virtual std::unique_ptr<PartAccumulator> MakeAccumulator() const = 0;
+  /// A run's accumulator of those metrics (`phases`: each phase's core, zeros for position phases).
+  virtual std::unique_ptr<PartAccumulator> MakeAccumulator(
+      const std::vector<ForceCore>& phases) const = 0;
+  /// The joints of the model the part watches in a phase (none by default): a hinge outside the
+  /// arm each (checked when the run is planned).
+  virtual std::vector<JointProbe> Probes(const PartSpec& spec) const {
+    (void)spec;
+    return {};
+  }
 };
 
 /// A part's spec as the part's own type (for the part that read it).

@@ -5,6 +5,7 @@
 #include "metrics/metric_names.h"
 #include "metrics/run_metrics.h"
 #include "ops/lift_off/lift_off.h"
+#include "ops/screw/screw.h"
 
 namespace ftlab::ops {
 namespace {
@@ -12,6 +13,7 @@ namespace {
 // The registration list: one line per part, in the order of their calls, columns and metrics.
 std::vector<const ForcePart*> Listed() {
   return {
+      &ScrewPart(),
       &LiftOffPart(),
   };
 }
@@ -88,9 +90,10 @@ bool IsKnownMetric(const std::string& name) {
   return false;
 }
 
-void AddPartAccumulators(RunMetrics* metrics) {
-  for (const RegisteredPart& r : ForceParts())
-    metrics->AddPart(r.part->MakeAccumulator(), r.offset);
+void AddPartAccumulators(RunMetrics* metrics, const std::vector<ForceCore>& phases) {
+  for (const RegisteredPart& r : ForceParts()) {
+    metrics->AddPart(r.part->MakeAccumulator(phases), r.offset);
+  }
 }
 
 }  // namespace ftlab::ops

@@ -47,7 +47,7 @@ class Replayer {
                   spec.torque_scale),
         spec_(spec) {
     if (series_.rows.empty()) throw IoError(run_dir + "/timeseries.csv: no samples");
-    cols_.AttachScrew(scenario_, arm_.model(), series_);
+    cols_.AttachProbes(scenario_, arm_.model(), series_);
     scenario_.render.slow_motion = spec.slow_motion;  // the HUD states the video's
     view_ = ResolveView(spec, arm_.model(), data_.get(), arm_, series_, overlays_);
   }
@@ -110,15 +110,18 @@ JointColumns::JointColumns(const RunSeries& s) {
   if (t < 0) throw IoError("timeseries.csv: missing the column t");
 }
 
-void JointColumns::AttachScrew(const Scenario& s, const mjModel* m, const RunSeries& series) {
+void JointColumns::AttachProbes(const Scenario& s, const mjModel* m, const RunSeries& series) {
   for (const Phase& ph : s.phases) {
     const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
-    if (!ft || !ft->screw) continue;
-    const int j = mj_name2id(m, mjOBJ_JOINT, ft->screw->joint.c_str());
-    if (j < 0) return;
-    screw_q = series.Col("screw_q");
-    screw_qpos = m->jnt_qposadr[j];
-    return;
+    if (!ft) continue;
+    for (const ops::PartUse& use : ft->parts) {
+      const ops::ForcePart& part = *use.registered->part;
+      for (const ops::JointProbe& probe : part.Probes(*use.spec)) {
+        const int j = mj_name2id(m, mjOBJ_JOINT, probe.joint.c_str());
+        const int col = series.Col(part.Columns()[probe.q_slot].name);
+        if (j >= 0 && col >= 0) probes.push_back({col, m->jnt_qposadr[j]});
+      }
+    }
   }
 }
 
@@ -129,9 +132,9 @@ void ReplayRow(const ArmModel& arm, const JointColumns& c, const std::vector<dou
     d->qpos[arm.qpos_adr(i)] = r[c.q[i]];
     d->qvel[arm.dof_adr(i)] = r[c.qd[i]];
   }
-  // The nut keeps its last logged angle outside the screw phase (NaN there).
-  if (c.screw_q >= 0 && c.screw_qpos >= 0 && std::isfinite(r[c.screw_q])) {
-    d->qpos[c.screw_qpos] = r[c.screw_q];
+  // A watched joint (the nut) keeps its last logged position outside its phase (NaN there).
+  for (const auto& [col, qpos] : c.probes) {
+    if (std::isfinite(r[col])) d->qpos[qpos] = r[col];
   }
   d->time = r[c.t];
   mj_kinematics(m, d);

@@ -28,10 +28,10 @@ RunSeries ReadRunSeries(const std::string& csv_path);
 /// the first one missing.
 struct JointColumns {
   explicit JointColumns(const RunSeries& series);
-  /// The screw phase's counted hinge (the nut) replays from the column `screw_q` too.
-  void AttachScrew(const Scenario& s, const mjModel* m, const RunSeries& series);
+  /// The joints the phases' parts watch (the screw's nut) replay from their columns too.
+  void AttachProbes(const Scenario& s, const mjModel* m, const RunSeries& series);
   int q[6], qd[6], t;
-  int screw_q = -1, screw_qpos = -1;  ///< column; the hinge's qpos (-1: none)
+  std::vector<std::pair<int, int>> probes;  ///< a watched joint's column and qpos address
 };
 /// Sets d's joints to `row`'s and computes what a picture needs: body, camera and light poses
 /// (not collision or constraints).

@@ -1,5 +1,5 @@
 // The phases of a scenario: each controller's keys, force-torque setpoints, gains, motion,
-// screwing, the operations' parts (ops/) and approach, and a users' law.
+// the operations' parts (ops/) and approach, and a users' law.
 #include "scenario/readers.h"
 
 #include <algorithm>
@@ -146,18 +146,6 @@ MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
   return mo;
 }
 
-// screw: {angle: deg, joint: the counted hinge}: a torque phase without motion.
-ScrewSpec ReadScrew(MapReader& r, const ForceTorquePhase& p) {
-  MapReader sc = r.Map("screw");
-  ScrewSpec screw;
-  if (!(p.torque.magnitude > 0)) r.Fail("screw", "needs a torque setpoint (it turns about it)");
-  screw.angle = sc.Number("angle", 360.0, Range{0.0, 3600.0, true}) * M_PI / 180.0;
-  screw.joint = sc.String("joint", std::nullopt);
-  sc.Done();
-  if (p.motion) r.Fail("screw", "cannot be combined with motion:");
-  return screw;
-}
-
 ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   ForceTorquePhase p;
   p.force = ReadSetpoint(r, "force");
@@ -190,10 +178,8 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
     g.Done();
   }
   if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
-  if (r.Has("screw")) p.screw = ReadScrew(r, p);
-  const ops::ForceCore core{p.force.magnitude, p.torque.magnitude};
   for (const ops::RegisteredPart& part : ops::ForceParts()) {
-    if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, core)});
+    if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, p.Core())});
   }
   if (r.Has("approach")) {
     MapReader a = r.Map("approach");

@@ -114,20 +114,26 @@ void CheckInitialPenetration(const Scenario& s, const ArmModel& arm, const Vec6&
 
 namespace {
 
-// A screw phase's counted joint: a hinge of the model outside the arm.
-void ResolveScrewJoint(const Scenario& s, const ArmModel& arm, size_t k, const ScrewSpec& screw,
-                       PhasePlan* pp) {
+// The joints a force phase's parts watch: each a hinge of the model outside the arm.
+void ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k, const ForceTorquePhase& ft,
+                   PhasePlan* pp) {
   const mjModel* m = arm.model();
-  const int j = mj_name2id(m, mjOBJ_JOINT, screw.joint.c_str());
-  bool arm_joint = false;
-  for (int i = 0; i < kArmDof; ++i) arm_joint |= j >= 0 && m->jnt_qposadr[j] == arm.qpos_adr(i);
-  if (j < 0 || m->jnt_type[j] != mjJNT_HINGE || arm_joint) {
-    throw ScenarioError(s.file + ": phases." + std::to_string(k) + ".screw.joint: '" + screw.joint +
-                        "' is not a hinge joint of " + s.model.mjcf +
-                        " outside the arm (expected the nut's, e.g. nut_hinge)");
+  for (const ops::PartUse& use : ft.parts) {
+    const ops::ForcePart& part = *use.registered->part;
+    for (const ops::JointProbe& probe : part.Probes(*use.spec)) {
+      const int j = mj_name2id(m, mjOBJ_JOINT, probe.joint.c_str());
+      bool arm_joint = false;
+      for (int i = 0; i < kArmDof; ++i) arm_joint |= j >= 0 && m->jnt_qposadr[j] == arm.qpos_adr(i);
+      if (j < 0 || m->jnt_type[j] != mjJNT_HINGE || arm_joint) {
+        throw ScenarioError(s.file + ": phases." + std::to_string(k) + "." + part.Key().name + "." +
+                            probe.key + ": '" + probe.joint + "' is not a hinge joint of " +
+                            s.model.mjcf + " outside the arm (expected " + probe.expected + ")");
+      }
+      const int first = use.registered->offset;
+      pp->probes.push_back(
+          {first + probe.q_slot, first + probe.qd_slot, m->jnt_qposadr[j], m->jnt_dofadr[j]});
+    }
   }
-  pp->screw_qpos = m->jnt_qposadr[j];
-  pp->screw_dof = m->jnt_dofadr[j];
 }
 
 }  // namespace
@@ -192,7 +198,7 @@ RunPlan PlanScenario(const Scenario& s) {
       pp.regulate_after_touch = ft->regulate_after_touch >= 0
                                     ? ft->regulate_after_touch
                                     : ft->force.ramp_time + 4 * ft->law.gains.response_time_constant;
-      if (ft->screw) ResolveScrewJoint(s, arm, k, *ft->screw, &pp);
+      ResolveProbes(s, arm, k, *ft, &pp);
     }
   }
   if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);

@@ -23,13 +23,20 @@ struct IkReport {
   IkOptions options;
 };
 
+/// A joint a phase's part watches (ops::JointProbe), resolved in the model: its position and
+/// velocity go into record slots q_slot and qd_slot (of Sample::parts) each sample.
+struct ProbePlan {
+  int q_slot = 0, qd_slot = 0;
+  int qpos_adr = -1, dof_adr = -1;
+};
+
 /// What preparation resolved for one phase (only the fields of the phase's task are set).
 struct PhasePlan {
   std::optional<Vec6> target_q;                 ///< joint_pd: rad (nullopt: hold the start q)
   std::shared_ptr<const JointProgram> program;  ///< move: the planned program
   Vec6 q_hold = Vec6::Zero();                   ///< hold: the previous phase's final target
   double regulate_after_touch = 0.0;            ///< force_torque: s, resolved default
-  int screw_qpos = -1, screw_dof = -1;          ///< screw: the counted hinge's qpos and dof
+  std::vector<ProbePlan> probes;                ///< force_torque: the joints its parts watch
 };
 
 /// A scenario made runnable on its model.

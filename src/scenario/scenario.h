@@ -95,15 +95,6 @@ struct MotionSpec {
   std::vector<ForceStep> force_program;
 };
 
-/// Screwing (a force phase's `screw:`): the torque program turns the tool about the torque axis
-/// until the tool has turned `angle` from the phase start (measured by the controller from its
-/// own orientation); the torque then ramps to 0 over torque.ramp_time. `joint` is the MJCF hinge
-/// whose ground-truth turns the metrics count (the nut's).
-struct ScrewSpec {
-  double angle = 2 * M_PI;  ///< rad (the scenario's degrees)
-  std::string joint;
-};
-
 /// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
 struct ForceTorquePhase {
   SetpointSpec force, torque;
@@ -119,9 +110,12 @@ struct ForceTorquePhase {
   /// negative = ramp_time + 4 * response_time_constant.
   double regulate_after_touch = -1.0;
   std::optional<MotionSpec> motion;  ///< force control with motion (none: the tool holds still)
-  std::optional<ScrewSpec> screw;    ///< screwing: turn the torque axis this far, then release
-  /// The operations' parts the phase names (ops/registry.h: `lift_off:`), in registration order.
+  /// The operations' parts the phase names (ops/registry.h: `screw:`, `lift_off:`), in
+  /// registration order.
   std::vector<ops::PartUse> parts;
+
+  /// What the parts see of the phase.
+  ops::ForceCore Core() const { return {force.magnitude, torque.magnitude, torque.ramp_time}; }
 };
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").

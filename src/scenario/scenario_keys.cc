@@ -161,9 +161,6 @@ std::vector<SectionSpec> PhaseKinds() {
                "seed's eq. 12)"),
              K("gains", T::kMap, "", "the force-torque law's gains"),
              K("motion", T::kMap, "", "force control with motion along a path on the surface"),
-             K("screw", T::kMap, "",
-               "screwing: the torque turns the tool about the torque axis until it has turned "
-               "`angle`; needs a torque setpoint, not with `motion:`"),
              K("approach", T::kMap, "",
                "start in free space: move along the force direction until the touch, then ramp the "
                "force from the measured value; a phase that never touches fails the run")})});
@@ -330,17 +327,6 @@ std::vector<SectionSpec> ForceParts() {
        {K("at", T::kNumber, "m", "the planned arclength at which the step starts (increasing)"),
         K("magnitude", T::kNumber, "N", "the force's new modulus"),
         K("ramp_time", T::kNumber, "s", "quintic ramp to it (default `force.ramp_time`)")}});
-  s.push_back(
-      {"phases[].screw",
-       "",
-       "screwing: the torque turns the tool until it has turned this far",
-       {K("angle", T::kNumber, "deg",
-          "the tool turns with the torque about the torque axis until it has turned this far "
-          "(measured by the controller from its own orientation); from that sample the torque "
-          "ramps to 0 over `torque.ramp_time`"),
-        K("joint", T::kString, "",
-          "the MJCF hinge outside the arm whose ground-truth turns the `screw_*` metrics count, "
-          "and which a video replays (`nut_hinge`)")}});
   return s;
 }
 

@@ -165,7 +165,12 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   for (int i = 0; i < kArmDof; ++i) joint_friction_ = joint_friction_ || m_->dof_frictionloss[arm_.dof_adr(i)] > 0;
   state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
   fb_ring_.assign(state_ring_.size(), FtFeedback{});
-  ops::AddPartAccumulators(&metrics_);
+  std::vector<ops::ForceCore> cores;  // each phase's, for the parts' metrics
+  for (const Phase& ph : s.phases) {
+    const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
+    cores.push_back(ft ? ft->Core() : ops::ForceCore{});
+  }
+  ops::AddPartAccumulators(&metrics_, cores);
   AddObserver(&metrics_);
   for (const Phase& ph : s.phases) {
     phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
@@ -409,8 +414,6 @@ void RunSession::Regulate() {
   task_status_.path_sigma = task_status_.path_speed = kNaN;
   task_status_.path_cruise = false;
   task_status_.R_ref.setConstant(kNaN);
-  task_status_.screw_angle = kNaN;
-  task_status_.screw_released = false;
   task_status_.parts = ops::IdleRecord();
   task_->Program(seen, &in_, &task_status_);
   if (task_status_.touched_now) {
@@ -494,12 +497,12 @@ void RunSession::Observe(double t) {
   }
   x.contact = contact_;
   x.t_touch = t_touch_;
-  x.screw_angle = ts.screw_angle;
-  x.screw_released = ts.screw_released;
   x.parts = ts.parts;
-  const PhasePlan& pp = plan_.phases[phase_];
-  x.screw_q = pp.screw_qpos >= 0 ? d_->qpos[pp.screw_qpos] : kNaN;
-  x.screw_qd = pp.screw_dof >= 0 ? d_->qvel[pp.screw_dof] : kNaN;
+  // The joints the phase's parts watch: the physics' ground truth, now.
+  for (const ProbePlan& p : plan_.phases[phase_].probes) {
+    x.parts[p.q_slot] = d_->qpos[p.qpos_adr];
+    x.parts[p.qd_slot] = d_->qvel[p.dof_adr];
+  }
   for (SampleObserver* o : observers_) o->OnSample(x);
 }
 

@@ -91,11 +91,8 @@ class ForceTorqueTask : public Task {
     first_sample_ = true;
     k_contact_ = in->k;
     F0_ = spec_.force.initial;
-    R_prev_ = state.R_BT;
-    turned_ = 0.0;
-    k_release_ = -1;
     next_step_ = 0;
-    for (Part& p : parts_) p.program->Start();
+    for (Part& p : parts_) p.program->Start(state.R_BT);
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
@@ -143,8 +140,8 @@ class ForceTorqueTask : public Task {
     const long n = in->k - k_contact_;  // samples since the touch
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
-    if (spec_.screw) Screw(state, in, st);
-    ops::ForceStep step{in, k_contact_, F_last, T_last, F_now_, T_now_, dir_F_, 0.0, nullptr};
+    ops::ForceStep step{in,     k_contact_, F_last, T_last, F_now_,
+                        T_now_, dir_F_,     dir_T_, 0.0,    nullptr};
     for (Part& p : parts_) p.program->Magnitudes(p.On(&step, st));
     F_now_ = step.F_now;
     T_now_ = step.T_now;
@@ -161,7 +158,7 @@ class ForceTorqueTask : public Task {
  private:
   const ForceTorquePhase& spec_;
   long regulate_after_samples_;  // PIDs start this many samples after the touch
-  long ramp_F_samples_, ramp_T_samples_;  // the setpoint ramps (and the screw's release), samples
+  long ramp_F_samples_, ramp_T_samples_;  // the setpoint ramps, samples
   Vec3 dir_F_ = Vec3::UnitX(), dir_T_ = Vec3::UnitX();
   Mat3 R_hold_ = Mat3::Identity();
   bool touched_ = false, first_sample_ = true;
@@ -169,10 +166,6 @@ class ForceTorqueTask : public Task {
   long k_contact_ = 0;
   double F0_ = 0.0;
   double F_now_ = 0.0, T_now_ = 0.0;  // this sample's programmed magnitudes
-  // Screwing: the tool's turn about dir_T, summed sample by sample, and the release's sample.
-  Mat3 R_prev_ = Mat3::Identity();
-  double turned_ = 0.0, T_release_ = 0.0;
-  long k_release_ = -1;
   Mat3 R_WB_;
   // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
   Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B
@@ -266,22 +259,6 @@ class ForceTorqueTask : public Task {
     if (next_step_ == 0) return;
     F_now_ = F;
     in->F_p = F_now_ * dir_F_;
-  }
-
-  // The tool turns with the torque until it has turned spec_.screw->angle about dir_T; from that
-  // sample the torque ramps to 0 over torque.ramp_time.
-  void Screw(const ArmState& state, LawInput* in, TaskStatus* st) {
-    turned_ += MatrixToRotationVector(state.R_BT * R_prev_.transpose()).dot(dir_T_);
-    R_prev_ = state.R_BT;
-    if (k_release_ < 0 && turned_ >= spec_.screw->angle) {
-      k_release_ = in->k;
-      T_release_ = T_now_;
-    }
-    if (k_release_ >= 0) {
-      T_now_ = QuinticRamp(T_release_, 0.0, in->k - k_release_, ramp_T_samples_);
-    }
-    st->screw_angle = turned_;
-    st->screw_released = k_release_ >= 0;
   }
 
   // The planar program wrapped onto the sensed surface: R_n, the rotation taking the touch's

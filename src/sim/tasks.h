@@ -28,10 +28,6 @@ struct TaskStatus {
   double path_sigma = 0, path_speed = 0;  ///< m, m/s
   bool path_cruise = false;               ///< the path's planned speed is its cruise speed
   Mat3 R_ref = Mat3::Identity();          ///< planned TCP orientation
-  // Screwing (NaN / false without): the tool's turn about the torque axis since the phase start,
-  // as the controller measures it, and whether the torque has been released (the turn reached).
-  double screw_angle = 0;
-  bool screw_released = false;
   // The operations' parts' own values (ops/registry.h), each part in its slots.
   PartRecord parts{};
 };

@@ -101,11 +101,6 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
            o[0] = o[1] = o[2] = kNaN;
          }
        }},
-      // Screwing (NaN without): the tool's turn as measured, the release, the nut's hinge.
-      {{"screw_angle"}, "rad", [](const Sample& s, double* o) { o[0] = s.screw_angle; }},
-      {{"screw_released"}, "", [](const Sample& s, double* o) { o[0] = s.screw_released ? 1.0 : 0.0; }},
-      {{"screw_q"}, "rad", [](const Sample& s, double* o) { o[0] = s.screw_q; }},
-      {{"screw_qd"}, "rad/s", [](const Sample& s, double* o) { o[0] = s.screw_qd; }},
   };
   return kGroups;
 }

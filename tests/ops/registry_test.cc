@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -44,7 +45,8 @@ TEST(Registry, EveryScalarMetricOfTheStoredBaselinesIsKnown) {
   // The core's first, then the parts'; no name twice.
   ASSERT_GT(AllMetrics().size(), KnownMetrics().size());
   EXPECT_EQ(AllMetrics()[0].name, KnownMetrics()[0].name);
-  EXPECT_EQ(AllMetrics()[KnownMetrics().size()].name, "lift_off_release_time_s");
+  EXPECT_EQ(AllMetrics()[KnownMetrics().size()].name,
+            ForceParts().front().part->Metrics().front().name);
   std::set<std::string> unique;
   for (const MetricDoc& m : AllMetrics()) EXPECT_TRUE(unique.insert(m.name).second) << m.name;
 }
@@ -66,9 +68,11 @@ TEST(Registry, SlotsColumnsAndTheSchemaFollowTheList) {
   ASSERT_EQ(static_cast<int>(parts.size()), next);
   for (size_t i = 0; i < parts.size(); ++i) {
     EXPECT_EQ(columns[columns.size() - parts.size() + i].name, parts[i].name);
-    EXPECT_EQ(IdleRecord()[i], parts[i].idle);
+    const double idle = IdleRecord()[i];  // NaN for a value without meaning outside its part
+    EXPECT_TRUE(idle == parts[i].idle || (std::isnan(idle) && std::isnan(parts[i].idle))) << i;
   }
   EXPECT_EQ(columns.back().name, "lift_off");
+  EXPECT_EQ(columns[columns.size() - 5].name, "screw_angle");  // as before screwing was a part
   // The schema: the phase key in the force_torque variant, the section under phases[].
   const SectionSpec* ft = ScenarioSchema().Find("phases[]", "force_torque");
   ASSERT_NE(ft, nullptr);

@@ -424,3 +424,35 @@ TEST_F(PathOverlayTest, PlannedPathAndTraceAreDrawnWhereTheyLie) {
 
 }  // namespace
 }  // namespace ftlab
+
+namespace ftlab {
+namespace {
+
+// A replayed screw run turns the nut as the physics did: the part's watched hinge takes the
+// logged `screw_q` of each row (MuJoCo's own qpos of the joint named in the scenario).
+TEST(Replay, TheScrewsNutTakesItsLoggedAngle) {
+  const std::string out = test::TempDir("replay_nut");
+  const auto r = test::RunFtlab("run scenarios/screw.yaml --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Scenario s = LoadScenarioForReplay(out + "/scenario.yaml");
+  const ArmModel arm = ArmModel::Load(s.model);
+  const RunSeries series = ReadRunSeries(out + "/timeseries.csv");
+  JointColumns cols(series);
+  cols.AttachProbes(s, arm.model(), series);
+  ASSERT_EQ(cols.probes.size(), 1u);
+  const int j = mj_name2id(arm.model(), mjOBJ_JOINT, "nut_hinge");
+  ASSERT_GE(j, 0);
+  EXPECT_EQ(cols.probes[0].second, arm.model()->jnt_qposadr[j]);
+  const int col = series.Col("screw_q");
+  MjDataPtr d = arm.MakeData();
+  int turned = 0;
+  for (size_t i = 0; i < series.rows.size(); i += series.rows.size() / 10) {
+    ReplayRow(arm, cols, series.rows[i], d.get());
+    EXPECT_EQ(d->qpos[arm.model()->jnt_qposadr[j]], series.rows[i][col]) << i;
+    turned += std::abs(series.rows[i][col]) > 1.0;
+  }
+  EXPECT_GT(turned, 3);  // the nut does turn (a turn and more over the run)
+}
+
+}  // namespace
+}  // namespace ftlab

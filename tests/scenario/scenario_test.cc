@@ -276,35 +276,6 @@ TEST(Scenario, ForceProgramAlongThePathIsChecked) {
   }
 }
 
-// A screw phase's keys: it needs a torque, a hinge outside the arm, and no motion.
-TEST(Scenario, ScrewIsChecked) {
-  const std::string screw = test::SourcePath("scenarios/screw.yaml");
-  auto error = [&](const std::vector<std::string>& sets) {
-    try {
-      Scenario s = LoadScenario(screw, sets);
-      PlanScenario(s);
-    } catch (const ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_EQ(error({}), "");
-  for (const char* joint : {"wrist_3", "nut", "no_such_joint"}) {
-    const std::string e = error({std::string("phases.0.screw.joint=") + joint});
-    EXPECT_NE(e.find(std::string("phases.0.screw.joint: '") + joint + "' is not a hinge joint of"),
-              std::string::npos)
-        << e;
-  }
-  EXPECT_NE(error({"phases.0.torque.magnitude=0"}).find("phases.0.screw: needs a torque setpoint"),
-            std::string::npos);
-  EXPECT_NE(error({"phases.0.screw.angle=0"}).find("phases.0.screw.angle: expected a finite number in (0, 3600]"),
-            std::string::npos)
-      << error({"phases.0.screw.angle=0"});
-  EXPECT_NE(error({"phases.0.motion={path: [{line: [0.01, 0, 0]}]}"}).find("phases.0.screw: cannot be combined with motion"),
-            std::string::npos)
-      << error({"phases.0.motion={path: [{line: [0.01, 0, 0]}]}"});
-}
-
 TEST(Scenario, YamlSyntaxErrorHasLineAndColumn) {
   const std::string err = ErrorOf("name: [unclosed\nmodel: {}\n");
   EXPECT_NE(err.find("s.yaml:"), std::string::npos);

@@ -235,52 +235,6 @@ TEST(ForceWithMotion, FollowsTheDomeFromTheSensedNormal) {
               r_err, z_err, a_err / deg, axis_err / deg, f_err, turn / deg);
 }
 
-// Screwing against the nut's hinge in the MJCF (damping b = 0.5 N*m*s/rad, friction torque
-// tau_f = 1 N*m): at the programmed 2 N*m the ground truth turns it at (2 - tau_f) / b = 2 rad/s,
-// the tool exerts 2 N*m about a on it and presses 15 N, the controller's own count of the tool's
-// turn follows the nut, and the torque is released after one turn.
-TEST(Screwing, TurnsTheNutAtTheSpeedItsHingeSets) {
-  const Table tab = RunTable("scenarios/screw.yaml");
-  const double b = 0.5, tau_f = 1.0, T = 2.0;
-  const Vec3 a(0, 0, -1);
-  long steady = 0;
-  double speed_err = 0, torque_err = 0, force_err = 0, count_err = 0, q_end = 0, t_load = -1;
-  bool released = false;
-  for (size_t i = 0; i < tab.t.rows(); ++i) {
-    const double q = tab.At(i, "screw_q"), qd = tab.At(i, "screw_qd");
-    q_end = q;
-    count_err = std::max(count_err, std::abs(tab.At(i, "screw_angle") + q));  // nut turns about -z
-    if (tab.At(i, "screw_released") == 1.0 && !released) {
-      released = true;
-      EXPECT_GE(tab.At(i, "screw_angle"), 2 * M_PI);
-      EXPECT_LT(tab.At(i, "screw_angle"), 2 * M_PI + 0.01);
-    }
-    // Steady turning: the program at 2 N*m for 0.5 s, no load for 0.1 s, not released.
-    const double t = tab.At(i, "t");
-    if (tab.At3(i, "load_F_Wx", "load_F_Wy", "load_F_Wz").norm() > 0 ||
-        tab.At3(i, "load_T_Wx", "load_T_Wy", "load_T_Wz").norm() > 0) {
-      t_load = t;
-    }
-    if (released || t - t_load < 0.1 || t < 1.0 || tab.At3(i, "T_px", "T_py", "T_pz").norm() != T) {
-      continue;
-    }
-    ++steady;
-    speed_err = std::max(speed_err, std::abs(-qd - (T - tau_f) / b));
-    torque_err = std::max(torque_err, std::abs(tab.At3(i, "T_truex", "T_truey", "T_truez").dot(a) - T));
-    force_err = std::max(force_err, std::abs(tab.At3(i, "F_truex", "F_truey", "F_truez").dot(a) - 15));
-  }
-  EXPECT_TRUE(released);
-  EXPECT_GT(steady, 1000);
-  EXPECT_LT(speed_err, 0.02);   // rad/s of 2 (1%)
-  EXPECT_LT(torque_err, 0.02);  // N*m of 2 (1%)
-  EXPECT_LT(force_err, 0.15);   // N of 15 (1%)
-  EXPECT_LT(count_err, 0.02);   // rad: the weld's twist under 2 N*m
-  EXPECT_GT(-q_end / (2 * M_PI), 1.0);
-  EXPECT_LT(-q_end / (2 * M_PI), 1.1);  // the nut turns on while the torque ramps down
-  std::printf("screw: speed error %.2g rad/s, torque %.2g N*m, force %.2g N, count %.2g rad, "
-              "turns %.4f\n", speed_err, torque_err, force_err, count_err, -q_end / (2 * M_PI));
-}
-
 // The same turn from wrist_3 at +0.4 deg instead of -29.6 deg: the turn and its release need
 // 2 pi + 0.45 rad of wrist_3, so it reaches its +2 pi limit. The run fails with one line naming
 // the joint, when and how long (a limit's constraint force is not the controller's).

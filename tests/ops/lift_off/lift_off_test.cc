@@ -23,7 +23,7 @@ struct Harness {
 
   explicit Harness(const LiftOffSpec& spec) : program(spec, 1e-3) {
     in.dt = 1e-3;
-    program.Start();
+    program.Start(Mat3::Identity());
   }
   // Sample k with the TCP at p; returns the magnitude the part programmed.
   double Step(long k, const Vec3& p) {
@@ -34,7 +34,7 @@ struct Harness {
     in.F_p = Vec3(0, 0, -F_now);
     in.v_p.setZero();
     record = 0;
-    ForceStep step{&in, k_contact, last_, 0.0, F_now, 0.0, Vec3(0, 0, -1), 0.0, &record};
+    ForceStep step{&in, k_contact, last_, 0.0, F_now, 0.0, Vec3(0, 0, -1), Vec3::UnitZ(), 0.0, &record};
     program.Magnitudes(&step);
     in.F_p = Vec3(0, 0, -step.F_now);
     program.Finish(&step);
