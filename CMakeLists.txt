@@ -48,7 +48,6 @@ add_library(ftlab_math STATIC
   src/drives/dc_motor.cc
   src/plan/profile.cc
   src/plan/path.cc
-  src/metrics/motion.cc
   src/metrics/step_metrics.cc
   src/metrics/metric_names.cc
   src/metrics/positioning.cc

@@ -48,10 +48,7 @@ struct Sample {
   // Position reference (NaN where the task has no joint or TCP reference).
   Vec6 q_ref = Vec6::Zero(), q_err = Vec6::Zero();  ///< rad
   Vec3 p_ref = Vec3::Zero();                        ///< m, planned TCP position (moves, paths)
-  // Force control with motion (NaN without): the path's planned arclength, speed, orientation.
-  double path_sigma = 0, path_speed = 0;  ///< m, m/s
-  bool path_cruise = false;               ///< at the path's cruise speed
-  Mat3 R_ref = Mat3::Identity();
+  Mat3 R_ref = Mat3::Identity();  ///< planned TCP orientation (NaN where none: a path's)
   // Force-torque task (NaN setpoints outside force phases).
   Vec3 F_p = Vec3::Zero(), T_p = Vec3::Zero();  ///< N, N*m: the wrench program
   Vec3 dir_F = Vec3::UnitX(), dir_T = Vec3::UnitX();  ///< unit, B (force phases)

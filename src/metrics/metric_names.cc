@@ -27,8 +27,6 @@ const char* MetricScopeText(MetricScope scope) {
       return "a run in which both the force and the torque step";
     case MetricScope::kContact:
       return "force-torque phases in contact (per feedback path)";
-    case MetricScope::kMotion:
-      return "force control with motion";
   }
   return "";
 }
@@ -170,45 +168,6 @@ const MetricInfo kMetricTable[] = {
        "workpiece feels, also when the sensor cannot see the load"},
       {M::kContactTorqueRecoveryTimeS, "contact_torque_recovery_time_s", "s", S::kTorque,
        "from t_L until |T_true - T_p| stays within the torque recovery band"},
-      {M::kMotionForceErrorRmsPct, "motion_force_error_rms_pct", "%", S::kMotion,
-       "force control with motion: over the samples at the path's cruise speed (`path_cruise`), "
-       "100 · RMS and max of (F_r · n − |F_p|) / |F_p|, n = F_p / |F_p| (the force along its "
-       "axis; friction, normal to it, is not an error). The motion's start (`start_after` after "
-       "the touch) is an event that ends the step metrics' window, so they judge the touch and "
-       "the hold before it; judge the motion by these"},
-      {M::kMotionForceErrorMaxPct, "motion_force_error_max_pct", "%", S::kMotion,
-       "force control with motion: over the samples at the path's cruise speed (`path_cruise`), "
-       "100 · RMS and max of (F_r · n − |F_p|) / |F_p|, n = F_p / |F_p| (the force along its "
-       "axis; friction, normal to it, is not an error). The motion's start (`start_after` after "
-       "the touch) is an event that ends the step metrics' window, so they judge the touch and "
-       "the hold before it; judge the motion by these"},
-      {M::kMotionPathErrorMaxM, "motion_path_error_max_m", "m", S::kMotion,
-       "over the moving samples (`path_v` > 0): the distance, in the plane normal to the force "
-       "axis, from the TCP to the polyline of the planned positions (`tcp_ref_*`) of the moving "
-       "samples, both projected on the plane normal to that sample's force axis: across the path "
-       "and past its ends, not the lag along it"},
-      {M::kMotionPathErrorRmsM, "motion_path_error_rms_m", "m", S::kMotion,
-       "over the moving samples (`path_v` > 0): the distance, in the plane normal to the force "
-       "axis, from the TCP to the polyline of the planned positions (`tcp_ref_*`) of the moving "
-       "samples, both projected on the plane normal to that sample's force axis: across the path "
-       "and past its ends, not the lag along it"},
-      {M::kMotionOrientationErrorMaxRad, "motion_orientation_error_max_rad", "rad", S::kMotion,
-       "over the moving samples: max rotation angle between the TCP and the planned orientation "
-       "(`tcp_ref_roll,pitch,yaw`)"},
-      {M::kMotionContactLostS, "motion_contact_lost_s", "s", S::kMotion,
-       "Ts · the number of moving samples whose ground-truth normal contact force `F_contact_n` "
-       "is below 0.1 N (time out of contact; `in_contact` latches, this does not)"},
-      {M::kMotionFrictionForceMeanN, "motion_friction_force_mean_N", "N", S::kMotion,
-       "at the cruise speed: mean `F_contact_t`, and its sum over the sum of `F_contact_n` (the "
-       "friction coefficient the contact realises)"},
-      {M::kMotionFrictionRatio, "motion_friction_ratio", "", S::kMotion,
-       "at the cruise speed: mean `F_contact_t`, and its sum over the sum of `F_contact_n` (the "
-       "friction coefficient the contact realises)"},
-      {M::kMotionNormalAngleMaxRad, "motion_normal_angle_max_rad", "rad", S::kMotion,
-       "over the moving samples in contact (`F_contact_n` ≥ 0.1 N): max angle between the force "
-       "axis F_p / |F_p| and the ground-truth inward normal −`contact_n*`. On a plane it is the "
-       "force's inclination (fig. 4's 5°: 0.0873); with `surface: sensed` it is the estimate's "
-       "error"},
       {M::kContactForceOvershootPct, "contact_force_overshoot_pct", "%", S::kForce,
        "the step's overshoot, steady-state error and settling judged, with the same windows and "
        "bands, on the ground-truth wrench `F_true` (`T_true`) instead of the regulated feedback "

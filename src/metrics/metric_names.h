@@ -52,15 +52,6 @@ enum class MetricId {
   kContactForceRecoveryTimeS,
   kContactTorqueDisturbancePeakNm,
   kContactTorqueRecoveryTimeS,
-  kMotionForceErrorRmsPct,
-  kMotionForceErrorMaxPct,
-  kMotionPathErrorMaxM,
-  kMotionPathErrorRmsM,
-  kMotionOrientationErrorMaxRad,
-  kMotionContactLostS,
-  kMotionFrictionForceMeanN,
-  kMotionFrictionRatio,
-  kMotionNormalAngleMaxRad,
   kContactForceOvershootPct,
   kContactForceSteadyStateErrorPct,
   kContactForceSettlingTimeS,
@@ -82,7 +73,6 @@ enum class MetricScope {
   kTorque,          ///< force-torque phases with a torque setpoint
   kForceAndTorque,  ///< a run in which both a force and a torque step
   kContact,         ///< force-torque phases in contact, per feedback path
-  kMotion,          ///< force control with motion
 };
 
 /// The scope in words, for the reference ("force-torque phases with a force setpoint").

@@ -114,7 +114,6 @@ void RunMetrics::OnSample(const Sample& s) {
   } else {
     joint_err_final_.reset();
   }
-  if (s.kind == TaskKind::kForceTorque && std::isfinite(s.path_sigma)) motion_.Add(s, setup_.ts, setup_.n_samples - k);
   for (const Part& p : parts_) p.acc->Add(s, s.parts.data() + p.offset, setup_.ts);
   bool at_limit = false;
   for (int j = 0; j < 6; ++j) {
@@ -187,10 +186,10 @@ void RunMetrics::StartForceLog(const Sample& s) {
   ForceLog& fl = force_.back();
   const auto& ph = setup_.phases[s.phase];
   fl.k0 = s.k;
-  // The motion's start is an event: the step is judged up to its last sample before it (the
-  // motion is judged by the motion metrics).
-  if (std::isfinite(ph.motion_start_after)) {
-    fl.k_end = std::min(fl.k_end, fl.k0 + Snap(ph.motion_start_after) + 1);
+  // A part's event (the motion's start) ends the step: it is judged up to its last sample
+  // before it (the motion is judged by the motion metrics).
+  if (std::isfinite(ph.step_ends_after)) {
+    fl.k_end = std::min(fl.k_end, fl.k0 + Snap(ph.step_ends_after) + 1);
   }
   const Vec3 F0 = ph.from_free_space ? Vec3::Zero() : Vec3(ph.F_initial * s.dir_F);
   const Vec3 T0 = ph.from_free_space ? Vec3::Zero() : Vec3(ph.T_initial * s.dir_T);
@@ -336,16 +335,6 @@ void RunMetrics::PutRunLevel(const std::optional<Vec6>& current_peak,
   Set(out, M::kPositionErrorFinalM, OrNull((last_.p_BT - last_.p_goal).norm(), last_.has_goal));
   Set(out, M::kOrientationErrorFinalRad,
       OrNull(RotationDistance(last_.R_BT, last_.R_goal), last_.has_goal));
-  const MotionMetrics mo = motion_.Result();
-  Set(out, M::kMotionForceErrorRmsPct, OrNull(mo.force_error_rms_pct));
-  Set(out, M::kMotionForceErrorMaxPct, OrNull(mo.force_error_max_pct));
-  Set(out, M::kMotionPathErrorMaxM, OrNull(mo.path_error_max_m));
-  Set(out, M::kMotionPathErrorRmsM, OrNull(mo.path_error_rms_m));
-  Set(out, M::kMotionOrientationErrorMaxRad, OrNull(mo.orientation_error_max_rad));
-  Set(out, M::kMotionContactLostS, OrNull(mo.contact_lost_s));
-  Set(out, M::kMotionFrictionForceMeanN, OrNull(mo.friction_force_mean_N));
-  Set(out, M::kMotionFrictionRatio, OrNull(mo.friction_ratio));
-  Set(out, M::kMotionNormalAngleMaxRad, OrNull(mo.normal_angle_max_rad));
   auto vec = [](const std::optional<Vec6>& v) {
     return v ? nlohmann::json(std::vector<double>(v->data(), v->data() + 6))
              : nlohmann::json(nullptr);

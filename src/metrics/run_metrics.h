@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "common/sample.h"
-#include "metrics/motion.h"
 #include "metrics/part_metrics.h"
 #include "metrics/streaming.h"
 
@@ -34,9 +33,9 @@ struct RunMetricsSetup {
     bool from_free_space = false;  ///< approach: y0 = 0 at first touch
     double F_initial = 0, F_magnitude = 0, T_initial = 0, T_magnitude = 0;  ///< N, N*m
     double touch_threshold = 0;    ///< N
-    /// Force control with motion: s from the touch to the motion's start, an event that ends
-    /// the step's window (NaN: the tool holds still).
-    double motion_start_after = std::numeric_limits<double>::quiet_NaN();
+    /// s from the touch to an event of the phase's parts that ends the step's window (the
+    /// motion's start; NaN: none).
+    double step_ends_after = std::numeric_limits<double>::quiet_NaN();
     // Move phases: the planned program (owned by the run plan).
     const std::vector<Vec6>* q_program = nullptr;
     const std::vector<Vec3>* p_program = nullptr;
@@ -139,8 +138,6 @@ class RunMetrics : public SampleObserver {
   long ikine_samples_ = 0;
   Sample last_;
   bool any_sample_ = false;
-  // Force control with motion.
-  MotionAccumulator motion_;
   // The operations' parts (ops/registry.h), each with the offset of its record slots.
   struct Part {
     std::unique_ptr<PartAccumulator> acc;

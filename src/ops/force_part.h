@@ -4,7 +4,9 @@
 // force task calls each at fixed points of its sample, in registration order.
 #pragma once
 
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,23 @@ struct ForceCore {
   double force_magnitude = 0;   ///< N: the force setpoint's final magnitude
   double torque_magnitude = 0;  ///< N*m: the torque setpoint's
   double torque_ramp_time = 0;  ///< s: the torque setpoint's ramp
+  double force_ramp_time = 0;   ///< s: the force setpoint's
+  Vec3 force_direction = Vec3::UnitX();  ///< unit: the force's direction in its own frame
+};
+
+/// What a part sees of a force phase at its first sample.
+struct ForceStart {
+  Mat3 R_BT = Mat3::Identity();     ///< the TCP's orientation (B)
+  Mat3 R_frame = Mat3::Identity();  ///< the force direction's frame in B
+  Vec3 dir_F = Vec3::UnitX();       ///< unit, B: the force setpoint's direction
+  Vec3 dir_T = Vec3::UnitX();       ///< unit, B: the torque setpoint's
+  double touch_threshold = 1.0;     ///< N: the touch's |F_r|
+};
+
+/// What a run's part accumulator is told before the run.
+struct PartRunSetup {
+  std::vector<ForceCore> phases;  ///< each phase's core (zeros for position phases)
+  long n_samples = 0;             ///< the run's scheduled controller samples
 };
 
 /// A part's keys as read, one per phase that names the part (each part derives its own).
@@ -37,16 +56,25 @@ struct ForceStep {
   double F_now = 0, T_now = 0;    ///< this sample's (Magnitudes may change them)
   Vec3 dir_F = Vec3::UnitX();     ///< unit, B: the force setpoint's direction at the phase start
   Vec3 dir_T = Vec3::UnitX();     ///< unit, B: the torque setpoint's
-  double program_end = 0;         ///< s from the touch to the end of the phase's motion (0: none)
-  double* record = nullptr;       ///< the part's own slots of this sample's record
+  bool touched_now = false;  ///< this is the touch's sample (or the phase's first in contact)
+  /// At Finish: a part's program rules the magnitudes at this sample (the lift-off's ramp).
+  bool magnitudes_ruled = false;
+  /// s from the touch to the end of the phase's motion (0: none): the motion sets it at Finish.
+  double program_end = 0;
+  // What the sample reports (TaskStatus), which a part may change at Finish: the planned TCP
+  // position and orientation (NaN: none), and the setpoints' directions now.
+  Vec3 p_ref = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Mat3 R_ref = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 status_dir_F = Vec3::UnitX(), status_dir_T = Vec3::UnitX();
+  double* record = nullptr;  ///< the part's own slots of this sample's record
 };
 
 /// A part's program over one phase.
 class PartProgram {
  public:
   virtual ~PartProgram() = default;
-  /// The phase's first sample (the TCP's orientation then, B): the part starts afresh.
-  virtual void Start(const Mat3& R_BT) { (void)R_BT; }
+  /// The phase's first sample: the part starts afresh.
+  virtual void Start(const ForceStart& start) { (void)start; }
   /// After the setpoints' own ramps, before F_p and T_p are set: may change F_now and T_now.
   virtual void Magnitudes(ForceStep* step) { (void)step; }
   /// True if at sample k this part's magnitudes rule over the phase's force program along a path.
@@ -94,9 +122,14 @@ class ForcePart {
   virtual std::vector<PartColumn> Columns() const = 0;
   /// The metrics the part writes to metrics.json.
   virtual std::vector<PartMetricInfo> Metrics() const = 0;
-  /// A run's accumulator of those metrics (`phases`: each phase's core, zeros for position phases).
-  virtual std::unique_ptr<PartAccumulator> MakeAccumulator(
-      const std::vector<ForceCore>& phases) const = 0;
+  /// A run's accumulator of those metrics.
+  virtual std::unique_ptr<PartAccumulator> MakeAccumulator(const PartRunSetup& setup) const = 0;
+  /// s after the touch at which an event of the part ends the force step's window (the motion's
+  /// start; none by default): the step metrics are judged up to the sample then.
+  virtual std::optional<double> StepWindowEnd(const PartSpec& spec) const {
+    (void)spec;
+    return std::nullopt;
+  }
   /// The joints of the model the part watches in a phase (none by default): a hinge outside the
   /// arm each (checked when the run is planned).
   virtual std::vector<JointProbe> Probes(const PartSpec& spec) const {

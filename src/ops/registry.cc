@@ -5,6 +5,7 @@
 #include "metrics/metric_names.h"
 #include "metrics/run_metrics.h"
 #include "ops/lift_off/lift_off.h"
+#include "ops/motion/motion.h"
 #include "ops/screw/screw.h"
 
 namespace ftlab::ops {
@@ -13,6 +14,7 @@ namespace {
 // The registration list: one line per part, in the order of their calls, columns and metrics.
 std::vector<const ForcePart*> Listed() {
   return {
+      &MotionPart(),
       &ScrewPart(),
       &LiftOffPart(),
   };
@@ -90,9 +92,9 @@ bool IsKnownMetric(const std::string& name) {
   return false;
 }
 
-void AddPartAccumulators(RunMetrics* metrics, const std::vector<ForceCore>& phases) {
+void AddPartAccumulators(RunMetrics* metrics, const PartRunSetup& setup) {
   for (const RegisteredPart& r : ForceParts()) {
-    metrics->AddPart(r.part->MakeAccumulator(phases), r.offset);
+    metrics->AddPart(r.part->MakeAccumulator(setup), r.offset);
   }
 }
 

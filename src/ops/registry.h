@@ -43,8 +43,8 @@ const std::vector<MetricDoc>& AllMetrics();
 /// True if `name` is one of AllMetrics().
 bool IsKnownMetric(const std::string& name);
 
-/// Gives `metrics` every part's accumulator, each with its slots (`phases`: each phase's core).
-void AddPartAccumulators(RunMetrics* metrics, const std::vector<ForceCore>& phases);
+/// Gives `metrics` every part's accumulator, each with its slots.
+void AddPartAccumulators(RunMetrics* metrics, const PartRunSetup& setup);
 
 /// A phase's composed part: the registered part and its keys as read.
 struct PartUse {

@@ -72,80 +72,6 @@ PidGains ReadPid(MapReader& r, const std::string& key, const PidGains& def, doub
   return g;
 }
 
-// motion: {path: [{line: [dx, dy, dz]} | {arc: {center: [..], angle: deg}}, ...], speed,
-// acceleration, start_after, orientation: hold | turn}. The path lies in the plane normal to the
-// force direction (both in the force's frame).
-MotionSpec ReadMotion(MapReader& r, const SetpointSpec& force) {
-  MapReader m = r.Map("motion");
-  MotionSpec mo;
-  if (!(force.magnitude > 0)) r.Fail("motion", "needs a force setpoint (the motion is normal to it)");
-  const Vec3 n = force.direction;
-  std::vector<MapReader> segs = m.MapList("path", true);
-  if (segs.empty()) m.Fail("path", "expected at least one segment ({line: [dx, dy, dz]} or {arc: ...})");
-  for (size_t i = 0; i < segs.size(); ++i) {
-    MapReader& s = segs[i];
-    PathSegment seg;
-    if (s.Has("line") == s.Has("arc")) {
-      s.Fail(s.Has("line") ? "arc" : "line", "expected exactly one of line: [dx, dy, dz] or arc: {center, angle}");
-    }
-    if (s.Has("line")) {
-      seg.kind = PathSegment::Kind::kLine;
-      seg.offset = Vec3(s.Vector("line", 3, std::nullopt, Range::Closed(-5, 5)));
-      if (seg.offset.norm() < 1e-9) s.Fail("line", "expected a non-zero offset (m)");
-      if (std::abs(seg.offset.dot(n)) > 1e-6) {
-        s.Fail("line", "has a component of " + std::to_string(seg.offset.dot(n)) +
-                           " m along the force direction; a path lies in the plane normal to it");
-      }
-    } else {
-      MapReader a = s.Map("arc");
-      seg.kind = PathSegment::Kind::kArc;
-      seg.center = Vec3(a.Vector("center", 3, std::nullopt, Range::Closed(-5, 5)));
-      if (seg.center.norm() < 1e-9) a.Fail("center", "expected a non-zero offset of the centre (m)");
-      if (std::abs(seg.center.dot(n)) > 1e-6) {
-        a.Fail("center", "is off the plane normal to the force direction by " +
-                             std::to_string(seg.center.dot(n)) + " m");
-      }
-      // Right-handed about the surface's outward normal (-force direction): counter-clockwise
-      // seen from outside the surface.
-      seg.angle = a.Number("angle", std::nullopt, Range::Closed(-3600, 3600)) * M_PI / 180.0;
-      if (seg.angle == 0) a.Fail("angle", "expected a non-zero angle (deg)");
-      a.Done();
-    }
-    s.Done();
-    mo.path.push_back(seg);
-  }
-  mo.speed = m.Number("speed", mo.speed, Range{0.0, 1.0, true});
-  mo.acceleration = m.Number("acceleration", mo.acceleration, Range{0.0, 100.0, true});
-  mo.start_after = m.Number("start_after", mo.start_after, Range::Closed(0, 1e4));
-  mo.turn_with_path = m.String("orientation", "hold", {"hold", "turn"}) == "turn";
-  mo.sensed_surface = m.String("surface", "plane", {"plane", "sensed"}) == "sensed";
-  mo.normal.time_constant =
-      m.Number("normal_time_constant", mo.normal.time_constant, Range{0.0, 10.0, true});
-  if (mo.sensed_surface && (mo.path.size() != 1 || mo.path[0].kind != PathSegment::Kind::kLine)) {
-    m.Fail("path", "with surface: sensed expected one line segment (it is followed in the plane of "
-                   "its direction and the touch's normal)");
-  }
-  const double length = PathProgram(Vec3::Zero(), -n, mo.path, mo.speed, mo.acceleration).length();
-  std::vector<MapReader> steps = m.MapList("force_program", false);
-  for (MapReader& st : steps) {
-    MotionSpec::ForceStep fs;
-    fs.at = st.Number("at", std::nullopt, Range::Closed(0, 1e3));
-    if (fs.at > length + 1e-9) {
-      st.Fail("at", "is beyond the path's length " + FormatNumber(length) + " m (expected 0 .. length)");
-    }
-    if (!mo.force_program.empty() && !(fs.at > mo.force_program.back().at)) {
-      st.Fail("at", "expected an arclength beyond the previous step's " +
-                        FormatNumber(mo.force_program.back().at) + " m (steps in increasing order)");
-    }
-    fs.magnitude = st.Number("magnitude", std::nullopt, Range{0.0, 1e4, true});
-    fs.ramp_time = st.Number("ramp_time", force.ramp_time, Range::NonNegative());
-    st.Done();
-    mo.force_program.push_back(fs);
-  }
-  m.Done();
-  return mo;
-}
-
 ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
   ForceTorquePhase p;
   p.force = ReadSetpoint(r, "force");
@@ -177,7 +103,6 @@ ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
     law.inertial_decoupling = g.Bool("inertial_decoupling", def.inertial_decoupling);
     g.Done();
   }
-  if (r.Has("motion")) p.motion = ReadMotion(r, p.force);
   for (const ops::RegisteredPart& part : ops::ForceParts()) {
     if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, p.Core())});
   }

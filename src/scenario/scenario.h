@@ -68,33 +68,6 @@ struct SetpointSpec {
   double ramp_time = 0.0;          ///< s; 0 = step (a quintic ramp otherwise)
 };
 
-/// Force-torque control with motion (the seed's M mode; a force phase's `motion:`): from the
-/// touch (or the phase's start in contact) the TCP holds its position in the directions normal to
-/// the force axis, and `start_after` later follows the path there, while the force is regulated
-/// along the axis. The path is in the force direction's frame, from the TCP at the touch.
-struct MotionSpec {
-  std::vector<PathSegment> path;
-  double speed = 0.02;          ///< m/s, cruise
-  double acceleration = 0.2;    ///< m/s^2
-  double start_after = 0.1;     ///< s after the touch
-  bool turn_with_path = false;  ///< the orientation turns with the path's tangent about the
-                                ///< surface normal (false: held)
-  /// `surface: sensed`: the surface may curve; its normal is estimated from the sensed force with
-  /// the friction removed (SurfaceNormalEstimator), the force acts along it, and the path's
-  /// tangent and the tool's orientation turn with it (false, `plane`: the force axis is fixed).
-  bool sensed_surface = false;
-  SurfaceNormalOptions normal;  ///< the estimator's `normal_time_constant`
-  /// `force_program`: F_p's magnitude as a program along the path. When the planned arclength
-  /// reaches `at` (the motion has started), the magnitude ramps (quintic) from its value then to
-  /// `magnitude` over `ramp_time`; entries in increasing `at`, within the path's length.
-  struct ForceStep {
-    double at = 0.0;         ///< m of arclength
-    double magnitude = 0.0;  ///< N, > 0
-    double ramp_time = 0.0;  ///< s (default: force.ramp_time)
-  };
-  std::vector<ForceStep> force_program;
-};
-
 /// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
 struct ForceTorquePhase {
   SetpointSpec force, torque;
@@ -109,13 +82,14 @@ struct ForceTorquePhase {
   /// s after first touch before the PIDs start (the feed-forward alone handles the impact);
   /// negative = ramp_time + 4 * response_time_constant.
   double regulate_after_touch = -1.0;
-  std::optional<MotionSpec> motion;  ///< force control with motion (none: the tool holds still)
-  /// The operations' parts the phase names (ops/registry.h: `screw:`, `lift_off:`), in
-  /// registration order.
+  /// The operations' parts the phase names (ops/registry.h: `motion:`, `screw:`, `lift_off:`),
+  /// in registration order.
   std::vector<ops::PartUse> parts;
 
   /// What the parts see of the phase.
-  ops::ForceCore Core() const { return {force.magnitude, torque.magnitude, torque.ramp_time}; }
+  ops::ForceCore Core() const {
+    return {force.magnitude, torque.magnitude, torque.ramp_time, force.ramp_time, force.direction};
+  }
 };
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").

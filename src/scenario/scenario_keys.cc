@@ -160,7 +160,6 @@ std::vector<SectionSpec> PhaseKinds() {
                "`sensor` (the FT sensor) or `computed` ((J^T)⁻¹ Q_r from the drives' torques, the "
                "seed's eq. 12)"),
              K("gains", T::kMap, "", "the force-torque law's gains"),
-             K("motion", T::kMap, "", "force control with motion along a path on the surface"),
              K("approach", T::kMap, "",
                "start in free space: move along the force direction until the touch, then ramp the "
                "force from the measured value; a phase that never touches fails the run")})});
@@ -281,52 +280,6 @@ std::vector<SectionSpec> ForceParts() {
           "the PIDs start this long after the touch, in whole samples (the feed-forward alone "
           "takes the impact); default the force ramp + 4 τ_d")
             .Default("the force ramp + 4 τ_d")}});
-  s.push_back(
-      {"phases[].motion",
-       "",
-       "force control with motion along a path in the plane normal to the force",
-       {K("path", T::kMaps, "",
-          "segments `{line: [dx, dy, dz]}` or `{arc: {center, angle}}` in the force direction's "
-          "frame, all normal to the force direction (a line or centre more than 1 µm along it "
-          "is an error)"),
-        K("speed", T::kNumber, "m/s",
-          "cruise speed of the path's rest-to-rest trapezoidal profile along its arclength"),
-        K("acceleration", T::kNumber, "m/s²", "its acceleration"),
-        K("start_after", T::kNumber, "s",
-          "from the touch (or the phase's start in contact) the TCP holds its touch position in "
-          "the motion directions this long, then follows the path"),
-        K("orientation", T::kString, "",
-          "`hold` the phase's start orientation, or `turn` it with the path's tangent about the "
-          "normal"),
-        K("surface", T::kString, "",
-          "`plane`: the force axis is fixed; `sensed`: the surface may curve and is unknown to "
-          "the controller: its normal is estimated from the sensed force with the friction "
-          "removed, the force acts along it, and the path's tangent and the tool turn with it "
-          "(the path is then one `line`)"),
-        K("normal_time_constant", T::kNumber, "s",
-          "`surface: sensed`: τ of the normal's estimator (its tracker's 1/natural frequency; "
-          "the force and velocity pre-filter is τ/5); 0.02 s diverges on the dome, 0.05–0.2 s "
-          "hold"),
-        K("force_program", T::kMaps, "",
-          "F_p's magnitude as a program along the path: when the planned arclength reaches a "
-          "step's `at`, the magnitude ramps (quintic) from its value then to the step's")}});
-  s.push_back({"phases[].motion.path[]",
-               "",
-               "one segment of the path (in the force's frame)",
-               {K("line", T::kNumbers, "m", "a straight segment's offset (3)"),
-                K("arc", T::kMap, "", "an arc about a centre")}});
-  s.push_back({"phases[].motion.path[].arc",
-               "",
-               "an arc, counter-clockwise about the outward normal",
-               {K("center", T::kNumbers, "m", "the centre relative to the segment's start (3)"),
-                K("angle", T::kNumber, "deg", "the arc's angle")}});
-  s.push_back(
-      {"phases[].motion.force_program[]",
-       "",
-       "one step of the force program",
-       {K("at", T::kNumber, "m", "the planned arclength at which the step starts (increasing)"),
-        K("magnitude", T::kNumber, "N", "the force's new modulus"),
-        K("ramp_time", T::kNumber, "s", "quintic ramp to it (default `force.ramp_time`)")}});
   return s;
 }
 

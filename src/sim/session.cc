@@ -93,11 +93,16 @@ void ApplyPlant(const PlantSpec& plant, const ArmModel& arm, mjModel* m, mjData*
   mj_setConst(m, d);  // subtree masses and the constraint solver's weights of the new masses
 }
 
+// The run's scheduled controller samples.
+long ScheduledSamples(const Scenario& s) {
+  return (std::lround(s.duration / s.timestep) + s.substeps - 1) / s.substeps;
+}
+
 RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
   RunMetricsSetup m;
   m.ts = s.controller_period;
   m.duration = s.duration;
-  m.n_samples = (std::lround(s.duration / s.timestep) + s.substeps - 1) / s.substeps;
+  m.n_samples = ScheduledSamples(s);
   m.synthesised_sensor = !s.fixture.empty();
   m.q_min = plan.arm.q_min();
   m.q_max = plan.arm.q_max();
@@ -128,7 +133,10 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
       p.T_initial = ft.torque.initial;
       p.T_magnitude = ft.torque.magnitude;
       p.touch_threshold = ft.touch_threshold;
-      if (ft.motion) p.motion_start_after = ft.motion->start_after;
+      for (const ops::PartUse& use : ft.parts) {  // the first event of its parts
+        const std::optional<double> end = use.registered->part->StepWindowEnd(*use.spec);
+        if (end && !(p.step_ends_after <= *end)) p.step_ends_after = *end;
+      }
     }
     m.phases.push_back(p);
   }
@@ -165,12 +173,13 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   for (int i = 0; i < kArmDof; ++i) joint_friction_ = joint_friction_ || m_->dof_frictionloss[arm_.dof_adr(i)] > 0;
   state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
   fb_ring_.assign(state_ring_.size(), FtFeedback{});
-  std::vector<ops::ForceCore> cores;  // each phase's, for the parts' metrics
+  ops::PartRunSetup parts;  // what the parts' metrics need of the run
   for (const Phase& ph : s.phases) {
     const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
-    cores.push_back(ft ? ft->Core() : ops::ForceCore{});
+    parts.phases.push_back(ft ? ft->Core() : ops::ForceCore{});
   }
-  ops::AddPartAccumulators(&metrics_, cores);
+  parts.n_samples = ScheduledSamples(s);
+  ops::AddPartAccumulators(&metrics_, parts);
   AddObserver(&metrics_);
   for (const Phase& ph : s.phases) {
     phase_start_k_.push_back(std::lround(ph.start / s.controller_period));
@@ -411,8 +420,6 @@ void RunSession::Regulate() {
   in_.twist = fb.twist;
   in_.feedback = ft && ft->computed_feedback ? fb.computed : fb.sensor;
   // Program: the task's setpoints (the motion fields only a force task with motion sets).
-  task_status_.path_sigma = task_status_.path_speed = kNaN;
-  task_status_.path_cruise = false;
   task_status_.R_ref.setConstant(kNaN);
   task_status_.parts = ops::IdleRecord();
   task_->Program(seen, &in_, &task_status_);
@@ -466,9 +473,6 @@ void RunSession::Observe(double t) {
     x.q_err.setConstant(kNaN);
   }
   x.p_ref = ts.p_ref;
-  x.path_sigma = ts.path_sigma;
-  x.path_speed = ts.path_speed;
-  x.path_cruise = ts.path_cruise;
   x.R_ref = ts.R_ref;
   x.F_p = in_.F_p;
   x.T_p = in_.T_p;

@@ -85,19 +85,18 @@ class ForceTorqueTask : public Task {
     dir_F_ = SetpointDirection(spec_.force, state.R_BT, R_WB_);
     dir_T_ = SetpointDirection(spec_.torque, state.R_BT, R_WB_);
     R_hold_ = state.R_BT;
-    R_frame_ = FrameRotation(spec_.force, state.R_BT, R_WB_);
-    path_.reset();
     touched_ = !spec_.approach;
     first_sample_ = true;
     k_contact_ = in->k;
     F0_ = spec_.force.initial;
-    next_step_ = 0;
-    for (Part& p : parts_) p.program->Start(state.R_BT);
+    const ops::ForceStart start{state.R_BT, FrameRotation(spec_.force, state.R_BT, R_WB_), dir_F_,
+                                dir_T_, spec_.touch_threshold};
+    for (Part& p : parts_) p.program->Start(start);
     in->F_p = spec_.force.initial * dir_F_;
     in->T_p = spec_.torque.initial * dir_T_;
   }
 
-  void Program(const ArmState& state, LawInput* in, TaskStatus* st) override {
+  void Program(const ArmState&, LawInput* in, TaskStatus* st) override {
     st->force = true;
     st->joint_reference = false;
     st->p_ref.setConstant(kNaN);
@@ -140,19 +139,28 @@ class ForceTorqueTask : public Task {
     const long n = in->k - k_contact_;  // samples since the touch
     F_now_ = QuinticRamp(F0_, spec_.force.magnitude, n, ramp_F_samples_);
     T_now_ = QuinticRamp(spec_.torque.initial, spec_.torque.magnitude, n, ramp_T_samples_);
-    ops::ForceStep step{in,     k_contact_, F_last, T_last, F_now_,
-                        T_now_, dir_F_,     dir_T_, 0.0,    nullptr};
-    for (Part& p : parts_) p.program->Magnitudes(p.On(&step, st));
-    F_now_ = step.F_now;
-    T_now_ = step.T_now;
-    in->F_p = F_now_ * dir_F_;
-    in->T_p = T_now_ * dir_T_;
-    in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
-    if (spec_.motion) Move(state, in, st);
+    ops::ForceStep step;
+    step.in = in;
+    step.k_contact = k_contact_;
+    step.F_last = F_last;
+    step.T_last = T_last;
     step.F_now = F_now_;
     step.T_now = T_now_;
-    step.program_end = spec_.motion && path_ ? spec_.motion->start_after + path_->duration() : 0.0;
+    step.dir_F = step.status_dir_F = dir_F_;
+    step.dir_T = step.status_dir_T = dir_T_;
+    step.touched_now = st->touched_now;
+    for (Part& p : parts_) p.program->Magnitudes(p.On(&step, st));
+    in->F_p = step.F_now * dir_F_;
+    in->T_p = step.T_now * dir_T_;
+    in->regulate = !spec_.approach || in->k - k_contact_ >= regulate_after_samples_;
+    step.magnitudes_ruled = PartsRuleMagnitudes(in->k);
     for (Part& p : parts_) p.program->Finish(p.On(&step, st));
+    F_now_ = step.F_now;  // the next sample's F_last (a path's force program may set it)
+    T_now_ = step.T_now;
+    st->p_ref = step.p_ref;
+    st->R_ref = step.R_ref;
+    st->dir_F = step.status_dir_F;
+    st->dir_T = step.status_dir_T;
   }
 
  private:
@@ -167,18 +175,6 @@ class ForceTorqueTask : public Task {
   double F0_ = 0.0;
   double F_now_ = 0.0, T_now_ = 0.0;  // this sample's programmed magnitudes
   Mat3 R_WB_;
-  // Motion: the path from the TCP at the touch, in B; the motion directions are normal to dir_F.
-  Mat3 R_frame_ = Mat3::Identity();  // the force direction's frame in B
-  std::unique_ptr<PathProgram> path_;
-  // A sensed surface: the normal's estimate, and the planned position advanced along the path's
-  // tangent turned with it (the path is planned in the plane tangent at the touch).
-  SurfaceNormalEstimator normal_;
-  Vec3 p_sensed_ = Vec3::Zero(), line_dir_ = Vec3::UnitX();
-  double sigma_sensed_ = 0.0;
-  // The force program along the path: the next step's index, and the running step's start.
-  size_t next_step_ = 0;
-  long k_step_ = 0, step_samples_ = 0;
-  double F_step_from_ = 0.0;
   // The operations' parts the phase composes, each with the offset of its record slots.
   struct Part {
     std::unique_ptr<ops::PartProgram> program;
@@ -195,92 +191,6 @@ class ForceTorqueTask : public Task {
       if (p.program->RulesMagnitudes(k)) return true;
     }
     return false;
-  }
-
-  // Force control with motion: hold the touch position in the motion directions, then follow
-  // the path `start_after` later; the orientation held or turned with the path's tangent.
-  void Move(const ArmState& state, LawInput* in, TaskStatus* st) {
-    const MotionSpec& mo = *spec_.motion;
-    const Vec3 outward = -dir_F_;
-    if (st->touched_now || !path_) {
-      std::vector<PathSegment> segs = mo.path;
-      for (PathSegment& s : segs) {
-        s.offset = R_frame_ * s.offset;
-        s.center = R_frame_ * s.center;
-      }
-      path_ = std::make_unique<PathProgram>(state.p_BT, outward, segs, mo.speed, mo.acceleration);
-      next_step_ = 0;
-      if (mo.sensed_surface) {  // one line (checked at load), followed in its section plane
-        line_dir_ = segs.front().offset.normalized();
-        SurfaceNormalOptions opt = mo.normal;
-        opt.min_force = spec_.touch_threshold;
-        opt.plane = outward.cross(line_dir_).normalized();
-        normal_ = SurfaceNormalEstimator(outward, opt);
-        p_sensed_ = state.p_BT;
-        sigma_sensed_ = 0.0;
-      }
-    }
-    const long n = in->k - k_contact_ - std::lround(mo.start_after / in->dt);
-    const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
-    ForceProgram(mo, ps, n > 0, in);
-    in->follow_path = true;
-    in->force_axis = dir_F_;
-    in->p_p = ps.p;
-    in->v_p = n > 0 ? ps.v : Vec3::Zero();
-    if (mo.turn_with_path) in->R_hold = Eigen::AngleAxisd(ps.turn, outward) * R_hold_;
-    if (mo.sensed_surface) FollowSensedSurface(ps, n > 0, in, st);
-    st->p_ref = in->p_p;
-    st->path_sigma = ps.sigma;
-    st->path_speed = n > 0 ? ps.speed : 0.0;
-    st->path_cruise = n > 0 && n * in->dt >= path_->cruise_start() - 1e-12 &&
-                      n * in->dt <= path_->cruise_end() + 1e-12 &&
-                      path_->cruise_end() > path_->cruise_start();
-    st->R_ref = in->R_hold;
-  }
-
-  // F_p's magnitude along the path: from the sample at which the planned arclength reaches a
-  // step's `at`, a quintic ramp from the magnitude then to the step's.
-  void ForceProgram(const MotionSpec& mo, const PathSample& ps, bool moving, LawInput* in) {
-    const auto& steps = mo.force_program;
-    if (PartsRuleMagnitudes(in->k)) return;  // a part's program rules (the lift-off's ramp)
-    auto programmed = [&] {  // the running step's ramp, else the phase's own program
-      return next_step_ == 0 ? F_now_
-                             : QuinticRamp(F_step_from_, steps[next_step_ - 1].magnitude,
-                                           in->k - k_step_, step_samples_);
-    };
-    double F = programmed();
-    while (moving && next_step_ < steps.size() && ps.sigma >= steps[next_step_].at - 1e-12) {
-      F_step_from_ = F;
-      k_step_ = in->k;
-      step_samples_ = std::lround(steps[next_step_].ramp_time / in->dt);
-      ++next_step_;
-      F = programmed();
-    }
-    if (next_step_ == 0) return;
-    F_now_ = F;
-    in->F_p = F_now_ * dir_F_;
-  }
-
-  // The planar program wrapped onto the sensed surface: R_n, the rotation taking the touch's
-  // normal to the estimate, turns the force axis, the path's tangent and the orientation; the
-  // planned position advances along the turned tangent by the planned arclength.
-  void FollowSensedSurface(const PathSample& ps, bool moving, LawInput* in, TaskStatus* st) {
-    const Vec3 outward = -dir_F_;
-    normal_.Update(in->feedback.f, in->twist.head<3>(), in->dt);  // holds until it slides
-    const Mat3 R_n = Eigen::Quaterniond::FromTwoVectors(outward, normal_.normal()).toRotationMatrix();
-    // The path's tangent: in the section plane, normal to the estimate, forwards.
-    const Vec3 tangent = R_n * line_dir_;
-    p_sensed_ += (ps.sigma - sigma_sensed_) * tangent;
-    sigma_sensed_ = ps.sigma;
-    const Vec3 axis = -normal_.normal();
-    in->F_p = F_now_ * axis;
-    in->T_p = T_now_ * (R_n * dir_T_);
-    in->force_axis = axis;
-    in->p_p = p_sensed_;
-    in->v_p = moving ? Vec3(ps.speed * tangent) : Vec3::Zero();
-    in->R_hold = R_n * in->R_hold;
-    st->dir_F = axis;
-    st->dir_T = R_n * dir_T_;
   }
 };
 

@@ -24,10 +24,7 @@ struct TaskStatus {
                                  ///< first sample when it starts in contact): Reset the law ...
   Wrench reset;                  ///< ... with these F_p, T_p before its Update
   Vec3 dir_F = Vec3::UnitX(), dir_T = Vec3::UnitX();  ///< unit setpoint directions in B
-  // Force control with motion (NaN without): the path's planned arclength, speed, orientation.
-  double path_sigma = 0, path_speed = 0;  ///< m, m/s
-  bool path_cruise = false;               ///< the path's planned speed is its cruise speed
-  Mat3 R_ref = Mat3::Identity();          ///< planned TCP orientation
+  Mat3 R_ref = Mat3::Identity();  ///< planned TCP orientation (NaN: none; a path's)
   // The operations' parts' own values (ops/registry.h), each part in its slots.
   PartRecord parts{};
 };

@@ -89,18 +89,6 @@ const std::vector<ColumnGroup>& LogColumnGroups() {
       {{"F_contact_t"}, "N", [](const Sample& s, double* o) { o[0] = s.contact.tangential_force; }},
       {{"n_contacts"}, "", [](const Sample& s, double* o) { o[0] = s.contact.count; }},
       {{"t_touch"}, "s", [](const Sample& s, double* o) { o[0] = s.t_touch; }},
-      // Force control with motion (NaN without): the path program.
-      {{"path_s"}, "m", [](const Sample& s, double* o) { o[0] = s.path_sigma; }},
-      {{"path_v"}, "m/s", [](const Sample& s, double* o) { o[0] = s.path_speed; }},
-      {{"path_cruise"}, "", [](const Sample& s, double* o) { o[0] = s.path_cruise ? 1.0 : 0.0; }},
-      {{"tcp_ref_roll", "tcp_ref_pitch", "tcp_ref_yaw"}, "rad",
-       [](const Sample& s, double* o) {
-         if (s.R_ref.allFinite()) {
-           Put<3>(MatrixToRpy(s.R_ref), o);
-         } else {
-           o[0] = o[1] = o[2] = kNaN;
-         }
-       }},
   };
   return kGroups;
 }

@@ -59,7 +59,7 @@ def part_metric_names():
     names = []
     for p in part_sources():
         with open(os.path.join(SRC, p), encoding="utf-8") as f:
-            names += re.findall(r'^\s+\{"([a-z_0-9]+)", "[^"]*", "[^"]*",\s*$', f.read(), re.M)
+            names += re.findall(r'^\s+\{"([a-zA-Z_0-9]+)", "[^"]*", "[^"]*",\s*$', f.read(), re.M)
     return names
 
 

@@ -14,7 +14,7 @@ TEST(MetricNames, EachIdNamesItsOwnEntry) {
   EXPECT_STREQ(MetricName(MetricId::kJointErrorMaxRad), "joint_error_max_rad");
   EXPECT_STREQ(MetricName(MetricId::kForceOvershootPct), "force_overshoot_pct");
   EXPECT_STREQ(MetricName(MetricId::kForceTorqueSettlingRatio), "force_torque_settling_ratio");
-  EXPECT_STREQ(MetricName(MetricId::kMotionFrictionRatio), "motion_friction_ratio");
+  EXPECT_STREQ(MetricName(MetricId::kForceRecoveryTimeS), "force_recovery_time_s");
   EXPECT_STREQ(MetricName(MetricId::kContactTorqueSettlingTimeS), "contact_torque_settling_time_s");
   ASSERT_EQ(KnownMetrics().size(), static_cast<size_t>(MetricId::kCount));
   for (size_t i = 0; i < KnownMetrics().size(); ++i) {

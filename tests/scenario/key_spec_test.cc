@@ -220,7 +220,7 @@ TEST(KeySpec, TheIssuesThreeMessagesNameEveryKeyAndTheNearest) {
        "contact_time_constant, friction, impratio)"},
       {"phases.0.durration=1",
        "phases.0.durration: unknown key; did you mean 'duration'? (valid keys: name, controller, "
-       "law, duration, force, torque, feedback, gains, motion, approach, screw, lift_off)"},
+       "law, duration, force, torque, feedback, gains, approach, motion, screw, lift_off)"},
       {"phases.0.approach.regulate_aftr=0.1",
        "phases.0.approach.regulate_aftr: unknown key; did you mean 'regulate_after'? (valid keys: "
        "speed, touch_threshold, tare, regulate_after)"},

@@ -84,7 +84,7 @@ class LiftOff : public ForcePart {
     return {std::begin(kMetrics), std::end(kMetrics)};
   }
 
-  std::unique_ptr<PartAccumulator> MakeAccumulator(const std::vector<ForceCore>&) const override {
+  std::unique_ptr<PartAccumulator> MakeAccumulator(const PartRunSetup&) const override {
     return std::make_unique<LiftOffAccumulator>();
   }
 };
@@ -99,7 +99,7 @@ const ForcePart& LiftOffPart() {
 LiftOffProgram::LiftOffProgram(const LiftOffSpec& spec, double dt)
     : spec_(spec), lift_samples_(std::lround(spec.ramp_time / dt)) {}
 
-void LiftOffProgram::Start(const Mat3&) { k_lift_ = -1; }
+void LiftOffProgram::Start(const ForceStart&) { k_lift_ = -1; }
 
 // The wrench's ramp to 0 from the magnitudes programmed when the lift-off began.
 void LiftOffProgram::Magnitudes(ForceStep* step) {

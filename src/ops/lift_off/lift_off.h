@@ -27,7 +27,7 @@ const ForcePart& LiftOffPart();
 class LiftOffProgram : public PartProgram {
  public:
   LiftOffProgram(const LiftOffSpec& spec, double dt);
-  void Start(const Mat3& R_BT) override;
+  void Start(const ForceStart& start) override;
   void Magnitudes(ForceStep* step) override;
   bool RulesMagnitudes(long k) const override { return Lifting(k); }
   void Finish(ForceStep* step) override;

@@ -90,10 +90,9 @@ class Screw : public ForcePart {
     return {std::begin(kMetrics), std::end(kMetrics)};
   }
 
-  std::unique_ptr<PartAccumulator> MakeAccumulator(
-      const std::vector<ForceCore>& phases) const override {
+  std::unique_ptr<PartAccumulator> MakeAccumulator(const PartRunSetup& setup) const override {
     std::vector<double> T;
-    for (const ForceCore& c : phases) T.push_back(c.torque_magnitude);
+    for (const ForceCore& c : setup.phases) T.push_back(c.torque_magnitude);
     return std::make_unique<ScrewAccumulator>(std::move(T));
   }
 
@@ -113,8 +112,8 @@ const ForcePart& ScrewPart() {
 ScrewProgram::ScrewProgram(const ScrewSpec& spec, double dt)
     : spec_(spec), release_samples_(std::lround(spec.release_time / dt)) {}
 
-void ScrewProgram::Start(const Mat3& R_BT) {
-  R_prev_ = R_BT;
+void ScrewProgram::Start(const ForceStart& start) {
+  R_prev_ = start.R_BT;
   turned_ = 0.0;
   k_release_ = -1;
 }

@@ -27,7 +27,7 @@ const ForcePart& ScrewPart();
 class ScrewProgram : public PartProgram {
  public:
   ScrewProgram(const ScrewSpec& spec, double dt);
-  void Start(const Mat3& R_BT) override;
+  void Start(const ForceStart& start) override;
   void Magnitudes(ForceStep* step) override;
 
  private:

@@ -23,7 +23,7 @@ struct Harness {
 
   explicit Harness(const LiftOffSpec& spec) : program(spec, 1e-3) {
     in.dt = 1e-3;
-    program.Start(Mat3::Identity());
+    program.Start(ForceStart{});
   }
   // Sample k with the TCP at p; returns the magnitude the part programmed.
   double Step(long k, const Vec3& p) {
@@ -34,7 +34,13 @@ struct Harness {
     in.F_p = Vec3(0, 0, -F_now);
     in.v_p.setZero();
     record = 0;
-    ForceStep step{&in, k_contact, last_, 0.0, F_now, 0.0, Vec3(0, 0, -1), Vec3::UnitZ(), 0.0, &record};
+    ForceStep step;
+    step.in = &in;
+    step.k_contact = k_contact;
+    step.F_last = last_;
+    step.F_now = F_now;
+    step.dir_F = Vec3(0, 0, -1);
+    step.record = &record;
     program.Magnitudes(&step);
     in.F_p = Vec3(0, 0, -step.F_now);
     program.Finish(&step);
@@ -168,9 +174,10 @@ TEST(LiftOff, KeysAreCheckedWhereAScenarioReadsThem) {
   const Scenario s =
       LoadScenario(test::SourcePath("scenarios/follow_line.yaml"), {"phases.0.lift_off={}"});
   const auto& parts = std::get<ForceTorquePhase>(s.phases[0].spec).parts;
-  ASSERT_EQ(parts.size(), 1u);
-  EXPECT_EQ(parts[0].registered->part, &LiftOffPart());
-  const auto& lo = SpecAs<LiftOffSpec>(*parts[0].spec);
+  ASSERT_EQ(parts.size(), 2u);  // the line's motion, then the lift-off (registration order)
+  EXPECT_EQ(parts[0].registered->part->Key().name, "motion");
+  EXPECT_EQ(parts[1].registered->part, &LiftOffPart());
+  const auto& lo = SpecAs<LiftOffSpec>(*parts[1].spec);
   EXPECT_EQ(lo.after, 0.1);
   EXPECT_EQ(lo.distance, 0.01);
   for (const char* bad : {"phases.0.lift_off={speed: 0}", "phases.0.lift_off={distance: -0.01}",

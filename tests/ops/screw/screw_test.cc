@@ -24,13 +24,19 @@ TEST(Screw, CountsTheTurnAboutTheTorqueAxisAndReleasesByHand) {
   spec.angle = 0.35;
   spec.release_time = 0.003;
   ScrewProgram program(spec, 1e-3);
-  program.Start(Mat3::Identity());
+  program.Start(ForceStart{});
   LawInput in;
   double record[4] = {0, 0, 0, 0};
   auto step = [&](long k, const Mat3& R) {
     in.k = k;
     in.R_BT = R;
-    ForceStep st{&in, 0, 2.0, 2.0, 5.0, 2.0, Vec3::UnitX(), Vec3::UnitZ(), 0.0, record};
+    ForceStep st;
+    st.in = &in;
+    st.F_last = st.T_last = 2.0;
+    st.F_now = 5.0;
+    st.T_now = 2.0;
+    st.dir_T = Vec3::UnitZ();
+    st.record = record;
     program.Magnitudes(&st);
     EXPECT_EQ(st.F_now, 5.0);  // the force is not the screw's
     return st.T_now;
