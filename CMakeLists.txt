@@ -105,6 +105,7 @@ add_library(ftlab_lib STATIC
   src/tune/tune.cc
   src/commands/ik_command.cc
   src/commands/orient_command.cc
+  src/commands/check_command.cc
   src/study/study.cc
   src/study/study_read.cc
   src/study/study_keys.cc
@@ -170,7 +171,7 @@ if(FTLAB_BUILD_PYTHON)
   endif()
   find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_ftlab src/python/module.cc src/python/laws.cc)
+  pybind11_add_module(_ftlab src/python/module.cc src/python/laws.cc src/python/commands.cc)
   target_include_directories(_ftlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(_ftlab PRIVATE ftlab_lib ftlab_render)
   target_compile_definitions(_ftlab PRIVATE FTLAB_BUILD_LAW_DIR="${CMAKE_BINARY_DIR}/laws")

@@ -247,6 +247,19 @@ def ik(model, site, pos, orient, degrees=False, extrinsic=False, seed=None,
                      float(budget_ms))
 
 
+def check(paths=(), baseline=None, update_baseline=False, junit=None, set=None, jobs=1):
+    """Runs scenarios against their ``expect:`` bounds and, with ``baseline=DIR``, every metric
+    against DIR/<scenario>.json (``ftlab check``; the same checks and messages). ``paths``:
+    scenario files or folders (default ``scenarios/``). Returns {"exit_code", "report" (the
+    tables ``ftlab check`` prints), "scenarios": [{"file", "scenario", "exit_code", "message",
+    "checks": [{"metric", "value", "min", "max", "pass"}], "baseline_note", "baseline_diffs"}]}."""
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    return _ftlab.check([str(p) for p in paths], "" if baseline is None else str(baseline),
+                        bool(update_baseline), "" if junit is None else str(junit), _sets(set),
+                        int(jobs))
+
+
 def render(run_dir, camera="", fps=0, slowmo=0, width=0, height=0, msaa=True, frames=False,
            out=None):
     """Renders a run folder (``ftlab render``): video.mp4 (or PNG frames) from its saved states.

@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "commands/check_command.h"
+
 namespace ftlab {
 struct Bound;
 }
@@ -46,10 +48,9 @@ Command AddTuneCommand(CLI::App& app, Shared& shared);
 
 // Helpers of the commands (cli_util.cc).
 
-/// A number for a table: "%.6g".
-std::string Num(double x);
-/// ">= min, <= max" of an expect: bound.
-std::string BoundText(const ftlab::Bound& b);
+/// A number for a table: "%.6g" (as the check tables print it).
+inline std::string Num(double x) { return ftlab::ReportNumber(x); }
+using ftlab::BoundText;  ///< ">= min, <= max" of an expect: bound
 /// Every orientation form's name, comma-separated.
 std::string FormNames();
 /// An --orient value of `ik`: one finite number, else InputError.

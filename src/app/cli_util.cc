@@ -24,19 +24,6 @@
 
 namespace ftlab::cli {
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-
-std::string BoundText(const ftlab::Bound& b) {
-  std::string out;
-  if (b.min) out += ">= " + Num(*b.min);
-  if (b.max) out += std::string(out.empty() ? "" : ", ") + "<= " + Num(*b.max);
-  return out;
-}
-
 std::string FormNames() {
   std::string s;
   for (const auto& n : ftlab::OrientationForm::AllNames()) s += (s.empty() ? "" : ", ") + n;

@@ -23,8 +23,6 @@
 #include <string>
 #include <vector>
 
-#include "commands/ik_command.h"
-#include "commands/orient_command.h"
 #include "common/interrupt.h"
 #include "control/law_registry.h"
 #include "ik/ik_json.h"
@@ -45,9 +43,7 @@
 namespace py = pybind11;
 
 namespace ftlab {
-namespace {
 
-// nlohmann::json -> Python (dict, list, float, int, bool, str, None).
 py::object ToPython(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::null: return py::none();
@@ -69,6 +65,8 @@ py::object ToPython(const nlohmann::json& j) {
     default: return py::none();
   }
 }
+
+namespace {
 
 // A loaded, planned scenario (shared by a session and its result).
 struct Loaded {
@@ -337,41 +335,6 @@ py::dict TimeseriesUnits(const PyResult& p) {
 
 // --- CLI mirrors ---------------------------------------------------------------------------
 
-py::object Orient(const std::string& from, const std::vector<double>& values, bool degrees,
-                  bool extrinsic, const std::string& to) {
-  OrientCommandOptions o;
-  o.from = from;
-  o.values = values;
-  o.degrees = degrees;
-  o.extrinsic = extrinsic;
-  o.to = to;
-  return ToPython(RunOrientCommand(o));
-}
-
-py::object Ik(const std::string& model, const std::string& site, const std::vector<double>& pos,
-              const std::string& form, const std::vector<double>& values, bool degrees,
-              bool extrinsic, const std::vector<double>& seed, const std::string& mode,
-              const std::string& residual, double budget_ms) {
-  IkCommandOptions o;  // the CLI's options and checks (commands/ik_command.h)
-  o.model = model;
-  o.site = site;
-  o.position = pos;
-  o.form = form;
-  o.values = values;
-  o.degrees = degrees;
-  o.extrinsic = extrinsic;
-  o.seed = seed;
-  o.mode = mode;
-  o.residual = residual;
-  o.budget_ms = budget_ms;
-  IkCommandResult r;
-  {
-    py::gil_scoped_release release;
-    r = RunIkCommand(o);
-  }
-  return ToPython(r.json);
-}
-
 py::dict Render(const std::string& run_dir, const std::string& camera, double fps, double slowmo,
                 int width, int height, bool msaa, bool frames, const std::string& out) {
   RenderOverrides o;
@@ -515,11 +478,6 @@ void BindCommands(py::module_& m) {
   m.def("validate", [](const std::string& path, const std::vector<std::string>& sets) {
     LoadScenario(path, sets);
   });
-  m.def("orient", &Orient, py::arg("from_form"), py::arg("values"), py::arg("degrees"),
-        py::arg("extrinsic"), py::arg("to"));
-  m.def("ik", &Ik, py::arg("model"), py::arg("site"), py::arg("pos"), py::arg("form"),
-        py::arg("values"), py::arg("degrees"), py::arg("extrinsic"), py::arg("seed"),
-        py::arg("mode"), py::arg("residual"), py::arg("budget_ms"));
   m.def("render", &Render, py::arg("run_dir"), py::arg("camera"), py::arg("fps"),
         py::arg("slowmo"), py::arg("width"), py::arg("height"), py::arg("msaa"),
         py::arg("frames"), py::arg("out"));
@@ -550,5 +508,6 @@ PYBIND11_MODULE(_ftlab, m) {
   BindLaws(m);
   BindRuns(m);
   BindCommands(m);
+  BindCommandLayer(m);
   m.attr("law_api_version") = kLawApiVersion;
 }

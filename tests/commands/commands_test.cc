@@ -1,11 +1,13 @@
 // The command layer: the options' checks that the CLI and the Python module share, and results
-// against independent references (a known rotation; the arm's own forward kinematics).
+// against independent references (a known rotation; the arm's own forward kinematics; a check's
+// tables and JUnit report written out by hand).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 
+#include "commands/check_command.h"
 #include "commands/ik_command.h"
 #include "commands/orient_command.h"
 #include "common/errors.h"
@@ -111,6 +113,89 @@ TEST(OrientCommand, AQuarterTurnAboutZIsTheKnownQuaternion) {
   o.from = "rpyy";
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_THROW(RunOrientCommand(o), InputError);
+}
+
+TEST(CheckCommand, IsValidNamesTheOption) {
+  CheckCommandOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.update_baseline = true;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "check: --update-baseline needs --baseline DIR");
+  o.baseline_dir = "tests/baselines";
+  EXPECT_TRUE(o.IsValid(nullptr));
+  o.jobs = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "check: --jobs 0: expected a whole number >= 1");
+  o.jobs = 1;
+  o.update_baseline = true;
+  o.baseline_dir.clear();
+  EXPECT_THROW(RunCheckCommand(o, false), InputError);  // checked before anything runs
+  // A path that is not there is that scenario's bad input (exit 2), as any unreadable file.
+  o.update_baseline = false;
+  o.paths = {test::SourcePath("tests/no_such_folder")};
+  const CheckCommandResult r = RunCheckCommand(o, false);
+  ASSERT_EQ(r.outcomes.size(), 1u);
+  EXPECT_EQ(r.ExitCode(), 2);
+  EXPECT_NE(r.outcomes[0].message.find("cannot open scenario file"), std::string::npos);
+}
+
+// A result made by hand: one scenario passing, one failing a bound (3.5 > 2) and differing from
+// its baseline. The tables, the summary and the JUnit report, as written out here.
+TEST(CheckCommand, TablesAndJunitOfAResultByHand) {
+  CheckCommandResult r;
+  CheckOutcome pass, fail;
+  pass.file = "a.yaml";
+  fail.file = "b<&>.yaml";
+  fail.exit_code = 1;
+  Bound bound;
+  bound.metric = "force_overshoot_pct";
+  bound.max = 2.0;
+  pass.checks.push_back({bound, 1.25, true});
+  fail.checks.push_back({bound, 3.5, false});
+  r.outcomes = {pass, fail};
+  r.diffs = {{}, {{"force_error_rms_N", "0.1", "0.2", "+100%"}}};
+  r.notes = {"", "1 metrics differ from base/b.json"};
+  EXPECT_EQ(r.ExitCode(), 1);
+  EXPECT_EQ(r.Failed(), 1);
+  char line[256];
+  std::snprintf(line, sizeof(line), "%-34s %-34s %-14s %-24s %s\n", "b<&>.yaml",
+                "force_overshoot_pct", "3.5", "<= 2", "FAIL");
+  EXPECT_NE(r.ChecksTable().find(line), std::string::npos) << r.ChecksTable();
+  EXPECT_EQ(r.Summary(), "2 scenarios: 1 passed, 1 failed\n");
+  EXPECT_NE(r.BaselineReport().find("1 metrics differ from base/b.json"), std::string::npos);
+  const std::string x = r.JunitXml();
+  EXPECT_NE(x.find("<testsuite name=\"ftlab check\" tests=\"2\" failures=\"1\">"), std::string::npos) << x;
+  EXPECT_NE(x.find("<testcase classname=\"ftlab.check\" name=\"a.yaml\"/>"), std::string::npos) << x;
+  EXPECT_NE(x.find("name=\"b&lt;&amp;&gt;.yaml\">"), std::string::npos) << x;
+  EXPECT_NE(x.find("<failure message=\"expect force_overshoot_pct: 3.5, bound &lt;= 2\" type=\"exit 1\">"),
+            std::string::npos)
+      << x;
+  EXPECT_NE(x.find("  force_error_rms_N: baseline 0.1, now 0.2 (+100%)"), std::string::npos) << x;
+}
+
+// A shipped scenario against a baseline folder without its file: the run passes its bounds, then
+// fails for the missing baseline; two scenarios of one name would share a file and are refused.
+TEST(CheckCommand, AMissingBaselineFailsAndTwoOfOneNameAreRefused) {
+  CheckCommandOptions o;
+  o.paths = {test::SourcePath("scenarios/hold.yaml")};
+  o.baseline_dir = test::TempDir("check_no_baseline");
+  CheckCommandResult r = RunCheckCommand(o, false);
+  ASSERT_EQ(r.outcomes.size(), 1u);
+  EXPECT_EQ(r.ExitCode(), 0);
+  CompareCheckBaselines(o, &r);
+  EXPECT_EQ(r.ExitCode(), 1);
+  EXPECT_EQ(r.notes[0], "no baseline " + o.baseline_dir + "/hold.json (write it with --update-baseline)");
+  r.outcomes.push_back(r.outcomes[0]);
+  r.outcomes[1].file = "copy.yaml";
+  r.diffs.resize(2);
+  r.notes.resize(2);
+  try {
+    CompareCheckBaselines(o, &r);
+    ADD_FAILURE() << "two scenarios named hold were not refused";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("are both named 'hold' and would share"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

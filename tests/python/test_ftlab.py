@@ -258,6 +258,27 @@ def test_orient_refuses_what_the_cli_refuses():
     assert ftlab.orient("rpy", [0, 0, 90], degrees=True, to="quat")["quat"][3] == pytest.approx(0.5 ** 0.5)
 
 
+def test_check_is_the_cli_report_and_junit(tmp_path):
+    # A bound made to fail (the hold's joint error bounded at 1e-9 rad), with a baseline folder
+    # that has no file for it: the same report, exit code and JUnit as `ftlab check`.
+    sets = ["expect.joint_error_max_rad={max: 1e-9}"]
+    scenario = os.path.join(SRC, "scenarios", "hold.yaml")
+    got = ftlab.check(scenario, baseline=tmp_path / "none", junit=tmp_path / "py.xml",
+                      set={"expect.joint_error_max_rad": {"max": 1e-9}})
+    p = cli("check", scenario, "--baseline", str(tmp_path / "none"), "--junit",
+            str(tmp_path / "cli.xml"), "--set", sets[0], "--jobs", "1")
+    assert got["report"] == p.stdout
+    assert got["exit_code"] == p.returncode == 1
+    assert read(tmp_path / "py.xml") == read(tmp_path / "cli.xml")
+    (s,) = got["scenarios"]
+    failed = [c for c in s["checks"] if not c["pass"]]
+    assert [c["metric"] for c in failed] == ["joint_error_max_rad"] and failed[0]["max"] == 1e-9
+    assert failed[0]["value"] > 1e-9
+    assert s["baseline_note"].startswith("no baseline ")
+    with pytest.raises(ftlab.InputError, match="^check: --update-baseline needs --baseline DIR$"):
+        ftlab.check(scenario, update_baseline=True)
+
+
 def test_sweep_is_the_cli_table(tmp_path):
     vary = {"phases.0.force.magnitude": [10, 20]}
     got = ftlab.sweep(FIG4, vary, set={"duration": 0.3}, jobs=2)
