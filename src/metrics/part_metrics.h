@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,17 @@ struct PartMetricInfo {
   const char* scope;  ///< where it applies, in words (elsewhere it is null)
   const char* meaning;
 };
+
+/// Writes each metric of `infos` with its value (null where it does not apply) into `out`: one
+/// value per metric, in order (checked when it compiles).
+template <size_t N, size_t M>
+void PutMetrics(nlohmann::json* out, const PartMetricInfo (&infos)[N],
+                const std::optional<double> (&values)[M]) {
+  static_assert(N == M, "PutMetrics: one value per declared metric");
+  for (size_t i = 0; i < N; ++i) {
+    (*out)[infos[i].name] = values[i] ? nlohmann::json(*values[i]) : nlohmann::json(nullptr);
+  }
+}
 
 /// A part's metric accumulator: one per run, fed every sample of it.
 class PartAccumulator {

@@ -24,10 +24,6 @@ const PartMetricInfo kMetrics[] = {
      "lift-off: the TCP's distance out along the normal from its start, at the phase's end"},
 };
 
-nlohmann::json OrNull(const std::optional<double>& x) {
-  return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
-}
-
 class LiftOff : public ForcePart {
  public:
   KeySpec Key() const override {
@@ -177,9 +173,7 @@ LiftOffMetrics LiftOffAccumulator::Result() const {
 
 void LiftOffAccumulator::Put(nlohmann::json* out) const {
   const LiftOffMetrics m = Result();
-  (*out)[kMetrics[0].name] = OrNull(m.release_time_s);
-  (*out)[kMetrics[1].name] = OrNull(m.slip_max_m);
-  (*out)[kMetrics[2].name] = OrNull(m.clearance_m);
+  PutMetrics(out, kMetrics, {m.release_time_s, m.slip_max_m, m.clearance_m});
 }
 
 std::vector<std::string> LiftOffAccumulator::Failures() const {

@@ -57,10 +57,6 @@ const PartMetricInfo kMetrics[] = {
      "error"},
 };
 
-nlohmann::json OrNull(const std::optional<double>& x) {
-  return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
-}
-
 // Distance from x to the segment [a, b].
 double SegmentDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -429,13 +425,10 @@ MotionMetrics MotionAccumulator::Result() const {
 
 void MotionAccumulator::Put(nlohmann::json* out) const {
   const MotionMetrics m = Result();
-  const std::optional<double> values[] = {m.force_error_rms_pct,       m.force_error_max_pct,
-                                          m.path_error_max_m,          m.path_error_rms_m,
-                                          m.orientation_error_max_rad, m.contact_lost_s,
-                                          m.friction_force_mean_N,     m.friction_ratio,
-                                          m.normal_angle_max_rad};
-  static_assert(std::size(values) == std::size(kMetrics));
-  for (size_t i = 0; i < std::size(kMetrics); ++i) (*out)[kMetrics[i].name] = OrNull(values[i]);
+  PutMetrics(out, kMetrics,
+             {m.force_error_rms_pct, m.force_error_max_pct, m.path_error_max_m, m.path_error_rms_m,
+              m.orientation_error_max_rad, m.contact_lost_s, m.friction_force_mean_N,
+              m.friction_ratio, m.normal_angle_max_rad});
 }
 
 }  // namespace ftlab::ops

@@ -34,10 +34,6 @@ const PartMetricInfo kMetrics[] = {
      "axial force)"},
 };
 
-nlohmann::json OrNull(const std::optional<double>& x) {
-  return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
-}
-
 class Screw : public ForcePart {
  public:
   KeySpec Key() const override {
@@ -169,10 +165,8 @@ ScrewMetrics ScrewAccumulator::Result() const {
 
 void ScrewAccumulator::Put(nlohmann::json* out) const {
   const ScrewMetrics m = Result();
-  (*out)[kMetrics[0].name] = OrNull(m.turns);
-  (*out)[kMetrics[1].name] = OrNull(m.torque_error_rms_pct);
-  (*out)[kMetrics[2].name] = OrNull(m.torque_error_max_pct);
-  (*out)[kMetrics[3].name] = OrNull(m.force_error_rms_pct);
+  PutMetrics(out, kMetrics,
+             {m.turns, m.torque_error_rms_pct, m.torque_error_max_pct, m.force_error_rms_pct});
 }
 
 }  // namespace ftlab::ops
