@@ -1,5 +1,6 @@
-// The motion part's keys as a scenario reads them (its program and metrics run in the shipped
-// follow_* scenarios: tests/sim/contact_stage_test.cc, and the metrics recomputed from the CSV).
+// The motion part: its keys as a scenario reads them, and its program sample by hand against a
+// trapezoid worked out here (its runs on the shipped follow_* scenarios are judged in
+// tests/sim/contact_stage_test.cc, and its metrics recomputed from the CSV).
 #include "ops/motion/motion.h"
 
 #include <gtest/gtest.h>
@@ -88,6 +89,74 @@ TEST(Motion, ForceProgramAlongThePathIsChecked) {
     const std::string e = error(bad);
     EXPECT_NE(e.find("phases.0.motion.force_program.0."), std::string::npos) << bad << ": " << e;
   }
+}
+
+// A 1 cm line along x at 2 cm/s and 0.2 m/s² (the trapezoid by hand: 0.1 s and 1 mm to cruise
+// speed, 8 mm at it in 0.4 s, 0.1 s to stop: 0.6 s), 10 ms after a touch at sample 100, pressing
+// along -z: the TCP holds the touch point until then, is at a t²/2 = 0.25 mm 50 ms into the
+// motion, cruises between 0.1 and 0.5 s, and ends 1 cm along x; the force program's step at
+// 5 mm ramps F_p from 20 N to 30 N over 10 samples.
+TEST(Motion, ProgramsTheHoldThePathAndItsForceStepByHand) {
+  MotionSpec spec;
+  PathSegment line;
+  line.kind = PathSegment::Kind::kLine;
+  line.offset = Vec3(0.01, 0, 0);
+  spec.path = {line};
+  spec.speed = 0.02;
+  spec.acceleration = 0.2;
+  spec.start_after = 0.01;
+  spec.force_program = {{0.005, 30.0, 0.01}};
+  MotionProgram program(spec);
+  ForceStart start;
+  start.dir_F = Vec3(0, 0, -1);
+  program.Start(start);
+  const Vec3 p0(0.4, 0.0, 0.2);
+  LawInput in;
+  in.dt = 1e-3;
+  in.p_BT = p0;
+  double rec[6];
+  auto step = [&](long k) {
+    in.k = k;
+    in.F_p = Vec3(0, 0, -20);
+    ForceStep st;
+    st.in = &in;
+    st.k_contact = 100;
+    st.F_now = 20.0;
+    st.dir_F = start.dir_F;
+    st.touched_now = k == 100;
+    st.record = rec;
+    program.Finish(&st);
+    return st;
+  };
+  for (long k = 100; k <= 110; ++k) {
+    const ForceStep st = step(k);
+    EXPECT_EQ(in.p_p, p0) << k;
+    EXPECT_EQ(in.v_p, Vec3::Zero()) << k;
+    EXPECT_EQ(rec[1], 0.0) << k;  // path_v
+    EXPECT_TRUE(in.follow_path);
+    EXPECT_EQ(in.force_axis, start.dir_F);
+    EXPECT_EQ(st.p_ref, p0);
+    EXPECT_NEAR(st.program_end, 0.01 + 0.6, 1e-12);
+  }
+  const ForceStep at50ms = step(160);
+  EXPECT_NEAR(in.p_p.x() - p0.x(), 0.5 * 0.2 * 0.05 * 0.05, 1e-12);
+  EXPECT_NEAR(rec[0], 0.00025, 1e-12);     // path_s
+  EXPECT_NEAR(rec[1], 0.2 * 0.05, 1e-12);  // path_v: a t
+  EXPECT_EQ(rec[2], 0.0);                  // not yet at cruise speed
+  EXPECT_EQ(at50ms.F_now, 20.0);
+  step(410);  // 0.3 s into the motion (samples from the touch less 10): 1 mm + 4 mm, cruising
+  EXPECT_NEAR(rec[0], 0.005, 1e-12);
+  EXPECT_EQ(rec[2], 1.0);
+  EXPECT_NEAR(in.v_p.x(), 0.02, 1e-12);
+  const ForceStep ramp = step(415);     // the step at 5 mm began at sample 410: 5 of 10 samples
+  EXPECT_NEAR(ramp.F_now, 25.0, 1e-9);  // the quintic's middle, by symmetry
+  EXPECT_NEAR(in.F_p.z(), -25.0, 1e-9);
+  EXPECT_EQ(step(430).F_now, 30.0);
+  step(720);  // past the end (0.6 s after the motion's start at sample 110)
+  EXPECT_NEAR((in.p_p - p0 - Vec3(0.01, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(in.v_p, Vec3::Zero());
+  EXPECT_EQ(rec[2], 0.0);
+  EXPECT_NEAR(rec[0], 0.01, 1e-12);
 }
 
 }  // namespace
