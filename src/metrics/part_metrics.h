@@ -41,11 +41,11 @@ void PutMetrics(nlohmann::json* out, const PartMetricInfo (&infos)[N],
   }
 }
 
-/// A part's metric accumulator: one per run, fed every sample of it.
+/// A part's metric accumulator: one per run, fed every force-phase sample of it.
 class PartAccumulator {
  public:
   virtual ~PartAccumulator() = default;
-  /// Sample `s` (ts: the controller period); `record` is the part's slots of s.parts.
+  /// Force-phase sample `s` (ts: the controller period); `record` is the part's slots of s.parts.
   virtual void Add(const Sample& s, const double* record, double ts) = 0;
   /// True if a sample with this record lies past an event of the part that ends the force
   /// step's window (its metrics are judged up to the sample before).

@@ -114,7 +114,9 @@ void RunMetrics::OnSample(const Sample& s) {
   } else {
     joint_err_final_.reset();
   }
-  for (const Part& p : parts_) p.acc->Add(s, s.parts.data() + p.offset, setup_.ts);
+  if (s.kind == TaskKind::kForceTorque) {  // the parts are a force phase's
+    for (const Part& p : parts_) p.acc->Add(s, s.parts.data() + p.offset, setup_.ts);
+  }
   bool at_limit = false;
   for (int j = 0; j < 6; ++j) {
     if (s.q[j] <= setup_.q_max[j] && s.q[j] >= setup_.q_min[j]) continue;

@@ -75,8 +75,9 @@ class RunMetrics : public SampleObserver {
                   double duration);
   /// Reasons the run failed that are no bound (a force phase that never touched), one line each.
   std::vector<std::string> Failures() const;
-  /// Feeds `acc` every sample with the record slots from `offset` of s.parts on: its metrics go
-  /// into Result() and its failures into Failures(), after the core's (in the order added).
+  /// Feeds `acc` every force-phase sample with the record slots from `offset` of s.parts on: its
+  /// metrics go into Result() and its failures into Failures(), after the core's (in the order
+  /// added).
   void AddPart(std::unique_ptr<PartAccumulator> acc, int offset);
 
  private:

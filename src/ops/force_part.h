@@ -20,10 +20,10 @@ namespace ftlab::ops {
 
 /// What a part may check of the force phase it is composed into, when it is read.
 struct ForceCore {
-  double force_magnitude = 0;   ///< N: the force setpoint's final magnitude
-  double torque_magnitude = 0;  ///< N*m: the torque setpoint's
-  double torque_ramp_time = 0;  ///< s: the torque setpoint's ramp
-  double force_ramp_time = 0;   ///< s: the force setpoint's
+  double force_magnitude = 0;            ///< N: the force setpoint's final magnitude
+  double torque_magnitude = 0;           ///< N*m: the torque setpoint's
+  double torque_ramp_time = 0;           ///< s: the torque setpoint's ramp
+  double force_ramp_time = 0;            ///< s: the force setpoint's
   Vec3 force_direction = Vec3::UnitX();  ///< unit: the force's direction in its own frame
 };
 
@@ -56,7 +56,7 @@ struct ForceStep {
   double F_now = 0, T_now = 0;    ///< this sample's (Magnitudes may change them)
   Vec3 dir_F = Vec3::UnitX();     ///< unit, B: the force setpoint's direction at the phase start
   Vec3 dir_T = Vec3::UnitX();     ///< unit, B: the torque setpoint's
-  bool touched_now = false;  ///< this is the touch's sample (or the phase's first in contact)
+  bool touched_now = false;       ///< this is the touch's sample (or the phase's first in contact)
   /// At Finish: a part's program rules the magnitudes at this sample (the lift-off's ramp).
   bool magnitudes_ruled = false;
   /// s from the touch to the end of the phase's motion (0: none): the motion sets it at Finish.
@@ -90,8 +90,7 @@ class PartProgram {
 struct PartColumn {
   std::string name;
   std::string unit;
-  double idle = 0;      ///< the value outside the part (before it, other phases, runs without it)
-  std::string meaning;  ///< for docs/guide/outputs.md
+  double idle = 0;  ///< the value outside the part (before it, other phases, runs without it)
 };
 
 /// A joint of the model outside the arm that a part watches (a nut's hinge): each sample of the

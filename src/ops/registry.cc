@@ -40,13 +40,6 @@ const std::vector<RegisteredPart>& ForceParts() {
   return kParts;
 }
 
-const RegisteredPart* FindForcePart(const std::string& key) {
-  for (const RegisteredPart& r : ForceParts()) {
-    if (r.part->Key().name == key) return &r;
-  }
-  return nullptr;
-}
-
 const PartRecord& IdleRecord() {
   static const PartRecord kIdle = [] {
     PartRecord rec{};

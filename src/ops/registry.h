@@ -23,9 +23,6 @@ struct RegisteredPart {
 /// Every part, in registration order (their keys, columns, metrics and calls keep it).
 const std::vector<RegisteredPart>& ForceParts();
 
-/// The part composed by phase key `key`, or null.
-const RegisteredPart* FindForcePart(const std::string& key);
-
 /// A record with every slot at its column's idle value.
 const PartRecord& IdleRecord();
 

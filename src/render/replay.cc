@@ -22,6 +22,7 @@
 #include "render/framing.h"
 #include "render/overlays.h"
 #include "render/renderer.h"
+#include "scenario/run_plan.h"
 #include "common/interrupt.h"
 #include "render/video.h"
 #include "scenario/scenario.h"
@@ -47,7 +48,7 @@ class Replayer {
                   spec.torque_scale),
         spec_(spec) {
     if (series_.rows.empty()) throw IoError(run_dir + "/timeseries.csv: no samples");
-    cols_.AttachProbes(scenario_, arm_.model(), series_);
+    cols_.AttachProbes(scenario_, arm_, series_);
     scenario_.render.slow_motion = spec.slow_motion;  // the HUD states the video's
     view_ = ResolveView(spec, arm_.model(), data_.get(), arm_, series_, overlays_);
   }
@@ -110,17 +111,12 @@ JointColumns::JointColumns(const RunSeries& s) {
   if (t < 0) throw IoError("timeseries.csv: missing the column t");
 }
 
-void JointColumns::AttachProbes(const Scenario& s, const mjModel* m, const RunSeries& series) {
-  for (const Phase& ph : s.phases) {
-    const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
-    if (!ft) continue;
-    for (const ops::PartUse& use : ft->parts) {
-      const ops::ForcePart& part = *use.registered->part;
-      for (const ops::JointProbe& probe : part.Probes(*use.spec)) {
-        const int j = mj_name2id(m, mjOBJ_JOINT, probe.joint.c_str());
-        const int col = series.Col(part.Columns()[probe.q_slot].name);
-        if (j >= 0 && col >= 0) probes.push_back({col, m->jnt_qposadr[j]});
-      }
+void JointColumns::AttachProbes(const Scenario& s, const ArmModel& arm, const RunSeries& series) {
+  const std::vector<ops::PartColumn> columns = ops::PartColumns();
+  for (size_t k = 0; k < s.phases.size(); ++k) {
+    for (const ProbePlan& p : ResolveProbes(s, arm, k)) {  // as the run planned them
+      const int col = series.Col(columns[p.q_slot].name);
+      if (col >= 0) probes.push_back({col, p.qpos_adr});
     }
   }
 }

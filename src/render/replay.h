@@ -29,7 +29,7 @@ RunSeries ReadRunSeries(const std::string& csv_path);
 struct JointColumns {
   explicit JointColumns(const RunSeries& series);
   /// The joints the phases' parts watch (the screw's nut) replay from their columns too.
-  void AttachProbes(const Scenario& s, const mjModel* m, const RunSeries& series);
+  void AttachProbes(const Scenario& s, const ArmModel& arm, const RunSeries& series);
   int q[6], qd[6], t;
   std::vector<std::pair<int, int>> probes;  ///< a watched joint's column and qpos address
 };

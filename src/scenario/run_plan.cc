@@ -114,11 +114,14 @@ void CheckInitialPenetration(const Scenario& s, const ArmModel& arm, const Vec6&
 
 namespace {
 
-// The joints a force phase's parts watch: each a hinge of the model outside the arm.
-void ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k, const ForceTorquePhase& ft,
-                   PhasePlan* pp) {
+}  // namespace
+
+std::vector<ProbePlan> ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k) {
+  std::vector<ProbePlan> probes;
+  const auto* ft = std::get_if<ForceTorquePhase>(&s.phases.at(k).spec);
+  if (!ft) return probes;
   const mjModel* m = arm.model();
-  for (const ops::PartUse& use : ft.parts) {
+  for (const ops::PartUse& use : ft->parts) {
     const ops::ForcePart& part = *use.registered->part;
     for (const ops::JointProbe& probe : part.Probes(*use.spec)) {
       const int j = mj_name2id(m, mjOBJ_JOINT, probe.joint.c_str());
@@ -130,13 +133,12 @@ void ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k, const Force
                             s.model.mjcf + " outside the arm (expected " + probe.expected + ")");
       }
       const int first = use.registered->offset;
-      pp->probes.push_back(
+      probes.push_back(
           {first + probe.q_slot, first + probe.qd_slot, m->jnt_qposadr[j], m->jnt_dofadr[j]});
     }
   }
+  return probes;
 }
-
-}  // namespace
 
 std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
                                                   const Vec6& q_start) {
@@ -198,7 +200,7 @@ RunPlan PlanScenario(const Scenario& s) {
       pp.regulate_after_touch = ft->regulate_after_touch >= 0
                                     ? ft->regulate_after_touch
                                     : ft->force.ramp_time + 4 * ft->law.gains.response_time_constant;
-      ResolveProbes(s, arm, k, *ft, &pp);
+      pp.probes = ResolveProbes(s, arm, k);
     }
   }
   if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);

@@ -39,6 +39,10 @@ struct PhasePlan {
   std::vector<ProbePlan> probes;                ///< force_torque: the joints its parts watch
 };
 
+/// The joints the parts of force phase `k` watch (none for another phase), resolved in `arm`'s
+/// model: each a hinge outside the arm, else ScenarioError naming the part's key.
+std::vector<ProbePlan> ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k);
+
 /// A scenario made runnable on its model.
 struct RunPlan {
   explicit RunPlan(ArmModel a) : arm(std::move(a)) {}

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace ftlab {
 namespace {
@@ -150,6 +152,48 @@ TEST(RunMetrics, JointErrorsOnlyWhereThereIsAJointReference) {
   EXPECT_NEAR(r["joint_error_rms_rad"].get<double>(), std::sqrt((0.01 + 0.04) / 2), 1e-15);
   EXPECT_TRUE(r["joint_error_final_rad"].is_null());  // the run ends in a force phase
   EXPECT_NEAR(r["tcp_drift_max_m"].get<double>(), 0.0, 0.0);  // nothing planned to move
+}
+
+// A part's accumulator (AddPart) is fed the force phase's samples only, each with its own record
+// slots from its offset; its metrics and failures follow the core's, and its event ends the step.
+TEST(RunMetrics, APartSeesItsForceSamplesAndItsSlots) {
+  struct Recorder : PartAccumulator {
+    std::vector<long> ks;
+    std::vector<double> values;
+    void Add(const Sample& s, const double* record, double) override {
+      ks.push_back(s.k);
+      values.push_back(record[0]);
+    }
+    void Put(nlohmann::json* out) const override { (*out)["recorder_samples"] = ks.size(); }
+    std::vector<std::string> Failures() const override { return {"recorder failed"}; }
+  };
+  RunMetricsSetup s;
+  s.ts = kTs;
+  s.n_samples = 4;
+  s.duration = 0.004;
+  RunMetricsSetup::PhaseInfo hold;
+  hold.kind = TaskKind::kHold;
+  RunMetricsSetup::PhaseInfo ft;
+  ft.kind = TaskKind::kForceTorque;
+  ft.k_start = 2;
+  s.phases = {hold, ft};
+  RunMetrics m(s);
+  auto rec = std::make_unique<Recorder>();
+  const Recorder* r = rec.get();
+  m.AddPart(std::move(rec), 3);
+  for (long k = 0; k < 4; ++k) {
+    Sample x;
+    x.k = k;
+    x.phase = k < 2 ? 0 : 1;
+    x.kind = k < 2 ? TaskKind::kHold : TaskKind::kForceTorque;
+    x.parts[3] = 10.0 + k;
+    m.OnSample(x);
+  }
+  EXPECT_EQ(r->ks, (std::vector<long>{2, 3}));
+  EXPECT_EQ(r->values, (std::vector<double>{12.0, 13.0}));
+  EXPECT_EQ(m.Result(std::nullopt, std::nullopt)["recorder_samples"].get<size_t>(), 2u);
+  ASSERT_FALSE(m.Failures().empty());
+  EXPECT_EQ(m.Failures().back(), "recorder failed");
 }
 
 }  // namespace

@@ -52,9 +52,6 @@ TEST(Registry, EveryScalarMetricOfTheStoredBaselinesIsKnown) {
 }
 
 TEST(Registry, SlotsColumnsAndTheSchemaFollowTheList) {
-  const RegisteredPart* lift = FindForcePart("lift_off");
-  ASSERT_NE(lift, nullptr);
-  EXPECT_EQ(FindForcePart("screw_on"), nullptr);
   int next = 0;
   for (const RegisteredPart& r : ForceParts()) {
     EXPECT_EQ(r.offset, next) << r.part->Key().name;

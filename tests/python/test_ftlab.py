@@ -260,7 +260,10 @@ def test_orient_refuses_what_the_cli_refuses():
 
 def test_check_is_the_cli_report_and_junit(tmp_path):
     # A bound made to fail (the hold's joint error bounded at 1e-9 rad), with a baseline folder
-    # that has no file for it: the same report, exit code and JUnit as `ftlab check`.
+    # that has no file for it: the same report, exit code and JUnit as `ftlab check` (both front
+    # ends call commands/check_command.h: this checks the binding; the tables' format is checked
+    # against lines written out by hand in tests/commands/commands_test.cc), and the failed
+    # bound as set here.
     sets = ["expect.joint_error_max_rad={max: 1e-9}"]
     scenario = os.path.join(SRC, "scenarios", "hold.yaml")
     got = ftlab.check(scenario, baseline=tmp_path / "none", junit=tmp_path / "py.xml",

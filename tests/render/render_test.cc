@@ -438,7 +438,7 @@ TEST(Replay, TheScrewsNutTakesItsLoggedAngle) {
   const ArmModel arm = ArmModel::Load(s.model);
   const RunSeries series = ReadRunSeries(out + "/timeseries.csv");
   JointColumns cols(series);
-  cols.AttachProbes(s, arm.model(), series);
+  cols.AttachProbes(s, arm, series);
   ASSERT_EQ(cols.probes.size(), 1u);
   const int j = mj_name2id(arm.model(), mjOBJ_JOINT, "nut_hinge");
   ASSERT_GE(j, 0);

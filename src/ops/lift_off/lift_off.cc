@@ -71,9 +71,8 @@ class LiftOff : public ForcePart {
   }
 
   std::vector<PartColumn> Columns() const override {
-    return {
-        {"lift_off", "", 0.0,
-         "0 before the lift-off, 1 while the wrench ramps to 0, 2 while and after it retracts"}};
+    // 0 before the lift-off, 1 while the wrench ramps to 0, 2 while and after it retracts.
+    return {{"lift_off", "", 0.0}};
   }
 
   std::vector<PartMetricInfo> Metrics() const override {
@@ -136,7 +135,6 @@ void LiftOffProgram::Finish(ForceStep* step) {
 }
 
 void LiftOffAccumulator::Add(const Sample& s, const double* record, double ts) {
-  if (s.kind != TaskKind::kForceTorque) return;
   if (record[0] == 0 && !started_) return;
   if (!started_) {
     const double F = s.F_p.norm();

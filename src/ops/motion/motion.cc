@@ -169,12 +169,11 @@ class Motion : public ForcePart {
   }
 
   std::vector<PartColumn> Columns() const override {
-    return {{"path_s", "m", kNaN, "the path's planned arclength"},
-            {"path_v", "m/s", kNaN, "its planned speed (0 before the motion starts)"},
-            {"path_cruise", "", 0.0, "1 at the path's cruise speed"},
-            {"tcp_ref_roll", "rad", kNaN, "the planned TCP orientation (RPY)"},
-            {"tcp_ref_pitch", "rad", kNaN, ""},
-            {"tcp_ref_yaw", "rad", kNaN, ""}};
+    // The path's planned arclength, its planned speed (0 before the motion starts), 1 at its
+    // cruise speed, and the planned TCP orientation (RPY).
+    return {{"path_s", "m", kNaN},          {"path_v", "m/s", kNaN},
+            {"path_cruise", "", 0.0},       {"tcp_ref_roll", "rad", kNaN},
+            {"tcp_ref_pitch", "rad", kNaN}, {"tcp_ref_yaw", "rad", kNaN}};
   }
 
   std::vector<PartMetricInfo> Metrics() const override {
@@ -351,7 +350,7 @@ void MotionProgram::FollowSensedSurface(const PathSample& ps, bool moving, Force
 }
 
 void MotionAccumulator::Add(const Sample& s, const double* record, double ts) {
-  if (s.kind != TaskKind::kForceTorque || !std::isfinite(record[kSigma])) return;
+  if (!std::isfinite(record[kSigma])) return;  // not a phase with motion
   ts_ = ts;
   const double F = s.F_p.norm();
   if (!(F > 0)) return;

@@ -74,12 +74,13 @@ class Screw : public ForcePart {
   }
 
   std::vector<PartColumn> Columns() const override {
-    return {{"screw_angle", "rad", kNaN,
-             "the tool's turn about the torque axis since the phase's start, as the controller "
-             "measures it"},
-            {"screw_released", "", 0.0, "1 from the sample the turn reached `angle` on"},
-            {"screw_q", "rad", kNaN, "the counted hinge's position (ground truth)"},
-            {"screw_qd", "rad/s", kNaN, "and its speed"}};
+    // The tool's turn about the torque axis since the phase's start as the controller measures
+    // it; 1 from the sample the turn reached `angle` on; the counted hinge's position and speed
+    // (ground truth).
+    return {{"screw_angle", "rad", kNaN},
+            {"screw_released", "", 0.0},
+            {"screw_q", "rad", kNaN},
+            {"screw_qd", "rad/s", kNaN}};
   }
 
   std::vector<PartMetricInfo> Metrics() const override {
@@ -132,7 +133,7 @@ void ScrewProgram::Magnitudes(ForceStep* step) {
 
 void ScrewAccumulator::Add(const Sample& s, const double* record, double) {
   const double q = record[kHingeQ], qd = record[kHingeQd];
-  if (s.kind != TaskKind::kForceTorque || !std::isfinite(q)) return;
+  if (!std::isfinite(q)) return;  // not a screw phase
   if (!started_) q0_ = q, started_ = true;
   q_last_ = q;
   const double T = s.T_p.norm(), F = s.F_p.norm();

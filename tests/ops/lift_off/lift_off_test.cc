@@ -130,9 +130,6 @@ TEST(LiftOff, MetricsFromSamplesByHand) {
     const Vec3 p(0, k == 13 ? 3e-4 : 0, 0);
     acc.Add(ForceSample(k, p, 5, 20.0 - k), &releasing, 1e-3);
   }
-  Sample other = ForceSample(15, Vec3(0, 0, 0.5), 50, 0);
-  other.kind = TaskKind::kHold;  // a position phase's sample counts for nothing
-  acc.Add(other, &idle, 1e-3);
   for (long k = 15; k < 20; ++k)
     acc.Add(ForceSample(k, Vec3(0, 0, 1e-3 * (k - 14)), 0, 0), &retracting, 1e-3);
   const LiftOffMetrics m = acc.Result();

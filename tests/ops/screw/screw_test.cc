@@ -79,9 +79,7 @@ TEST(Screw, MetricsFromSamplesByHand) {
   ScrewAccumulator acc({0.0, 2.0});
   const double nan = std::nan("");
   double idle[4] = {nan, 0, nan, nan};
-  Sample hold = TurnSample(0, 0);
-  hold.kind = TaskKind::kHold;
-  acc.Add(hold, idle, 1e-3);
+  acc.Add(TurnSample(0, 0), idle, 1e-3);  // no hinge: another force phase
   EXPECT_FALSE(acc.Result().turns);
   for (long k = 1; k <= 3; ++k) {
     double rec[4] = {0.1 * k, 0, 0.5 - 0.1 * (k - 1), -2.0};
