@@ -43,6 +43,7 @@ add_library(ftlab_math STATIC
   src/control/position_regulator.cc
   src/control/ft_feedback.cc
   src/control/laws.cc
+  src/control/builtin_laws.cc
   src/control/compliance_law.cc
   src/control/surface_normal.cc
   src/drives/dc_motor.cc

@@ -30,6 +30,8 @@ ftlab_add_test(math_tests
   control/position_regulator_test.cc
   control/ft_feedback_test.cc
   control/laws_test.cc
+  control/builtin_laws_test.cc
+  control/ft_pid_parts_test.cc
   control/surface_normal_test.cc
   control/compliance_law_test.cc
   metrics/run_metrics_test.cc

@@ -16,21 +16,34 @@ namespace ftlab {
 
 /// Bumped whenever LawInput, LawOutput, ControlLaw or this header change incompatibly; a
 /// library built against another version is refused when loaded.
-constexpr int kLawApiVersion = 1;
+/// 2: LawParam gained `type` and `min_open` (ftlab's own laws declare theirs this way too).
+constexpr int kLawApiVersion = 2;
 
 /// One typed parameter of a law: the scenario reads `law.params.NAME` as a number in
 /// [min, max] (default `def`), and reports a bad value with file:line:column and the range.
+/// ftlab's own laws declare theirs the same way (their values are a phase's `gains:`); a name
+/// `group.key` is key `key` of the map `group` there.
 struct LawParam {
+  /// What the scenario gives: a number, true/false (stored as 1 or 0), or one number per joint
+  /// (six, stored as `NAME[0]` .. `NAME[5]`, each in the range, `def` for all by default).
+  enum class Type { kNumber, kFlag, kJoints };
   std::string name;
   std::string unit;     ///< e.g. "N*s/m"
   double def = 0.0;     ///< default
-  double min = 0.0;     ///< allowed range, closed
+  double min = 0.0;     ///< allowed range, closed (see min_open)
   double max = 1e300;
   std::string meaning;  ///< one line, for the reference of the law
+  Type type = Type::kNumber;
+  bool min_open = false;  ///< the range is (min, max]: min itself is refused
 };
 
 /// Parameter values by name, each validated against its LawParam.
 using LawParams = std::map<std::string, double>;
+
+/// The name a joint parameter's entry `joint` (0-based) is stored under: "kp[2]".
+inline std::string JointParamName(const std::string& name, int joint) {
+  return name + "[" + std::to_string(joint) + "]";
+}
 
 /// How to make a law for one phase.
 struct LawFactory {

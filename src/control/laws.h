@@ -62,41 +62,72 @@ struct FtLawParams {
   double approach_joint_stiffness = 0.0;
 };
 
-/// "ft_pid": the seed's force-torque control (eqs. 11-15). TCP wrench, with e_R = log(R_hold R^T):
-///   before the touch:  U_F = D_t (v_p - v) + K_a int (v_p - v),  U_T = -D_r w + K_o e_R,
-///                      (U_F; U_T) += J^-T K_q int (J^-1 (v_p; 0) - qd)   (the joints' lag)
-///   in contact:        (U_F, U_T) = ForceTorqueRegulator(F_p, T_p, F_r, T_r) + (-D_t v, -D_r w + K_o e_R)
-///   with motion (follow_path; n the force axis, P_n = n n^T, P_t = I - P_n, e = P_t (p_p - p)):
-///     U_F = P_n [Reg_F(F_p, F_r; P_n) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
-///     (e_x: e across the path while it moves, all of e at rest):
-///     the force is regulated along n by the same 3-D regulator, whose PIDs act on
-///     P_n (F_m - F_r) only (no integral winds up across n, where it would turn into a bias as
-///     a sensed axis turns); with inertial_decoupling, U_F -= n (c^T L W)/(c^T L c), with
-///     W = (P_t (U_F - F_r); U_T - T_r) the net wrench outside the axis, L = J M^-1 J^T and
-///     c = (n; 0): the normal push that wrench's acceleration gives against the surface (only
-///     while the sensed push n . F_r is at least |F_p| / 2, i.e. the surface holds the tool); the
-///     motion directions are position controlled, complementary to it (friction is
-///     a disturbance there: feeding the measured tangential force forward is positive feedback
-///     while the contact sticks, so it is not done).
-/// The run adds Q_p = J^T (U_F; U_T) + bias.
+/// ft_pid's modes, each a part with its own state and tests; ForceTorquePidLaw composes them.
+namespace ft_pid {
+
+/// The free rotations' command every mode adds: -D_r w + K_o e_R, e_R = log(R_hold R^T).
+Vec3 FreeRotation(const FtLawParams& p, const LawInput& in);
+
+/// Before the touch: U_F = D_t (v_p - v) + K_a int (v_p - v), U_T = FreeRotation, and
+/// (U_F; U_T) += J^-T (K_q int (qd_p - qd) + 2 sqrt(K_q M_jj) (qd_p - qd)), qd_p = J^-1 (v_p; 0):
+/// the joints' lag behind the planned advance (K_a = 0 or K_q = 0: that term off).
+class ApproachPush {
+ public:
+  void Reset();
+  void Update(const FtLawParams& p, const LawInput& in, Vec3* U_F, Vec3* U_T);
+
+ private:
+  Vec3 lag_ = Vec3::Zero();        // m: integral of v_p - v
+  Vec6 joint_lag_ = Vec6::Zero();  // rad: integral of J^-1 (v_p; 0) - qd
+};
+
+/// In contact, still: (U_F, U_T) = regulator(F_p, T_p, F_r, T_r) + (-D_t v, FreeRotation).
+void HoldContact(const FtLawParams& p, const LawInput& in, ForceTorqueRegulator* regulator,
+                 Vec3* U_F, Vec3* U_T);
+
+/// In contact with motion (LawInput::follow_path; n the force axis, P_n = n n^T, P_t = I - P_n,
+/// e = P_t (p_p - p)):
+///   U_F = P_n [Reg_F(F_p, F_r; P_n) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
+/// (e_x: e across the path while it moves, all of e at rest), U_T = Reg_T + FreeRotation. The
+/// regulator's PIDs act on P_n (F_m - F_r) only (no integral winds up across n, where it would
+/// turn into a bias as a sensed axis turns). With inertial_decoupling, U_F -= n (c^T L W)/(c^T L c),
+/// W = (P_t (U_F - F_r); U_T - T_r) the net wrench outside the axis, L = J M^-1 J^T, c = (n; 0):
+/// the normal push that wrench's acceleration gives against the surface (only while the sensed
+/// push n . F_r is at least |F_p| / 2, i.e. the surface holds the tool). The motion directions
+/// are position controlled, complementary to it (friction is a disturbance there: feeding the
+/// measured tangential force forward is positive feedback while the contact sticks).
+class PathFollowing {
+ public:
+  void Reset() { integral_.setZero(); }
+  void Update(const FtLawParams& p, const LawInput& in, ForceTorqueRegulator* regulator,
+              Vec3* U_F, Vec3* U_T);
+
+ private:
+  Vec3 integral_ = Vec3::Zero();  // m*s: the integral of the path error
+};
+
+}  // namespace ft_pid
+
+/// "ft_pid": the seed's force-torque control (eqs. 11-15), a TCP wrench from one of its modes:
+/// ft_pid::ApproachPush before the touch, ft_pid::HoldContact in contact, ft_pid::PathFollowing
+/// in contact with motion. Contact and motion share one regulator (its integrators carry over
+/// when the motion starts or stops). The run adds Q_p = J^T (U_F; U_T) + bias.
 class ForceTorquePidLaw : public ControlLaw {
  public:
   explicit ForceTorquePidLaw(const FtLawParams& p) : p_(p), regulator_(p.gains) {}
   const std::string& name() const override;
   void Reset(const LawInput& in) override {
     regulator_.Reset(in.F_p, in.T_p);
-    path_integral_.setZero();
-    approach_lag_.setZero();
-    approach_joint_lag_.setZero();
+    path_.Reset();
+    approach_.Reset();
   }
   LawOutput Update(const LawInput& in) override;
 
  private:
   FtLawParams p_;
-  Vec3 approach_lag_ = Vec3::Zero();  // m: integral of v_p - v before the touch
-  Vec6 approach_joint_lag_ = Vec6::Zero();  // rad: integral of J^-1 (v_p; 0) - qd before the touch
+  ft_pid::ApproachPush approach_;
   ForceTorqueRegulator regulator_;
-  Vec3 path_integral_ = Vec3::Zero();  // m*s: the integral of the path error
+  ft_pid::PathFollowing path_;
 };
 
 /// The built-in law of a task ("joint_pd" -> "joint_pd", "move" / "hold" -> "joint_pid",

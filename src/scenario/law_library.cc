@@ -122,6 +122,12 @@ std::string CheckParams(const std::string& path, const LawFactory& f) {
   for (const LawParam& p : f.params) {
     const std::string where = "'" + path + "': law '" + f.name + "', parameter '" + p.name + "': ";
     if (p.name.empty()) return where + "has no name";
+    if (p.name.find_first_of(".[]") != std::string::npos) {
+      return where + "a name with '.', '[' or ']' (expected a plain key of law.params)";
+    }
+    if (p.type == LawParam::Type::kFlag && p.def != 0.0 && p.def != 1.0) {
+      return where + "a flag's default " + std::to_string(p.def) + " is neither 0 nor 1";
+    }
     if (std::isnan(p.min) || std::isnan(p.max) || p.min > p.max) {
       return where + "range [" + std::to_string(p.min) + ", " + std::to_string(p.max) +
              "] is empty (expected min <= max)";

@@ -17,12 +17,42 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-PositionGains ReadPositionGains(MapReader& r) {
-  PositionGains g;
+// Every parameter `law` declares, read from `m` by its type and range into *out: a
+// `group.key` from the map `group` (optional, as the map itself). One reader for ftlab's own
+// laws (their gains) and users' laws (their law.params).
+void ReadLawParams(MapReader& m, const LawFactory& law, LawParams* out) {
+  std::optional<MapReader> group;
+  std::string group_name;
+  for (const LawParam& p : law.params) {
+    const size_t dot = p.name.find('.');
+    const std::string g = dot == std::string::npos ? "" : p.name.substr(0, dot);
+    const std::string key = dot == std::string::npos ? p.name : p.name.substr(dot + 1);
+    if (g != group_name) {
+      if (group) group->Done();
+      group.reset();
+      group_name = g;
+      if (!g.empty()) group.emplace(m.Map(g, true));
+    }
+    MapReader& r = group ? *group : m;
+    const Range range{p.min, p.max, p.min_open, false};
+    switch (p.type) {
+      case LawParam::Type::kNumber: (*out)[p.name] = r.Number(key, p.def, range); break;
+      case LawParam::Type::kFlag: (*out)[p.name] = r.Bool(key, p.def != 0.0) ? 1.0 : 0.0; break;
+      case LawParam::Type::kJoints: {
+        const Eigen::VectorXd v = r.Vector(key, 6, Eigen::VectorXd::Constant(6, p.def), range);
+        for (int i = 0; i < 6; ++i) (*out)[JointParamName(p.name, i)] = v[i];
+        break;
+      }
+    }
+  }
+  if (group) group->Done();
+}
+
+// The task law's parameters from the phase's `gains:` map.
+LawParams TaskGains(MapReader& r, const std::string& task) {
+  LawParams g;
   MapReader m = r.Map("gains", true);
-  g.bandwidth = m.Number("bandwidth", g.bandwidth, Range::Positive());
-  g.derivative_filter = m.Number("derivative_filter", g.derivative_filter, Range::NonNegative());
-  g.inertia_compensation = m.Bool("inertia_compensation", g.inertia_compensation);
+  ReadLawParams(m, *TaskLaws().Find(BuiltInLawFor(task)), &g);
   m.Done();
   return g;
 }
@@ -56,53 +86,16 @@ MovePhase ReadMove(MapReader& r) {
         l.Vector("joint_acceleration", 6, Eigen::VectorXd(m.joint_acceleration), Range::Positive());
     l.Done();
   }
-  p.gains = ReadPositionGains(r);
+  p.gains = TaskGains(r, "move");
   return p;
 }
 
-PidGains ReadPid(MapReader& r, const std::string& key, const PidGains& def, double ts) {
-  MapReader m = r.Map(key, true);
-  PidGains g = def;
-  g.kp = m.Number("kp", def.kp, Range::NonNegative());
-  g.ki = m.Number("ki", def.ki, Range::NonNegative());
-  g.kd = m.Number("kd", def.kd, Range::NonNegative());
-  g.tf = m.Number("tf", def.tf, Range::NonNegative());
-  g.ts = ts;
-  m.Done();
-  return g;
-}
-
-ForceTorquePhase ReadForceTorque(MapReader& r, double ts) {
+ForceTorquePhase ReadForceTorque(MapReader& r) {
   ForceTorquePhase p;
   p.force = ReadSetpoint(r, "force");
   p.torque = ReadSetpoint(r, "torque");
   p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
-  {
-    MapReader g = r.Map("gains", true);
-    const FtLawParams def;  // the defaults live in the law's parameter struct, once
-    FtLawParams& law = p.law;
-    law.gains.force = ReadPid(g, "force", def.gains.force, ts);
-    law.gains.torque = ReadPid(g, "torque", def.gains.torque, ts);
-    law.gains.feedforward = g.Bool("feedforward", def.gains.feedforward);
-    law.gains.reference_time_constant = g.Number(
-        "reference_time_constant", def.gains.reference_time_constant, Range::NonNegative());
-    law.gains.response_time_constant = g.Number(
-        "response_time_constant", def.gains.response_time_constant, Range::NonNegative());
-    law.translational_damping =
-        g.Number("translational_damping", def.translational_damping, Range::NonNegative());
-    law.rotational_damping =
-        g.Number("rotational_damping", def.rotational_damping, Range::NonNegative());
-    law.orientation_stiffness =
-        g.Number("orientation_stiffness", def.orientation_stiffness, Range::NonNegative());
-    law.approach_stiffness =
-        g.Number("approach_stiffness", def.approach_stiffness, Range::NonNegative());
-    law.approach_joint_stiffness = g.Number("approach_joint_stiffness", def.approach_joint_stiffness,
-                                            Range::NonNegative());
-    law.path_stiffness = g.Number("path_stiffness", def.path_stiffness, Range::NonNegative());
-    law.path_integral = g.Number("path_integral", def.path_integral, Range::NonNegative());
-    law.inertial_decoupling = g.Bool("inertial_decoupling", def.inertial_decoupling);
-    g.Done();
-  }
+  p.gains = TaskGains(r, "force_torque");
   for (const ops::RegisteredPart& part : ops::ForceParts()) {
     if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, p.Core())});
   }
@@ -175,9 +168,7 @@ void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
                        "' phase");
   }
   MapReader p = l.Map("params", true);
-  for (const LawParam& lp : law.factory->params) {
-    ph->law_params[lp.name] = p.Number(lp.name, lp.def, Range::Closed(lp.min, lp.max));
-  }
+  ReadLawParams(p, *law.factory, &ph->law_params);
   p.Done();
   l.Done();
   ph->user_law = std::make_shared<const UserLaw>(std::move(law));
@@ -191,9 +182,7 @@ JointPdPhase ReadJointPd(MapReader& r) {
     MapReader pose = r.Map("target_pose");
     p.target_pose = ReadPose(pose);
   }
-  p.gains.kp = r.Vector("kp", 6, Eigen::VectorXd(p.gains.kp), Range::NonNegative());
-  p.gains.kd = r.Vector("kd", 6, Eigen::VectorXd(p.gains.kd), Range::NonNegative());
-  p.gains.bias_compensation = r.Bool("bias_compensation", p.gains.bias_compensation);
+  ReadLawParams(r, *TaskLaws().Find("joint_pd"), &p.gains);  // the phase's own kp, kd
   return p;
 }
 
@@ -249,8 +238,14 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
   }
   if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
   if (ph.controller == "move") ph.spec = ReadMove(r);
-  if (ph.controller == "hold") ph.spec = HoldPhase{ReadPositionGains(r)};
-  if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r, s.controller_period);
+  if (ph.controller == "hold") ph.spec = HoldPhase{TaskGains(r, "hold")};
+  if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r);
+  if (ph.user_law) {
+    ph.law_factory = ph.user_law->factory;
+  } else if (ph.law == law) {  // the task's law with the phase's gains
+    ph.law_factory = TaskLaws().Find(law);
+    std::visit([&](const auto& spec) { ph.law_params = spec.gains; }, ph.spec);
+  }
   r.Done();
   return ph;
 }

@@ -199,7 +199,9 @@ RunPlan PlanScenario(const Scenario& s) {
     } else if (const auto* ft = std::get_if<ForceTorquePhase>(&s.phases[k].spec)) {
       pp.regulate_after_touch = ft->regulate_after_touch >= 0
                                     ? ft->regulate_after_touch
-                                    : ft->force.ramp_time + 4 * ft->law.gains.response_time_constant;
+                                    : ft->force.ramp_time +
+                                          4 * FtLawParamsFrom(ft->gains, s.controller_period)
+                                                  .gains.response_time_constant;
       pp.probes = ResolveProbes(s, arm, k);
     }
   }

@@ -11,6 +11,7 @@
 #include "common/types.h"
 #include "control/joint_pd.h"
 #include "control/ft_feedback.h"
+#include "control/builtin_laws.h"
 #include "control/laws.h"
 #include "control/surface_normal.h"
 #include "control/position_regulator.h"
@@ -40,7 +41,7 @@ struct PoseSpec {
 struct JointPdPhase {
   std::optional<Vec6> target_q;      ///< rad; nullopt = the joint positions at the phase start
   std::optional<PoseSpec> target_pose;  ///< solved into PhasePlan::target_q by PlanScenario
-  JointPdGains gains;
+  LawParams gains;  ///< the joint_pd law's parameters, kp / kd / bias_compensation (JointPdGainsFrom)
 };
 
 /// Position-controlled move along a planned program q_p(t) (the seed's M mode): digital PID
@@ -53,7 +54,7 @@ struct MovePhase {
   std::optional<PoseSpec> target_pose;
   double approach_distance = 0.0;       ///< m: first to the pose backed off along -a, then in
   MoveLimits limits;
-  PositionGains gains;
+  LawParams gains;  ///< `gains:` of the joint_pid law (PositionGainsFrom)
 };
 
 /// A force or torque setpoint (eq. 11): magnitude along a unit direction, stepped or ramped
@@ -72,7 +73,7 @@ struct SetpointSpec {
 struct ForceTorquePhase {
   SetpointSpec force, torque;
   bool computed_feedback = false;  ///< false: FT sensor; true: (J^T)^-1 Q_r from joint torques
-  FtLawParams law;                 ///< `gains:` of the ft_pid law (PIDs, reference model, damping)
+  LawParams gains;  ///< `gains:` of the ft_pid law: PIDs, reference model, damping (FtLawParamsFrom)
   bool approach = false;            ///< start in free space: move along the force direction
   double approach_speed = 0.01;     ///< m/s
   double touch_threshold = 1.0;     ///< N: |F_r| at which contact is detected
@@ -94,7 +95,7 @@ struct ForceTorquePhase {
 
 /// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
 struct HoldPhase {
-  PositionGains gains;  ///< held at the previous phase's final target (PhasePlan::q_hold)
+  LawParams gains;  ///< `gains:` of the joint_pid law holding the previous phase's final target
 };
 
 /// One entry of `phases:`; phases run in order.
@@ -103,7 +104,10 @@ struct Phase {
   std::string controller;           ///< the task: "joint_pd", "move", "hold", "force_torque"
   std::string law;                  ///< the control law (`law:`; default by task, see laws.h)
   std::shared_ptr<const UserLaw> user_law;  ///< a users' law from a library (`law: {name, library}`)
-  LawParams law_params;             ///< its validated parameters (`law.params`)
+  /// The law that runs the phase, the task's built-in one (TaskLaws) or user_law's: null only
+  /// in a scenario read for a replay, which makes no law.
+  const LawFactory* law_factory = nullptr;
+  LawParams law_params;             ///< its validated parameters (`law.params`, or the gains)
   double law_timeout_s = 5.0;       ///< `law.update_timeout_s`: a library law's call budget (s)
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
   std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller

@@ -2,6 +2,7 @@
 // and meaning. Defaults and ranges are the readers' own (captured by the reference generator).
 #include "scenario/scenario_keys.h"
 
+#include "control/builtin_laws.h"
 #include "ops/registry.h"
 
 namespace ftlab {
@@ -15,6 +16,33 @@ KeySpec K(std::string name, T type, std::string unit, std::string meaning) {
 // A key in radians that also takes `name_deg` in degrees.
 KeySpec Angles(std::string name, std::string meaning) {
   return KeySpec{std::move(name), T::kNumbers, "rad", std::move(meaning), true, ""};
+}
+
+// The keys of a law's parameters in `group` ("" for its plain ones; "force" for force.kp, ...),
+// from the law's own declarations (control/builtin_laws.h); a group is one map key, with its
+// meaning from `groups`.
+std::vector<KeySpec> LawKeys(const LawFactory& law, const std::string& group,
+                             const std::map<std::string, std::string>& groups = {}) {
+  std::vector<KeySpec> out;
+  std::string last_group;
+  for (const LawParam& p : law.params) {
+    const size_t dot = p.name.find('.');
+    const std::string g = dot == std::string::npos ? "" : p.name.substr(0, dot);
+    if (!group.empty()) {
+      if (g == group) out.push_back(K(p.name.substr(dot + 1), T::kNumber, p.unit, p.meaning));
+      continue;
+    }
+    if (!g.empty()) {
+      if (g != last_group) out.push_back(K(g, T::kMap, "", groups.at(g)));
+      last_group = g;
+      continue;
+    }
+    const T type = p.type == LawParam::Type::kFlag     ? T::kBool
+                   : p.type == LawParam::Type::kJoints ? T::kNumbers
+                                                       : T::kNumber;
+    out.push_back(K(p.name, type, p.unit, p.meaning));
+  }
+  return out;
 }
 
 // {form, values, degrees, extrinsic}: an orientation in any form.
@@ -128,10 +156,7 @@ std::vector<SectionSpec> PhaseKinds() {
   s.push_back({"phases[]", "joint_pd",
                "joint-space PD, derivative on the measurement, output clamped to the motor limits",
                With(With(PhaseCommonKeys(), target("q at the phase start")),
-                    {K("kp", T::kNumbers, "N·m/rad", "stiffness per joint (6)"),
-                     K("kd", T::kNumbers, "N·m·s/rad", "damping per joint (6)"),
-                     K("bias_compensation", T::kBool, "",
-                       "adds MuJoCo's gravity and Coriolis torques `qfrc_bias`")})});
+                    LawKeys(JointPdLawFactory(), ""))});
   s.push_back(
       {"phases[]", "move", "position control along a program planned when the scenario is prepared",
        With(
@@ -195,65 +220,26 @@ std::vector<SectionSpec> PositionParts() {
                 K("joint_velocity", T::kNumbers, "rad/s",
                   "per joint (6); programs are stretched until they hold"),
                 K("joint_acceleration", T::kNumbers, "rad/s²", "per joint (6)")}});
-  s.push_back(
-      {"phases[].gains",
-       "",
-       "joint position regulators: a triple real pole at −ω per joint",
-       {K("bandwidth", T::kNumber, "rad/s", "ω: k_d = 3ω, k_p = 3ω², k_i = ω³"),
-        K("derivative_filter", T::kNumber, "s", "derivative low-pass time constant"),
-        K("inertia_compensation", T::kBool, "", "τ* = M(q)·u + bias; false: diag(M)·u + bias")}});
+  s.push_back({"phases[].gains", "", "joint position regulators: a triple real pole at −ω per joint",
+               LawKeys(JointPidLawFactory(), "")});
   return s;
 }
 
 // The force-torque law's gains and PIDs.
 std::vector<SectionSpec> ForceGains() {
   std::vector<SectionSpec> s;
+  const LawFactory ft_pid = FtPidLawFactory();
+  const std::map<std::string, std::string> pids = {
+      {"force",
+       "the force PID `{kp, ki, kd, tf}`: the same on each axis (identical X/Y/Z dynamics), on "
+       "the reference-model error"},
+      {"torque",
+       "the torque PID `{kp, ki, kd, tf}`: the same on each axis, on the reference-model error"}};
   s.push_back(
-      {"phases[].gains",
-       "force_torque",
-       "the force-torque law `ft_pid`",
-       {K("force", T::kMap, "",
-          "the force PID `{kp, ki, kd, tf}`: the same on each axis (identical X/Y/Z dynamics), "
-          "on the reference-model error"),
-        K("torque", T::kMap, "",
-          "the torque PID `{kp, ki, kd, tf}`: the same on each axis, on the reference-model "
-          "error"),
-        K("feedforward", T::kBool, "", "J^T·(shaped) setpoint feed-forward"),
-        K("reference_time_constant", T::kNumber, "s",
-          "τ_m: the force response to a J^T command modelled as 1/(τ_m s+1)²; 0 = plain eq. 13"),
-        K("response_time_constant", T::kNumber, "s", "τ_d: the desired response 1/(τ_d s+1)²"),
-        K("translational_damping", T::kNumber, "N·s/m", "Cartesian damping (zero at rest)"),
-        K("rotational_damping", T::kNumber, "N·m·s/rad", "Cartesian angular damping"),
-        K("orientation_stiffness", T::kNumber, "N·m/rad",
-          "holds the start orientation in rotations the environment leaves free (a point "
-          "contact)"),
-        K("approach_stiffness", T::kNumber, "N/m",
-          "K_a: before the touch U_F = D_t (v_p − v) + K_a ∫(v_p − v) dt on the lag behind the "
-          "approach's planned advance, so dry joint friction cannot stall it"),
-        K("approach_joint_stiffness", T::kNumber, "N·m/rad",
-          "K_q: before the touch each joint pushes with a critically damped PD on its own lag "
-          "behind the planned advance, τ = K_q ∫(q̇_p − q̇) dt + 2√(K_q M_jj)(q̇_p − q̇) with "
-          "q̇_p = J⁻¹(v_p; 0), commanded as the wrench J⁻ᵀτ, so each joint breaks its own "
-          "stiction"),
-        K("path_stiffness", T::kNumber, "N/m",
-          "with motion: K_p of the motion directions' PD + I, K_p (e + K_i ∫e_across) + "
-          "`translational_damping` (v_p − v)"),
-        K("path_integral", T::kNumber, "1/s",
-          "with motion: K_i, the integral across the path while it moves (all of the error at "
-          "rest)"),
-        K("inertial_decoupling", T::kBool, "",
-          "with motion: subtract from the normal command the push c^T L W / c^T L c that the "
-          "net wrench outside the force axis, W = (P_t (U_F − F_r); U_T − T_r), gives along n "
-          "through the arm's inertia (L = J M⁻¹ Jᵀ, c = (n; 0)); only while n · F_r ≥ |F_p| / "
-          "2")}});
-  for (const char* pid : {"phases[].gains.force", "phases[].gains.torque"}) {
-    s.push_back(
-        {pid,
-         "",
-         "a digital PID (derivative filtered by tf)",
-         {K("kp", T::kNumber, "", "proportional gain"), K("ki", T::kNumber, "1/s", "integral gain"),
-          K("kd", T::kNumber, "s", "derivative gain"),
-          K("tf", T::kNumber, "s", "derivative filter time constant")}});
+      {"phases[].gains", "force_torque", "the force-torque law `ft_pid`", LawKeys(ft_pid, "", pids)});
+  for (const auto& [group, meaning] : pids) {
+    s.push_back({"phases[].gains." + group, "", "a digital PID (derivative filtered by tf)",
+                 LawKeys(ft_pid, group)});
   }
   return s;
 }

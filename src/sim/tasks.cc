@@ -229,30 +229,15 @@ std::unique_ptr<Task> MakeTask(const Scenario& s, const RunPlan& plan, int k, bo
 }
 
 std::unique_ptr<ControlLaw> MakeLaw(const Phase& phase, double controller_period) {
-  if (phase.user_law) return phase.user_law->factory->make(phase.law_params, controller_period);
-  if (const auto* pd = std::get_if<JointPdPhase>(&phase.spec)) {
-    return std::make_unique<JointPdLaw>(pd->gains);
-  }
-  if (const auto* mv = std::get_if<MovePhase>(&phase.spec)) {
-    return std::make_unique<JointPidLaw>(mv->gains, controller_period);
-  }
-  if (const auto* hold = std::get_if<HoldPhase>(&phase.spec)) {
-    return std::make_unique<JointPidLaw>(hold->gains, controller_period);
-  }
-  return std::make_unique<ForceTorquePidLaw>(std::get<ForceTorquePhase>(phase.spec).law);
+  return phase.law_factory->make(phase.law_params, controller_period);
 }
 
 bool KeepsLaw(const Phase& prev, const Phase& next) {
-  auto gains = [](const Phase& ph) -> const PositionGains* {
-    if (const auto* mv = std::get_if<MovePhase>(&ph.spec)) return &mv->gains;
-    if (const auto* h = std::get_if<HoldPhase>(&ph.spec)) return &h->gains;
-    return nullptr;
-  };
-  const PositionGains *a = gains(prev), *b = gains(next);
-  return a && b && !prev.user_law && !next.user_law && prev.law == next.law &&
-         a->bandwidth == b->bandwidth &&
-         a->derivative_filter == b->derivative_filter &&
-         a->inertia_compensation == b->inertia_compensation;
+  // The joint regulators' state carries over (a hold after a move starts from the move's
+  // integrators) when both run ftlab's joint_pid with the same gains.
+  const LawFactory* joint_pid = TaskLaws().Find("joint_pid");
+  return prev.law_factory == joint_pid && next.law_factory == joint_pid &&
+         prev.law_params == next.law_params;
 }
 
 }  // namespace ftlab

@@ -254,14 +254,13 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
     }
     if (ph.user_law) continue;  // its own parameters, not ftlab's gains
     if (loop == TuneLoop::kPosition) {
-      const PositionGains* g = nullptr;
-      if (const auto* mv = std::get_if<MovePhase>(&ph.spec)) g = &mv->gains;
-      if (const auto* h = std::get_if<HoldPhase>(&ph.spec)) g = &h->gains;
-      if (!g) continue;
-      keys.push_back(base + "bandwidth");
-      if (!v0) v0 = g->bandwidth;
-    } else if (const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec)) {
-      const PidGains& g = loop == TuneLoop::kForce ? ft->law.gains.force : ft->law.gains.torque;
+      if (std::holds_alternative<MovePhase>(ph.spec) || std::holds_alternative<HoldPhase>(ph.spec)) {
+        keys.push_back(base + "bandwidth");
+        if (!v0) v0 = PositionGainsFrom(ph.law_params).bandwidth;
+      }
+    } else if (std::holds_alternative<ForceTorquePhase>(ph.spec)) {
+      const FtLawParams law = FtLawParamsFrom(ph.law_params, s.controller_period);
+      const PidGains& g = loop == TuneLoop::kForce ? law.gains.force : law.gains.torque;
       keys.push_back(base + (loop == TuneLoop::kForce ? "force.ki" : "torque.ki"));
       if (!v0) v0 = g.ki;
     }

@@ -36,11 +36,14 @@ def read_keys(paths):
                           r'IsMap|Fail)\(\s*"([a-z_0-9]+)"')
     helper = re.compile(r'\b(?:Read[A-Z]\w*|six|AxisKey|MetricList)\(\w+, "([a-z_0-9]+)"')
     table = re.compile(r'\{"([a-z_0-9]+)", &\w+::')
+    # A built-in law's declared parameters (control/builtin_laws.cc), its gains:
+    # Number<P>("bandwidth", ...), Flag<P>(...), Joints<P>(...), a PID's group + ".kp".
+    law = re.compile(r'\b(?:Number|Flag|Joints)<\w+>\(\s*(?:group \+ )?"\.?([a-z_0-9]+)"')
     keys = set()
     for p in paths:
         with open(os.path.join(SRC, p), encoding="utf-8") as f:
             text = f.read()
-        for rx in (accessor, helper, table):
+        for rx in (accessor, helper, table, law):
             keys.update(rx.findall(text))
     return keys
 
@@ -71,7 +74,8 @@ def test_the_reference_is_what_the_code_gives_now():
 
 def test_every_key_a_scenario_reader_reads_is_in_the_reference():
     code = read_keys(["src/scenario/scenario.cc", "src/scenario/read_pose.cc",
-                      "src/scenario/read_phase.cc", "src/scenario/read_plant.cc"] + part_sources())
+                      "src/scenario/read_phase.cc", "src/scenario/read_plant.cc",
+                          "src/control/builtin_laws.cc"] + part_sources())
     # The degrees twins are read as key + "_deg".
     code |= {k + "_deg" for k in ("q", "target_q", "seed")}
     documented = documented_keys(page("scenario.md"))

@@ -203,6 +203,70 @@ TEST(HostLaw, ALawThatThrowsOrCommandsNaNStopsTheRunWithOneLine) {
             std::string::npos) << nan.diagnostic;
 }
 
+// A users' law declares flags and per-joint parameters as ftlab's own laws do: read by type,
+// each entry in its range, with the key path in the message.
+TEST(HostLaw, FlagAndJointParametersAreReadByTheirType) {
+  LawFactory f;
+  f.name = "host_typed";
+  f.tasks = {"joint_pd"};
+  f.params = {{"on", "", 1.0, 0.0, 1.0, "a switch", LawParam::Type::kFlag},
+              {"k", "N*m/rad", 5.0, 0.0, 100.0, "per joint", LawParam::Type::kJoints},
+              {"w", "rad/s", 1.0, 0.0, 10.0, "open at 0", LawParam::Type::kNumber, true}};
+  f.make = [](const LawParams& p, double) { return std::make_unique<ConstantTorque>(0, false, false); };
+  RegisterHostLaw(f);
+  const std::string hold = test::SourcePath("scenarios/hold.yaml");
+  const Scenario s = LoadScenario(
+      hold, {"phases.0.law={name: host_typed, params: {on: false, k: [1, 2, 3, 4, 5, 6]}}"});
+  EXPECT_EQ(s.phases[0].law_params.at("on"), 0.0);
+  EXPECT_EQ(s.phases[0].law_params.at("k[0]"), 1.0);
+  EXPECT_EQ(s.phases[0].law_params.at("k[5]"), 6.0);
+  EXPECT_EQ(s.phases[0].law_params.at("w"), 1.0);
+  EXPECT_EQ(s.phases[0].law_factory, s.phases[0].user_law->factory);
+  const auto error = [&](const std::string& params) {
+    try {
+      LoadScenario(hold, {"phases.0.law={name: host_typed, params: " + params + "}"});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("{on: 3}").find("phases.0.law.params.on"), std::string::npos) << error("{on: 3}");
+  EXPECT_NE(error("{k: [1, 2, 3]}").find("phases.0.law.params.k"), std::string::npos);
+  EXPECT_NE(error("{k: [1, 2, 3, 4, 5, 101]}").find("in [0, 100]"), std::string::npos)
+      << error("{k: [1, 2, 3, 4, 5, 101]}");
+  EXPECT_NE(error("{w: 0}").find("in (0, 10]"), std::string::npos) << error("{w: 0}");
+  // Names that would read as a group or a joint entry are refused when registered.
+  for (const char* bad : {"a.b", "k[1]"}) {
+    LawFactory g = f;
+    g.name = "host_bad";
+    g.params = {{bad, "", 0.0, 0.0, 1.0, ""}};
+    EXPECT_THROW(RegisterHostLaw(g), InputError) << bad;
+  }
+  LawFactory flag = f;
+  flag.name = "host_bad_flag";
+  flag.params = {{"on", "", 0.5, 0.0, 1.0, "", LawParam::Type::kFlag}};
+  EXPECT_THROW(RegisterHostLaw(flag), InputError);
+}
+
+// The task's own law runs a phase without `law:`: its factory, with the phase's gains.
+TEST(TaskLaw, APhaseWithoutALawRunsItsTasksLawWithItsGains) {
+  // hold.yaml's one phase is a joint_pd: its kp / kd are the phase's own keys.
+  const Scenario s = LoadScenario(test::SourcePath("scenarios/hold.yaml"),
+                                  {"phases.0.kd=[1, 2, 3, 4, 5, 6]"});
+  EXPECT_FALSE(s.phases[0].user_law);
+  ASSERT_NE(s.phases[0].law_factory, nullptr);
+  EXPECT_EQ(s.phases[0].law_factory->name, "joint_pd");
+  EXPECT_EQ(s.phases[0].law_params.at("kd[5]"), 6.0);
+  EXPECT_EQ(s.phases[0].law_params.at("kp[3]"), 300.0);  // the file's
+  EXPECT_EQ(s.phases[0].law_params.at("bias_compensation"), 1.0);
+  const Scenario fig4 = LoadScenario(test::SourcePath("scenarios/fig4_force.yaml"));
+  const Phase& ft = fig4.phases.back();
+  ASSERT_NE(ft.law_factory, nullptr);
+  EXPECT_EQ(ft.law_factory->name, "ft_pid");
+  EXPECT_EQ(ft.law_params.at("force.ki"), 800.0);
+  EXPECT_EQ(ft.law_params.size(), 19u);
+}
+
 TEST(HostLaw, SearchDirsFindBareLibraryNames) {
   const std::string dir = test::TempDir("law_search");
   std::filesystem::copy_file(kExample, dir + "/libsearched_law.so",

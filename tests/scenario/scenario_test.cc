@@ -68,8 +68,8 @@ TEST(Scenario, ValidFileWithDefaultsAndDegrees) {
   EXPECT_NEAR(s.q0[1], -M_PI / 2, 1e-15);
   ASSERT_EQ(s.phases.size(), 1u);
   const auto& pd = std::get<JointPdPhase>(s.phases[0].spec);
-  EXPECT_EQ(pd.gains.kp[3], 300.0);
-  EXPECT_EQ(pd.gains.kd[0], JointPdGains().kd[0]);  // default filled
+  EXPECT_EQ(JointPdGainsFrom(pd.gains).kp[3], 300.0);
+  EXPECT_EQ(JointPdGainsFrom(pd.gains).kd[0], JointPdGains().kd[0]);  // default filled
   ASSERT_EQ(s.loads.size(), 1u);
   EXPECT_EQ(s.loads[0].site, "tcp");  // defaults to the TCP
   EXPECT_EQ(s.out_dir, "runs/t");
@@ -156,7 +156,7 @@ TEST(Scenario, SetOverridesAnyValueAndIsNamedInErrors) {
   const Scenario s = LoadScenario(Write(BaseScenario()),
                                   {"duration=0.25", "phases.0.kd=[1,2,3,4,5,6]", "name=other"});
   EXPECT_EQ(s.duration, 0.25);
-  EXPECT_EQ(std::get<JointPdPhase>(s.phases[0].spec).gains.kd[5], 6.0);
+  EXPECT_EQ(JointPdGainsFrom(std::get<JointPdPhase>(s.phases[0].spec).gains).kd[5], 6.0);
   EXPECT_EQ(s.name, "other");
   const std::string err = ErrorOf(BaseScenario(), {"physics.timestp=0.002"});
   EXPECT_NE(err.find("--set physics.timestp=0.002: physics.timestp: unknown key; did you mean "

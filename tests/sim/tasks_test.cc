@@ -189,15 +189,21 @@ TEST(PositionTasks, TargetsProgramsAndHolds) {
 }
 
 TEST(Laws, ConsecutivePositionPhasesWithTheSameGainsKeepTheirLaw) {
+  // Phases as the reader leaves them: the task's law and its parameters.
+  const LawFactory* joint_pid = TaskLaws().Find("joint_pid");
+  const LawFactory* ft_pid = TaskLaws().Find("ft_pid");
   Phase a, b, c, d;
   a.spec = MovePhase{};
-  a.law = b.law = c.law = "joint_pid";
   b.spec = HoldPhase{};
-  HoldPhase other;
-  other.gains.bandwidth = 99;
-  c.spec = other;
+  c.spec = HoldPhase{};
   d.spec = ForceTorquePhase{};
+  a.law = b.law = c.law = "joint_pid";
   d.law = "ft_pid";
+  a.law_factory = b.law_factory = c.law_factory = joint_pid;
+  d.law_factory = ft_pid;
+  a.law_params = b.law_params = c.law_params = DefaultParams(*joint_pid);
+  c.law_params["bandwidth"] = 99;
+  d.law_params = DefaultParams(*ft_pid);
   EXPECT_TRUE(KeepsLaw(a, b));
   EXPECT_FALSE(KeepsLaw(b, c));
   EXPECT_FALSE(KeepsLaw(b, d));
