@@ -107,6 +107,7 @@ add_library(ftlab_lib STATIC
   src/commands/ik_command.cc
   src/commands/orient_command.cc
   src/commands/check_command.cc
+  src/commands/sweep_command.cc
   src/study/study.cc
   src/study/study_read.cc
   src/study/study_keys.cc

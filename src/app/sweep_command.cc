@@ -1,20 +1,12 @@
 // Run variants of a scenario and tabulate their metrics (ftlab sweep), sharded and merged.
 #include "app/cli.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "common/interrupt.h"
-#include "common/progress.h"
-#include "io/atomic_file.h"
-#include "io/output_path.h"
-#include "io/run_folder.h"
-#include "scenario/scenario.h"
-#include "schema/yaml_reader.h"
-#include "sim/batch.h"
+#include "commands/sweep_command.h"
 
 namespace ftlab::cli {
 namespace {
@@ -28,75 +20,20 @@ struct SweepCli {
   std::string shard_spec, merge_dir, out_dir;
 
   int Run() {
-    auto print_rows = [](const std::vector<ftlab::SweepAxis>& axes,
-                         const std::vector<ftlab::SweepRow>& rows) {
-      int worst = 0;
-      for (const auto& r : rows) {
-        std::string label;
-        for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
-        std::printf("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
-        worst = std::max(worst, r.exit_code == 2 ? 2 : 0);
-      }
-      return worst;
-    };
-    if (!merge_dir.empty()) {
-      if (!sweep_path.empty() || !vary.empty() || !shard_spec.empty()) {
-        throw ftlab::ScenarioError("sweep --merge DIR takes no scenario, --vary or --shard");
-      }
-      ftlab::ClaimOutputFolder(merge_dir, {"sweep.csv", "manifest.json"}, "sweep --merge");
-      const ftlab::FolderLock lock(merge_dir, "ftlab sweep --merge");
-      ftlab::CheckManifest(merge_dir);
-      const ftlab::SweepTable t = ftlab::MergeSweepParts(merge_dir);
-      const int worst = print_rows(t.axes, t.rows);
-      std::printf("results: %s/sweep.csv (%zu variants, merged)\n", merge_dir.c_str(), t.rows.size());
-      CheckStandardStreams();
-      ftlab::WriteFileAtomic(merge_dir + "/sweep.csv", ftlab::SweepCsv(t.axes, t.rows));
-      ftlab::UpdateManifest(merge_dir, {"sweep.csv"},
-                            {{"kind", "sweep"}, {"status", "merged"}, {"scenario", t.scenario}});
-      return worst;
-    }
-    if (sweep_path.empty()) throw ftlab::ScenarioError("sweep: a scenario file is required (or --merge DIR)");
-    if (vary.empty()) throw ftlab::ScenarioError("sweep: at least one --vary KEY=V1,V2,... is required");
-    std::vector<ftlab::SweepAxis> axes;
-    for (const auto& v : vary) axes.push_back(ftlab::ParseSweepAxis(v));
-    const ftlab::Shard shard = shard_spec.empty() ? ftlab::Shard{} : ftlab::ParseShard(shard_spec);
-    const ftlab::Scenario base = ftlab::LoadScenario(sweep_path, sets);  // fail early on bad input
-    const std::string dir = out_dir.empty() ? "runs/" + base.name + "_sweep" : out_dir;
-    const size_t total = ftlab::SweepSize(axes);
-    const long mine = static_cast<long>(
-        total > static_cast<size_t>(shard.k - 1) ? (total - shard.k + shard.n) / shard.n : 0);
-    // An unsharded sweep holds its folder; the shards of one sweep share theirs (each writes
-    // its own part).
-    std::unique_ptr<ftlab::FolderLock> lock;
-    const std::string part = dir + "/" + ftlab::SweepPartName(shard);
-    if (shard_spec.empty()) {
-      ftlab::ClaimOutputFolder(dir, {"sweep.csv", "manifest.json"}, "sweep --out");
-      lock = std::make_unique<ftlab::FolderLock>(dir, "ftlab sweep " + sweep_path);
-      ftlab::CheckManifest(dir);
-    } else {
-      ftlab::ClaimOutputFolder(dir, {ftlab::SweepPartName(shard)}, "sweep --out");
-      ftlab::ClaimOutputFile(part, ftlab::MadeFile::kSweepPart, "sweep --shard");
-    }
-    ftlab::Progress progress("sweep", mine);
-    const auto rows = ftlab::RunSweep(sweep_path, axes, sets, jobs, shard, &progress);
-    progress.Done();
-    if (ftlab::InterruptRequested()) throw ftlab::Interrupted("sweep interrupted (no table written)");
-    ftlab::MakeDirectories(dir);
-    const int worst = print_rows(axes, rows);
-    if (shard_spec.empty()) {
-      std::printf("results: %s/sweep.csv (%zu variants)\n", dir.c_str(), rows.size());
-      CheckStandardStreams();
-      ftlab::WriteFileAtomic(dir + "/sweep.csv", ftlab::SweepCsv(axes, rows));
-      ftlab::UpdateManifest(dir, {"sweep.csv"},
-                            {{"kind", "sweep"}, {"status", "complete"}, {"scenario", base.name},
-                             {"scenario_file", sweep_path}});
-    } else {
-      std::printf("results: %s (%zu of %zu variants; join the parts with ftlab sweep --merge %s)\n",
-                  part.c_str(), rows.size(), total, dir.c_str());
-      CheckStandardStreams();
-      ftlab::WriteFileAtomic(part, ftlab::SweepPartJson(sweep_path, axes, sets, shard, rows));
-    }
-    return worst;
+    ftlab::SweepCommandOptions o;
+    o.scenario = sweep_path;
+    for (const auto& v : vary) o.axes.push_back(ftlab::ParseSweepAxis(v));
+    o.sets = sets;
+    o.jobs = jobs;
+    if (!shard_spec.empty()) o.shard = ftlab::ParseShard(shard_spec);
+    o.merge_dir = merge_dir;
+    o.out_dir = out_dir;
+    const ftlab::SweepCommandResult r =
+        ftlab::RunSweepCommand(o, true, [](const ftlab::SweepCommandResult& done) {
+          std::fputs(done.BriefReport().c_str(), stdout);
+          CheckStandardStreams();  // before the table replaces the old one
+        });
+    return r.ExitCode();
   }
 };
 

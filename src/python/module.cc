@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "commands/sweep_command.h"
 #include "common/interrupt.h"
 #include "control/law_registry.h"
 #include "ik/ik_json.h"
@@ -358,65 +359,68 @@ py::dict Render(const std::string& run_dir, const std::string& camera, double fp
   return d;
 }
 
-std::vector<SweepAxis> Axes(
-    const std::vector<std::pair<std::string, std::vector<std::string>>>& vary) {
-  if (vary.empty()) throw InputError("sweep: at least one axis is required (vary={key: [values]})");
-  std::vector<SweepAxis> axes;
-  for (const auto& [key, values] : vary) axes.push_back(MakeSweepAxis(key, values));
-  return axes;
+// ftlab.sweep's options: the axes as given ({key: [values]}), one shard of N (1/1: all).
+SweepCommandOptions SweepOptions(
+    const std::string& path,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& vary,
+    const std::vector<std::string>& sets, int jobs, int shard_k, int shard_n) {
+  SweepCommandOptions o;
+  o.scenario = path;
+  for (const auto& [key, values] : vary) o.axes.push_back(MakeSweepAxis(key, values));
+  o.sets = sets;
+  o.jobs = jobs;
+  if (shard_k != 1 || shard_n != 1) o.shard = Shard{shard_k, shard_n};
+  o.write_outputs = false;
+  return o;
 }
 
-py::dict SweepDict(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows) {
+py::dict SweepDict(const SweepCommandResult& r) {
   py::list out;
-  for (const SweepRow& r : rows) {
-    py::dict row;
-    row["index"] = r.index;
+  for (const SweepRow& row : r.rows) {
+    py::dict d;
+    d["index"] = row.index;
     py::dict values;
-    for (size_t a = 0; a < axes.size(); ++a) values[py::str(axes[a].key)] = r.values[a];
-    row["values"] = values;
-    row["exit_code"] = r.exit_code;
-    row["message"] = r.message;
-    row["metrics"] = ToPython(r.metrics);
-    out.append(row);
+    for (size_t a = 0; a < r.axes.size(); ++a) values[py::str(r.axes[a].key)] = row.values[a];
+    d["values"] = values;
+    d["exit_code"] = row.exit_code;
+    d["message"] = row.message;
+    d["metrics"] = ToPython(row.metrics);
+    out.append(d);
   }
   py::dict d;
   d["rows"] = out;
-  d["csv"] = SweepCsv(axes, rows);
+  d["csv"] = r.Csv();
   return d;
 }
 
-// One shard of a sweep into DIR/part-K-of-N.json (a process of ftlab.sweep's process pool).
+SweepCommandResult RunSweepReleased(const SweepCommandOptions& o) {
+  py::gil_scoped_release release;
+  return RunSweepCommand(o);
+}
+
+// One shard of a sweep into DIR/part-K-of-N.json (a process of ftlab.sweep's process pool):
+// as `ftlab sweep --shard K/N --out DIR`.
 void SweepPart(const std::string& path,
                const std::vector<std::pair<std::string, std::vector<std::string>>>& vary,
                const std::vector<std::string>& sets, int shard_k, int shard_n,
                const std::string& dir) {
-  const std::vector<SweepAxis> axes = Axes(vary);
-  const Shard shard = ParseShard(std::to_string(shard_k) + "/" + std::to_string(shard_n));
-  std::vector<SweepRow> rows;
-  {
-    py::gil_scoped_release release;
-    rows = RunSweep(path, axes, sets, 1, shard);
-  }
-  WriteFileAtomic(dir + "/" + SweepPartName(shard), SweepPartJson(path, axes, sets, shard, rows));
+  SweepCommandOptions o = SweepOptions(path, vary, sets, 1, shard_k, shard_n);
+  o.shard = Shard{shard_k, shard_n};
+  o.out_dir = dir;
+  o.write_outputs = true;
+  RunSweepReleased(o);
 }
 
 py::dict SweepMerge(const std::string& dir) {
-  const SweepTable t = MergeSweepParts(dir);
-  return SweepDict(t.axes, t.rows);
+  SweepCommandOptions o;
+  o.merge_dir = dir;
+  o.write_outputs = false;
+  return SweepDict(RunSweepCommand(o));
 }
 
 py::dict Sweep(const std::string& path, const std::vector<std::pair<std::string, std::vector<std::string>>>& vary,
                const std::vector<std::string>& sets, int jobs, int shard_k, int shard_n) {
-  const std::vector<SweepAxis> axes = Axes(vary);
-  Shard shard = ParseShard(std::to_string(shard_k) + "/" + std::to_string(shard_n));
-  LoadScenario(path, sets);  // bad input fails here, as in the CLI
-  std::vector<SweepRow> rows;
-  {
-    py::gil_scoped_release release;
-    rows = RunSweep(path, axes, sets, jobs, shard);
-  }
-  if (InterruptRequested()) throw Interrupted("sweep interrupted");
-  return SweepDict(axes, rows);
+  return SweepDict(RunSweepReleased(SweepOptions(path, vary, sets, jobs, shard_k, shard_n)));
 }
 
 // A run's result and the step-wise session.

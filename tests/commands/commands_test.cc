@@ -5,11 +5,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <algorithm>
 #include <functional>
 
 #include "commands/check_command.h"
 #include "commands/ik_command.h"
 #include "commands/orient_command.h"
+#include "commands/sweep_command.h"
 #include "common/errors.h"
 #include "ik/ik_solver.h"
 #include "model/arm_model.h"
@@ -196,6 +198,70 @@ TEST(CheckCommand, AMissingBaselineFailsAndTwoOfOneNameAreRefused) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("are both named 'hold' and would share"), std::string::npos) << e.what();
   }
+}
+
+TEST(SweepCommand, IsValidNamesTheOption) {
+  SweepCommandOptions o;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "sweep: a scenario file is required (or --merge DIR)");
+  o.scenario = "s.yaml";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("at least one axis is required"), std::string::npos) << why;
+  o.axes = {MakeSweepAxis("duration", {"0.1"})};
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.shard = Shard{3, 2};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "--shard 3/2: expected K/N with 1 <= K <= N <= 100000 (e.g. 2/8)");
+  o.shard = Shard{2, 2};
+  o.jobs = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "sweep: jobs 0: expected at least 1");
+  o.jobs = 1;
+  o.merge_dir = "parts";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "sweep --merge DIR takes no scenario, --vary or --shard");
+  EXPECT_THROW(RunSweepCommand(o), InputError);  // checked before anything runs
+}
+
+// Two axes of 2 and 3 values: 6 variants, the first axis fastest; shard 2 of 4 runs the
+// variants with index % 4 == 1 (indices 1 and 5), and each row states its values.
+TEST(SweepCommand, TheVariantsAreTheProductFirstAxisFastestAndAShardIsEveryNth) {
+  SweepCommandOptions o;
+  o.scenario = test::SourcePath("scenarios/hold.yaml");
+  o.sets = {"loads=[]"};
+  o.axes = {MakeSweepAxis("duration", {"0.05", "0.1"}),
+            MakeSweepAxis("physics.timestep", {"0.001", "0.0005", "0.00025"})};
+  o.write_outputs = false;
+  const SweepCommandResult all = RunSweepCommand(o);
+  ASSERT_EQ(all.rows.size(), 6u);
+  EXPECT_EQ(all.total, 6u);
+  EXPECT_EQ(all.rows[1].values, (std::vector<std::string>{"0.1", "0.001"}));
+  EXPECT_EQ(all.rows[4].values, (std::vector<std::string>{"0.05", "0.00025"}));
+  for (size_t i = 0; i < all.rows.size(); ++i) {
+    EXPECT_EQ(all.rows[i].index, i);
+    EXPECT_TRUE(all.rows[i].metrics.is_object()) << all.rows[i].message;
+  }
+  EXPECT_EQ(all.written, "");
+  EXPECT_EQ(all.Summary(), "6 variants\n");
+  std::string table = all.RowsTable();
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 6);
+  std::string label = "duration=0.05 physics.timestep=0.001 ";  // padded to 50, as %-50s
+  label.resize(50, ' ');
+  EXPECT_EQ(table.substr(0, table.find('\n')).substr(0, 57), label + " exit 1");
+  o.shard = Shard{2, 4};
+  const SweepCommandResult part = RunSweepCommand(o);
+  ASSERT_EQ(part.rows.size(), 2u);
+  EXPECT_EQ(part.rows[0].index, 1u);
+  EXPECT_EQ(part.rows[1].index, 5u);
+  EXPECT_EQ(part.total, 6u);
+  // Written, a shard's part names itself and how to join the parts.
+  o.write_outputs = true;
+  o.out_dir = test::TempDir("sweep_command_parts");
+  const SweepCommandResult written = RunSweepCommand(o);
+  EXPECT_EQ(written.written, o.out_dir + "/part-2-of-4.json");
+  EXPECT_EQ(written.Summary(), "results: " + o.out_dir + "/part-2-of-4.json (2 of 6 variants; "
+                               "join the parts with ftlab sweep --merge " + o.out_dir + ")\n");
 }
 
 }  // namespace
