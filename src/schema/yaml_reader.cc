@@ -71,6 +71,26 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+std::string NearestKey(const std::string& key, const std::vector<std::string>& names) {
+  // A misspelling: within a third of the key's length (at least 3 edits apart is no typo) of a
+  // whole name, or, for a key of 4 or more characters, within a quarter of it of a name's start
+  // (a misspelt or cut-off long name: "mass_errr" for "mass_error_pct").
+  std::string hint;
+  size_t best = std::max<size_t>(3, key.size() / 3 + 1);
+  for (const std::string& c : names) {
+    const size_t dist = EditDistance(key, c);
+    if (dist < best) best = dist, hint = c;
+  }
+  if (!hint.empty() || key.size() < 4) return hint;
+  best = key.size() / 4 + 1;
+  for (const std::string& c : names) {
+    if (c.size() <= key.size()) continue;
+    const size_t dist = EditDistance(key, c.substr(0, key.size()));
+    if (dist < best) best = dist, hint = c;
+  }
+  return hint;
+}
+
 MapReader::MapReader(std::shared_ptr<const ReadContext> ctx, const YAML::Node& node,
                      std::string path, YAML::Node resolved)
     : MapReader(std::move(ctx), node, std::move(path), resolved, "", "") {}
@@ -148,13 +168,9 @@ void MapReader::RefuseMisspelt() const {
         std::find(others.begin(), others.end(), k) != others.end()) {
       continue;
     }
-    std::string hint, list;
-    size_t best = std::max<size_t>(3, k.size() / 3 + 1);
-    for (const auto& c : names) {
-      list += (list.empty() ? "" : ", ") + c;
-      const size_t dist = EditDistance(k, c);
-      if (dist < best) best = dist, hint = c;
-    }
+    std::string list;
+    for (const auto& c : names) list += (list.empty() ? "" : ", ") + c;
+    const std::string hint = NearestKey(k, names);
     if (hint.empty()) continue;  // no key's misspelling: Done() refuses it
     throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +
                         ": unknown key; did you mean '" + hint + "'? (valid keys: " + list + ")");
@@ -479,13 +495,9 @@ void MapReader::Done(const std::vector<std::string>& also_valid) {
   for (const auto& kv : node_) {
     const std::string& k = kv.first.Scalar();
     if (std::find(valid.begin(), valid.end(), k) != valid.end()) continue;
-    std::string hint, list;
-    size_t best = std::max<size_t>(3, k.size() / 3 + 1);
-    for (const auto& c : named) {
-      list += (list.empty() ? "" : ", ") + c;
-      const size_t dist = EditDistance(k, c);
-      if (dist < best) best = dist, hint = c;
-    }
+    std::string list;
+    for (const auto& c : named) list += (list.empty() ? "" : ", ") + c;
+    const std::string hint = NearestKey(k, named);
     // A declared key that this map's other keys exclude (a misplaced key, not a misspelt one).
     const bool declared = section_ && !section_->open && section_->Declares(k);
     throw ScenarioError(ctx_->Locate(KeyPath(k), kv.first.Mark()) + ": " + KeyPath(k) +

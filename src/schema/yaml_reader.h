@@ -152,5 +152,8 @@ size_t FirstInvalidUtf8(const std::string& text);
 
 /// Levenshtein edit distance (for "did you mean" suggestions).
 size_t EditDistance(const std::string& a, const std::string& b);
+/// The name `key` most likely misspells ("" if none is near enough): the one nearest by edit
+/// distance, or a long name whose start it misspells.
+std::string NearestKey(const std::string& key, const std::vector<std::string>& names);
 
 }  // namespace ftlab

@@ -99,6 +99,22 @@ std::string Typo(const std::string& key, const std::vector<std::string>& names) 
   return "";
 }
 
+// The suggestion for an unknown key, by hand: a typo of a whole key; a misspelt start of a long
+// key; nothing for a key that is no key's misspelling.
+TEST(KeySpec, TheNearestKeyIsAWholeKeysTypoOrALongKeysMisspeltStart) {
+  const std::vector<std::string> plant = {"mass_error_pct", "inertia_error_pct", "com_offset"};
+  EXPECT_EQ(NearestKey("mass_errr", plant), "mass_error_pct");   // 5 edits whole, 1 of its start
+  EXPECT_EQ(NearestKey("inertia_err", plant), "inertia_error_pct");
+  EXPECT_EQ(NearestKey("com_ofset", plant), "com_offset");       // 1 edit
+  EXPECT_EQ(NearestKey("x", plant), "");
+  EXPECT_EQ(NearestKey("velocity", plant), "");
+  const std::vector<std::string> approach = {"speed", "touch_threshold", "tare", "regulate_after"};
+  EXPECT_EQ(NearestKey("regulate_aftr", approach), "regulate_after");
+  EXPECT_EQ(NearestKey("touch", approach), "touch_threshold");
+  EXPECT_EQ(NearestKey("tar", approach), "tare");
+  EXPECT_EQ(NearestKey("durration", {"name", "duration", "controller"}), "duration");
+}
+
 TEST(KeySpec, EveryMapOfEveryShippedScenarioIsADeclaredSectionAndAMisspeltKeyNamesItsKeys) {
   std::vector<std::string> files = Files("scenarios");
   for (const auto& f : Files("examples/scenarios")) files.push_back(f);
