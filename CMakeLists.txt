@@ -104,10 +104,6 @@ add_library(ftlab_lib STATIC
   src/sim/isolation.cc
   src/common/interrupt.cc
   src/tune/tune.cc
-  src/commands/ik_command.cc
-  src/commands/orient_command.cc
-  src/commands/check_command.cc
-  src/commands/sweep_command.cc
   src/study/study.cc
   src/study/study_read.cc
   src/study/study_keys.cc
@@ -128,13 +124,25 @@ target_include_directories(ftlab_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_render PUBLIC ftlab_lib PkgConfig::OSMESA Threads::Threads)
 target_compile_options(ftlab_render PRIVATE -Wall -Wextra)
 
+# The command layer: one library function per command, with checked options and a typed
+# result, which the CLI and the Python module both call.
+add_library(ftlab_commands STATIC src/commands/ik_command.cc src/commands/orient_command.cc
+            src/commands/check_command.cc src/commands/sweep_command.cc
+            src/commands/render_command.cc src/commands/plot_script.cc
+            src/commands/study_command.cc src/commands/tune_command.cc
+            src/commands/run_command.cc)
+target_include_directories(ftlab_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ftlab_commands PUBLIC ftlab_render)
+target_compile_definitions(ftlab_commands PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(ftlab_commands PRIVATE -Wall -Wextra)
+
 # The CLI: main.cc dispatches to one file per command.
 add_executable(ftlab src/app/main.cc src/app/cli_util.cc src/app/run_command.cc
                src/app/render_command.cc src/app/validate_command.cc src/app/orient_command.cc
                src/app/ik_command.cc src/app/check_command.cc src/app/sweep_command.cc
                src/app/study_command.cc src/app/tune_command.cc)
 target_include_directories(ftlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ftlab PRIVATE ftlab_lib ftlab_render CLI11::CLI11)
+target_link_libraries(ftlab PRIVATE ftlab_commands CLI11::CLI11)
 target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                          FTLAB_VERSION="${PROJECT_VERSION}")
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
@@ -175,7 +183,7 @@ if(FTLAB_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_ftlab src/python/module.cc src/python/laws.cc src/python/commands.cc)
   target_include_directories(_ftlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(_ftlab PRIVATE ftlab_lib ftlab_render)
+  target_link_libraries(_ftlab PRIVATE ftlab_commands)
   target_compile_definitions(_ftlab PRIVATE FTLAB_BUILD_LAW_DIR="${CMAKE_BINARY_DIR}/laws")
   target_compile_options(_ftlab PRIVATE -Wall -Wextra)
   set_target_properties(_ftlab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/ftlab)

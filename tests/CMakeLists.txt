@@ -50,7 +50,6 @@ ftlab_add_test(lib_tests
   scenario/scenario_test.cc
   scenario/scenario_mutation_test.cc
   scenario/key_spec_test.cc
-  commands/commands_test.cc
   scenario/law_library_test.cc
   sim/arm_model_test.cc
   sim/runner_test.cc
@@ -87,6 +86,8 @@ else()
 endif()
 
 ftlab_add_test(render_tests render/render_test.cc io/output_path_test.cc LIBS ftlab_render)
+ftlab_add_test(commands_tests commands/commands_test.cc commands/render_command_test.cc
+  LIBS ftlab_commands)
 add_dependencies(render_tests ftlab)
 
 # Every scalar metric of the shipped scenarios recomputed from timeseries.csv and scenario.yaml by

@@ -55,9 +55,6 @@ using ftlab::BoundText;  ///< ">= min, <= max" of an expect: bound
 std::string FormNames();
 /// An --orient value of `ik`: one finite number, else InputError.
 double ParseNumber(const std::string& text);
-/// Runs scripts/SCRIPT (or $ENV_OVERRIDE) on a folder with Debian's python3; its exit code (0 ok).
-/// Throws Interrupted when interrupted while it runs.
-int RunPlotScript(const char* script_name, const char* env_override, const std::string& run_dir);
 /// A command-line number checked as scenario keys are: finite, in range, said as a person would.
 CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool integer);
 extern const CLI::Validator kPositive, kFinite, kJobs, kPixels;

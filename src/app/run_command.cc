@@ -6,96 +6,23 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "commands/run_command.h"
 #include "common/interrupt.h"
-#include "io/atomic_file.h"
 #include "io/run_folder.h"
-#include "render/renderer.h"
-#include "render/replay.h"
-#include "render/video.h"
-#include "scenario/run_plan.h"
-#include "scenario/scenario.h"
 #include "sim/batch.h"
 #include "sim/law_watchdog.h"
-#include "sim/runner.h"
 
 namespace ftlab::cli {
 namespace {
-
-void PrintSummary(const ftlab::Scenario& s, const ftlab::RunResult& r) {
-  std::printf("%s: %.3f s simulated in %ld steps, %.2f s wall (%.0fx realtime)\n", s.name.c_str(),
-              r.sim_time_s, r.steps, r.wall_time_s, r.sim_time_s / std::max(r.wall_time_s, 1e-9));
-  if (r.status == ftlab::RunResult::Status::kInterrupted) return;
-  if (r.status == ftlab::RunResult::Status::kDiverged) {
-    std::printf("DIVERGED: %s\n", r.diagnostic.c_str());
-    return;
-  }
-  // Only the scalar metrics that apply; times at the controller-sample resolution they have.
-  const int time_digits =
-      std::max(0, static_cast<int>(std::ceil(-std::log10(s.controller_period) - 1e-9)));
-  int not_applying = 0;
-  for (const auto& [name, value] : r.metrics.items()) {
-    if (value.is_null()) {
-      ++not_applying;
-    } else if (value.is_number()) {
-      const bool time = name.size() > 2 && name.compare(name.size() - 2, 2, "_s") == 0;
-      if (time) {
-        std::printf("  %-34s %.*f\n", name.c_str(), time_digits, value.get<double>());
-      } else {
-        std::printf("  %-34s %.6g\n", name.c_str(), value.get<double>());
-      }
-    }
-  }
-  std::printf("  (%d metrics do not apply to this run; per-phase and per-joint values are in "
-              "metrics.json)\n",
-              not_applying);
-  for (const auto& c : r.checks) {
-    const std::string value = c.value ? Num(*c.value) : "null";
-    std::printf("  expect %-32s %-14s %-24s %s\n", c.bound.metric.c_str(), value.c_str(),
-                BoundText(c.bound).c_str(), c.pass ? "pass" : "FAIL");
-  }
-  for (const auto& f : r.failures) std::printf("FAILED: %s\n", f.c_str());
-}
-
-// ftlab run's report of a finished (or stopped) run: the summary, the rendering, where the
-// results are or why there are none, the failed bounds; then the streams are checked
-// (CheckStandardStreams), so it is called before the set is published.
-void PrintRunReport(const ftlab::Scenario& s, const std::string& scenario_path,
-                    const std::string& rendered, const ftlab::RunResult& r) {
-  PrintSummary(s, r);
-  if (!rendered.empty()) std::printf("%s\n", rendered.c_str());
-  if (r.status == ftlab::RunResult::Status::kInterrupted) {
-    std::fprintf(stderr, "ftlab: %s: %s (no results written)\n", scenario_path.c_str(),
-                 r.diagnostic.c_str());
-  } else if (r.status == ftlab::RunResult::Status::kDiverged) {
-    std::fprintf(stderr, "ftlab: %s: simulation diverged: %s (evidence: %s/{timeseries.csv "
-                         "up to the fault, metrics.json with status diverged})\n",
-                 scenario_path.c_str(), r.diagnostic.c_str(), r.out_dir.c_str());
-  } else {
-    std::printf("results: %s/{timeseries.csv,metrics.json,scenario.yaml,manifest.json}\n",
-                r.out_dir.c_str());
-    for (const auto& c : r.checks) {
-      if (!c.pass) {
-        std::fprintf(stderr, "ftlab: %s: expect %s failed: value %s, bound %s\n",
-                     c.bound.where.c_str(), c.bound.metric.c_str(),
-                     c.value ? Num(*c.value).c_str() : "null (does not apply)",
-                     BoundText(c.bound).c_str());
-      }
-    }
-  }
-  CheckStandardStreams();
-}
 
 // Waits for child `pid`; a signal to this process alone is passed on, and a child that has not
 // ended 3 s later (its watchdog stops a hung law within 1 s) is killed. Its wait status.
@@ -180,62 +107,23 @@ int RunInOwnProcess(const std::string& scenario_path, const std::string& library
 struct RunCli {
   explicit RunCli(Shared& s) : sets(s.sets) {}
   std::vector<std::string>& sets;
-  std::string scenario_path, out_dir;
-  bool video = false, frames = false, plots = false;
+  ftlab::RunCommandOptions o;  // the options CLI11 fills
 
   int Run() {
-    ftlab::Scenario s = ftlab::LoadScenario(scenario_path, sets);
-    const ftlab::RunPlan plan = ftlab::PlanScenario(s);
-    if (video || frames) {  // before simulating, not after
-      ftlab::CheckFfmpeg();
-      ftlab::CheckRenderSpec(plan.arm.model(), s.render, video);
-    }
-    ftlab::RunOptions options;
-    // Without --out: a new folder per run, runs/<name>/<timestamp>/, and runs/<name>/latest
-    // pointing at it; a re-run never replaces an earlier result unless --out says so.
-    const bool history = out_dir.empty();
-    if (history) ftlab::CheckLatest(s.out_dir);  // a user's own 'latest' is refused, not replaced
-    options.out_dir = history ? ftlab::ReserveTimestampedFolder(s.out_dir) : out_dir;
-    options.what = "ftlab run";
-    options.progress = true;  // on a terminal, for runs longer than a second
-    // Video, frames and plots are artifacts of the same set: made in the staging folder and
-    // published with the run's files.
-    int plot_code = 0;
-    std::string rendered;
-    if (video || frames || plots) {
-      options.before_publish = [&](const std::string& staging) {
-        if (video || frames) {
-          ftlab::RenderOutputs ro;
-          if (video) ro.video_path = staging + "/video.mp4";
-          if (frames) ro.frames_dir = staging + "/frames";
-          const auto st = ftlab::RenderRun(staging, s.render, ro);
-          rendered = "rendered " + std::to_string(st.frames) + " frames (" +
-                     Num(st.frames / std::max(st.total_s, 1e-9)) + " fps end to end)" +
-                     (video ? ": video.mp4" : "") + (frames ? " frames/" : "");
-        }
-        if (plots) plot_code = RunPlotScript("plot_run.py", "FTLAB_PLOT_SCRIPT", staging);
-        if (plot_code != 0) throw ftlab::IoError("plotting failed: no results published");
-      };
-    }
-    if (video) options.extra_outputs.push_back("video.mp4");
-    if (frames) options.extra_outputs.push_back("frames");
-    if (plots) options.extra_outputs.push_back("plots");
-    // The report goes out before the set is published: a failed write to stdout publishes
-    // nothing (the earlier set stays).
-    bool reported = false;
-    options.before_commit = [&](const ftlab::RunResult& r) {
-      reported = true;
-      PrintRunReport(s, scenario_path, rendered, r);
-    };
+    o.sets = sets;
+    ftlab::PreparedRun prepared = ftlab::PrepareRunCommand(o);
     auto run = [&] {
-      const ftlab::RunResult r = ftlab::RunScenario(s, plan, options);
-      if (history && !r.out_dir.empty()) ftlab::PointLatest(s.out_dir, r.out_dir);
-      if (!reported) PrintRunReport(s, scenario_path, rendered, r);
-      return r.ExitCode();
+      return ftlab::ExecuteRunCommand(prepared, [](const ftlab::RunCommandResult& r) {
+        std::fputs(r.BriefReport().c_str(), stdout);
+        std::fflush(stdout);
+        std::fputs(r.Problems().c_str(), stderr);
+        CheckStandardStreams();  // the report reached its reader, or nothing is published
+      });
     };
     // A law from a library is code ftlab does not own: the run goes on in a child process.
-    const std::string library = ftlab::LawLibraryOf(s);
-    return library.empty() ? run() : RunInOwnProcess(scenario_path, library, options.out_dir, run);
+    const std::string library = ftlab::LawLibraryOf(prepared.scenario);
+    return library.empty() ? run()
+                           : RunInOwnProcess(o.scenario, library, prepared.out_dir, run);
   }
 };
 
@@ -244,14 +132,14 @@ struct RunCli {
 Command AddRunCommand(CLI::App& app, Shared& shared) {
   auto c = std::make_shared<RunCli>(shared);
   CLI::App* run = app.add_subcommand("run", "Simulate a scenario headlessly and write its results");
-  run->add_option("scenario", c->scenario_path, "Scenario YAML file")->required();
-  run->add_option("--out", c->out_dir,
+  run->add_option("scenario", c->o.scenario, "Scenario YAML file")->required();
+  run->add_option("--out", c->o.out_dir,
                   "Output folder, replaced by this run (default: a new OUTPUTS_DIR/<timestamp>/, "
                   "OUTPUTS_DIR = outputs.dir, runs/<name>, with a 'latest' link)");
   run->add_option("--set", shared.sets, "Override a scenario value: key.path=value (repeatable)");
-  run->add_flag("--video", c->video, "Also write video.mp4 (render: settings of the scenario)");
-  run->add_flag("--frames", c->frames, "Also write PNG frames to frames/");
-  run->add_flag("--plots", c->plots, "Also write PNG plots to plots/ (scripts/plot_run.py)");
+  run->add_flag("--video", c->o.video, "Also write video.mp4 (render: settings of the scenario)");
+  run->add_flag("--frames", c->o.frames, "Also write PNG frames to frames/");
+  run->add_flag("--plots", c->o.plots, "Also write PNG plots to plots/ (scripts/plot_run.py)");
   AddSetFileOption(run, shared);
   return {run, [c] { return c->Run(); }};
 }

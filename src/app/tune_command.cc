@@ -9,11 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "io/atomic_file.h"
-#include "io/output_path.h"
-#include "scenario/scenario.h"
-#include "schema/yaml_reader.h"
-#include "tune/tune.h"
+#include "commands/tune_command.h"
+#include "common/errors.h"
 
 namespace ftlab::cli {
 namespace {
@@ -28,7 +25,9 @@ struct TuneCli {
   bool tune_truth = false;
 
   int Run() {
-    ftlab::TuneOptions o;
+    ftlab::TuneCommandOptions c;
+    c.scenario = tune_path;
+    ftlab::TuneOptions& o = c.tune;
     o.loop = ftlab::ParseTuneLoop(tune_loop);
     o.sets = sets;
     o.keys = tune_keys;
@@ -51,37 +50,14 @@ struct TuneCli {
         if (x.find('=') == std::string::npos) {
           throw ftlab::ScenarioError("tune --plant '" + p + "': '" + x + "' is no KEY=VALUE");
         }
-        ftlab::LoadScenario(tune_path, {x});  // a bad plant key is one line before any run
       }
     }
-    const ftlab::Scenario base = ftlab::LoadScenario(tune_path, sets);  // fail early
-    const std::string out = tune_out.empty()
-                                ? "runs/" + base.name + "_tune/" + tune_loop + "_gains.yaml"
-                                : tune_out;
-    ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // before any run
-    if (!tune_gains.empty()) {
-      if (!tune_keys.empty()) throw ftlab::ScenarioError("tune: give --key or --gain, not both");
-      std::vector<std::vector<std::string>> groups;
-      for (const auto& g : tune_gains) groups.push_back(split(g, ','));
-      const auto results = ftlab::TuneGains(tune_path, o, groups);
-      for (const auto& r : results) {
-        std::printf("gain %s:\n%s", r.keys.front().c_str(), ftlab::TuneSummary(r).c_str());
-      }
-      std::printf("results: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
-      CheckStandardStreams();
-      ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // again
-      ftlab::WriteFileAtomic(out, ftlab::TuneGainsFragment(tune_path, o, results));
-      return 0;
-    }
-    const ftlab::TuneResult r = ftlab::Tune(tune_path, o);
-    const std::string fragment = ftlab::TuneFragment(tune_path, o, r);
-    std::printf("%s", ftlab::TuneSummary(r).c_str());
-    std::printf("%zu runs; keys: ", r.history.size() + 1);
-    for (const auto& k : r.keys) std::printf("%s ", k.c_str());
-    std::printf("\nresults: %s (apply with --set-file %s)\n", out.c_str(), out.c_str());
-    CheckStandardStreams();
-    ftlab::ClaimOutputFile(out, ftlab::MadeFile::kTuneFragment, "tune --out");  // again
-    ftlab::WriteFileAtomic(out, fragment);
+    for (const auto& g : tune_gains) c.gains.push_back(split(g, ','));
+    c.out = tune_out;
+    ftlab::RunTuneCommand(c, [](const ftlab::TuneCommandResult& r) {
+      std::fputs(r.BriefReport().c_str(), stdout);
+      CheckStandardStreams();  // before the fragment replaces the old one
+    });
     return 0;
   }
 };

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "commands/render_command.h"
 #include "commands/sweep_command.h"
 #include "common/interrupt.h"
 #include "control/law_registry.h"
@@ -338,24 +339,26 @@ py::dict TimeseriesUnits(const PyResult& p) {
 
 py::dict Render(const std::string& run_dir, const std::string& camera, double fps, double slowmo,
                 int width, int height, bool msaa, bool frames, const std::string& out) {
-  RenderOverrides o;
-  o.camera = camera;
-  o.fps = fps;
-  o.slow_motion = slowmo;
-  o.width = width;
-  o.height = height;
-  o.no_msaa = !msaa;
-  std::string written;
-  RenderStats st;
+  RenderCommandOptions o;
+  o.run_dir = run_dir;
+  o.overrides.camera = camera;
+  o.overrides.fps = fps;
+  o.overrides.slow_motion = slowmo;
+  o.overrides.width = width;
+  o.overrides.height = height;
+  o.overrides.no_msaa = !msaa;
+  o.frames = frames;
+  o.out = out;
+  RenderCommandResult r;
   {
     py::gil_scoped_release release;
-    st = RenderRunFolder(run_dir, o, frames, out, &written);  // as ftlab render: lock, manifest
+    r = RunRenderCommand(o);  // as ftlab render: the same checks, lock, manifest
   }
   py::dict d;
-  d["frames"] = st.frames;
-  d["path"] = written;
-  d["render_s"] = st.render_s;
-  d["total_s"] = st.total_s;
+  d["frames"] = r.stats.frames;
+  d["path"] = r.written;
+  d["render_s"] = r.stats.render_s;
+  d["total_s"] = r.stats.total_s;
   return d;
 }
 

@@ -243,17 +243,7 @@ void SelectCamera(const mjModel* m, const std::string& name, CameraSpec* camera)
 RenderStats RenderRunFolder(const std::string& run_dir, const RenderOverrides& o, bool frames,
                             const std::string& out, std::string* written,
                             const std::function<void(const RenderStats&, const std::string&)>& before_publish) {
-  // The overrides' bounds, for every caller (the CLI's options, Python's render()): 0 = unset.
-  auto check = [](const char* name, double v, double hi) {
-    if (!(v == 0 || (v > 0 && v <= hi))) {
-      throw RenderError(std::string("render ") + name + " " + std::to_string(v) +
-                        ": expected a number in (0, " + std::to_string(hi) + "] (or 0: the scenario's)");
-    }
-  };
-  check("fps", o.fps, 1000);
-  check("slow motion", o.slow_motion, 1e4);
-  check("width", o.width, 16384);
-  check("height", o.height, 16384);
+  // (The overrides' bounds: RenderCommandOptions::IsValid, for every front end.)
   const Scenario s = LoadScenarioForReplay(run_dir + "/scenario.yaml");
   RenderSpec spec = s.render;
   const ArmModel arm = ArmModel::Load(s.model);  // once, for the camera and the size checks

@@ -11,7 +11,9 @@
 #include "commands/check_command.h"
 #include "commands/ik_command.h"
 #include "commands/orient_command.h"
+#include "commands/study_command.h"
 #include "commands/sweep_command.h"
+#include "commands/tune_command.h"
 #include "common/errors.h"
 #include "ik/ik_solver.h"
 #include "model/arm_model.h"
@@ -262,6 +264,82 @@ TEST(SweepCommand, TheVariantsAreTheProductFirstAxisFastestAndAShardIsEveryNth) 
   EXPECT_EQ(written.written, o.out_dir + "/part-2-of-4.json");
   EXPECT_EQ(written.Summary(), "results: " + o.out_dir + "/part-2-of-4.json (2 of 6 variants; "
                                "join the parts with ftlab sweep --merge " + o.out_dir + ")\n");
+}
+
+TEST(StudyCommand, IsValidNamesTheOption) {
+  StudyCommandOptions o;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "study: a study file is required");
+  o.study = "studies/robustness.yaml";
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.merge_dir = "runs/x";
+  o.out_dir = "elsewhere";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "study --merge DIR takes no --shard or --out (it writes into DIR)");
+  o.merge_dir.clear();
+  o.shard = Shard{0, 2};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "--shard 0/2: expected K/N with 1 <= K <= N <= 100000 (e.g. 2/8)");
+  EXPECT_THROW(RunStudyCommand(o), InputError);  // before the file is read
+}
+
+// A result by hand: one claim of two holding, the report's lines as ftlab study prints them.
+TEST(StudyCommand, TheReportOfAResultByHand) {
+  StudyCommandResult r;
+  r.dir = "runs/s_study";
+  r.claims = {"a holds", "b fails"};
+  r.outcomes.resize(2);
+  r.outcomes[0].variants = r.outcomes[0].passing = 3;
+  r.outcomes[1].variants = 3;
+  r.outcomes[1].passing = 2;
+  r.variants = 6;
+  r.failed = 1;
+  EXPECT_EQ(r.BriefReport(),
+            "claim 1 holds: 3 of 3 variants meet every goal (a holds)\n"
+            "claim 2 does NOT hold: 2 of 3 variants meet every goal (b fails)\n"
+            "results: runs/s_study/{report.md,study.csv,figures/} (6 variants, 1 failed to run)\n");
+  EXPECT_EQ(r.ExitCode(), 1);
+  r.outcomes.pop_back();
+  r.claims.pop_back();
+  EXPECT_EQ(r.ExitCode(), 1);  // a variant failed to run
+  r.failed = 0;
+  EXPECT_EQ(r.ExitCode(), 0);
+  r.shard = Shard{1, 2};
+  r.study = "s.yaml";
+  r.total = 12;
+  EXPECT_EQ(r.BriefReport(), "results: runs/s_study/parts/*/part-1-of-2.json (6 of 12 variants; "
+                             "join the parts with ftlab study s.yaml --merge runs/s_study)\n");
+}
+
+TEST(TuneCommand, IsValidNamesTheOption) {
+  TuneCommandOptions o;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "tune: a scenario file is required");
+  o.scenario = test::SourcePath("scenarios/fig4_force.yaml");
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.tune.keys = {"phases.0.gains.force.ki"};
+  o.gains = {{"phases.0.gains.force.ki"}};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "tune: give --key or --gain, not both");
+  o.gains.clear();
+  o.tune.plants = {{"plant.tool.mass_error_pct"}};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "tune --plant: 'plant.tool.mass_error_pct' is no KEY=VALUE");
+  o.tune.plants = {{"plant.tool.mass_errr=20"}};
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  try {  // the plant's key is bad input before any run
+    RunTuneCommand(o);
+    ADD_FAILURE() << "a misspelt plant key tuned";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'mass_error_pct'?"), std::string::npos)
+        << e.what();
+  }
+  o.tune.plants.clear();
+  o.tune.span = 0.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "tune --span 0.500000: expected a number in [1, 1e6]");
 }
 
 }  // namespace
