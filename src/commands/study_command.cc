@@ -68,10 +68,7 @@ bool StudyCommandOptions::IsValid(std::string* why) const {
     return fail("study --merge DIR takes no --shard or --out (it writes into DIR)");
   }
   if (jobs < 1) return fail("study: jobs " + std::to_string(jobs) + ": expected at least 1");
-  if (shard && (shard->n < 1 || shard->n > kMaxShards || shard->k < 1 || shard->k > shard->n)) {
-    return fail("--shard " + std::to_string(shard->k) + "/" + std::to_string(shard->n) +
-                ": expected K/N with 1 <= K <= N <= " + std::to_string(kMaxShards) + " (e.g. 2/8)");
-  }
+  if (shard && !ShardProblem(*shard).empty()) return fail(ShardProblem(*shard));
   return true;
 }
 

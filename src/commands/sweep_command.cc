@@ -61,10 +61,7 @@ bool SweepCommandOptions::IsValid(std::string* why) const {
         "vary={key: [values]})");
   }
   if (jobs < 1) return fail("sweep: jobs " + std::to_string(jobs) + ": expected at least 1");
-  if (shard && (shard->n < 1 || shard->n > kMaxShards || shard->k < 1 || shard->k > shard->n)) {
-    return fail("--shard " + std::to_string(shard->k) + "/" + std::to_string(shard->n) +
-                ": expected K/N with 1 <= K <= N <= " + std::to_string(kMaxShards) + " (e.g. 2/8)");
-  }
+  if (shard && !ShardProblem(*shard).empty()) return fail(ShardProblem(*shard));
   return true;
 }
 

@@ -207,6 +207,12 @@ Shard ParseShard(const std::string& spec) {
   return sh;
 }
 
+std::string ShardProblem(const Shard& sh) {
+  if (sh.n >= 1 && sh.n <= kMaxShards && sh.k >= 1 && sh.k <= sh.n) return "";
+  return "--shard " + std::to_string(sh.k) + "/" + std::to_string(sh.n) +
+         ": expected K/N with 1 <= K <= N <= " + std::to_string(kMaxShards) + " (e.g. 2/8)";
+}
+
 size_t SweepSize(const std::vector<SweepAxis>& axes) {
   size_t n = 1;
   for (const auto& a : axes) n *= a.values.size();
