@@ -1,8 +1,6 @@
 // Simulate a scenario and write its results (ftlab run).
 #include "app/cli.h"
 
-#include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +17,7 @@
 #include "common/interrupt.h"
 #include "io/run_folder.h"
 #include "sim/batch.h"
+#include "sim/isolation.h"
 #include "sim/law_watchdog.h"
 
 namespace ftlab::cli {
@@ -49,17 +48,7 @@ int WaitPassingSignals(pid_t pid) {
 // otherwise is told apart from a run that failed its bounds.
 int RunInOwnProcess(const std::string& scenario_path, const std::string& library,
                     const std::string& out_dir, const std::function<int()>& run) {
-  std::fflush(nullptr);
-  int code_pipe[2];
-  if (pipe2(code_pipe, O_CLOEXEC) != 0) {
-    throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
-  }
-  const pid_t pid = fork();
-  if (pid < 0) throw ftlab::IoError(std::string("cannot start the run's process: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(code_pipe[0]);
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    const int fd = code_pipe[1];
+  const ftlab::ChildProcess child = ftlab::ForkChild("cannot start the run's process", [&](int fd) {
     auto send = [fd](int code) {
       const unsigned char sent = static_cast<unsigned char>(code);
       (void)!write(fd, &sent, 1);
@@ -78,13 +67,13 @@ int RunInOwnProcess(const std::string& scenario_path, const std::string& library
     }
     std::fflush(nullptr);
     send(code);
-    _exit(code);
-  }
-  close(code_pipe[1]);
+    return code;
+  });
+  const pid_t pid = child.pid;
   const int status = WaitPassingSignals(pid);
   unsigned char sent = 0;
-  const bool said = read(code_pipe[0], &sent, 1) == 1;
-  close(code_pipe[0]);
+  const bool said = read(child.fd, &sent, 1) == 1;
+  close(child.fd);
   if (said && WIFEXITED(status) && WEXITSTATUS(status) == sent) return sent;
   ftlab::RemoveStagingOf(out_dir, pid);
   if (WIFSIGNALED(status) && ftlab::InterruptRequested()) {
@@ -92,10 +81,8 @@ int RunInOwnProcess(const std::string& scenario_path, const std::string& library
     return 128 + ftlab::InterruptSignal();
   }
   if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    std::fprintf(stderr, "ftlab: %s: the run crashed: signal %d (%s) in its own process, with law "
-                         "library '%s' loaded; nothing published\n",
-                 scenario_path.c_str(), sig, strsignal(sig), library.c_str());
+    std::fprintf(stderr, "ftlab: %s: %s; nothing published\n", scenario_path.c_str(),
+                 ftlab::ChildSignalled(status, library).c_str());
   } else {
     std::fprintf(stderr, "ftlab: %s: the run crashed: its process ended (exit %d) without a "
                          "result, with law library '%s' loaded; nothing published\n",

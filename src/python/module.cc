@@ -4,7 +4,6 @@
 // its calls only, so runs on several threads (ftlab.sweep) share the cores.
 #include "python/module.h"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -39,6 +38,7 @@
 #include "scenario/run_plan.h"
 #include "scenario/scenario.h"
 #include "sim/batch.h"
+#include "sim/isolation.h"
 #include "sim/runner.h"
 #include "sim/timeseries_log.h"
 
@@ -195,29 +195,12 @@ class PySession {
   bool done_ = false, finished_ = false;
 };
 
-void WriteAllTo(int fd, const char* data, size_t n) {
-  for (size_t at = 0; at < n;) {
-    const ssize_t k = write(fd, data + at, n - at);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) return;
-    at += static_cast<size_t>(k);
-  }
-}
-
 // A run whose law comes from a library runs in a child process, as the CLI runs it: a crash in
 // the law (SIGSEGV, SIGBUS, abort) is that run's "diverged" result with one line, not the end of
 // this Python process. The child sends its result (JSON) and its time series (raw doubles).
 PyResult RunIsolatedPy(const std::shared_ptr<Loaded>& loaded, const std::string& out,
                        const std::string& library) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw InputError(std::string("cannot isolate the run: ") + std::strerror(errno));
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw InputError(std::string("cannot isolate the run: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(fds[0]);
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(1);
+  const ChildProcess child = ForkChild("cannot isolate the run", [&](int fd) {
     nlohmann::json head;
     std::shared_ptr<TimeseriesTable> table;
     try {
@@ -242,30 +225,27 @@ PyResult RunIsolatedPy(const std::shared_ptr<Loaded>& loaded, const std::string&
     }
     const std::string h = head.dump();
     const uint64_t n = h.size();
-    WriteAllTo(fds[1], reinterpret_cast<const char*>(&n), sizeof(n));
-    WriteAllTo(fds[1], h.data(), h.size());
+    WriteAllTo(fd, reinterpret_cast<const char*>(&n), sizeof(n));
+    WriteAllTo(fd, h.data(), h.size());
     if (table) {
-      WriteAllTo(fds[1], reinterpret_cast<const char*>(table->values.data()),
+      WriteAllTo(fd, reinterpret_cast<const char*>(table->values.data()),
                  table->values.size() * sizeof(double));
     }
-    _exit(0);
-  }
-  close(fds[1]);
+    return 0;
+  });
+  const pid_t pid = child.pid;
   bool interrupted = false;
-  const std::string bytes = ReadFromChild(fds[0], [&] {
+  const std::string bytes = ReadFromChild(child.fd, [&] {
     interrupted = PyErr_CheckSignals() != 0;  // Ctrl-C: the child goes, KeyboardInterrupt is raised
     return !interrupted;
   });
-  close(fds[0]);
+  close(child.fd);
   if (interrupted) {
     kill(pid, SIGKILL);
-    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
-    }
+    WaitChild(pid);
     throw py::error_already_set();
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = WaitChild(pid);
   PyResult p;
   p.scenario_name = loaded->scenario.name;
   p.scenario_file = loaded->scenario.file;
@@ -277,9 +257,7 @@ PyResult RunIsolatedPy(const std::shared_ptr<Loaded>& loaded, const std::string&
     // No whole result: the law crashed the run's process.
     p.r.status = RunResult::Status::kDiverged;
     p.r.diagnostic = WIFSIGNALED(status)
-                         ? "the run crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
-                               strsignal(WTERMSIG(status)) + ") in its own process, with law library '" +
-                               library + "' loaded; nothing published"
+                         ? ChildSignalled(status, library) + "; nothing published"
                          : "the run's process ended (exit " + std::to_string(WEXITSTATUS(status)) +
                                ") without a result, with law library '" + library + "' loaded";
     return p;

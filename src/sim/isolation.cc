@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 
+#include "common/errors.h"
 #include "common/interrupt.h"
 #include "sim/batch.h"
 #include "sim/law_watchdog.h"
@@ -100,16 +101,53 @@ std::string LawLibraryOf(const Scenario& s) {
 
 bool UsesLawLibrary(const Scenario& s) { return !LawLibraryOf(s).empty(); }
 
-namespace {
-
-void WriteAll(int fd, const std::string& text) {
-  for (size_t at = 0; at < text.size();) {
-    const ssize_t n = write(fd, text.data() + at, text.size() - at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    at += static_cast<size_t>(n);
+void WriteAllTo(int fd, const char* data, size_t n) {
+  for (size_t at = 0; at < n;) {
+    const ssize_t k = write(fd, data + at, n - at);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return;
+    at += static_cast<size_t>(k);
   }
 }
+
+ChildProcess ForkChild(const std::string& what, const std::function<int(int fd)>& body) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw IoError(what + " (pipe): " + std::strerror(errno));
+  const pid_t parent = getpid();
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    const int err = errno;
+    close(fds[0]);
+    close(fds[1]);
+    throw IoError(what + " (fork): " + std::strerror(err));
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(1);  // the parent ended before the binding took hold
+    _exit(body(fds[1]));
+  }
+  close(fds[1]);
+  return {pid, fds[0]};
+}
+
+int WaitChild(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
+std::string ChildSignalled(int status, const std::string& library) {
+  return "the run crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
+         strsignal(WTERMSIG(status)) + ") in its own process, with law library '" + library +
+         "' loaded";
+}
+
+namespace {
+
+void WriteAll(int fd, const std::string& text) { WriteAllTo(fd, text.data(), text.size()); }
 
 }  // namespace
 
@@ -118,49 +156,37 @@ void WriteAll(int fd, const std::string& text) {
 // sends its result as JSON through a pipe; it dies with its parent (PR_SET_PDEATHSIG) and is
 // stopped when the parent is interrupted.
 int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::string* message) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) {
-    *message = std::string("cannot isolate the run (pipe): ") + std::strerror(errno);
-    return 2;
-  }
-  const pid_t parent = getpid();
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    *message = std::string("cannot isolate the run (fork): ") + std::strerror(errno);
-    return 2;
-  }
-  if (pid == 0) {
-    close(fds[0]);
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(1);
-    const int fd = fds[1];
-    SetLawWatchdogReport([fd](const std::string& line, int code) {
-      WriteAll(fd, nlohmann::json{{"exit_code", code}, {"message", line}}.dump());
+  ChildProcess child;
+  try {
+    child = ForkChild("cannot isolate the run", [&](int fd) {
+      SetLawWatchdogReport([fd](const std::string& line, int code) {
+        WriteAll(fd, nlohmann::json{{"exit_code", code}, {"message", line}}.dump());
+      });
+      nlohmann::json doc;
+      try {
+        RunOptions o;
+        o.write_outputs = false;
+        const RunResult r = RunScenario(s, plan, o);
+        doc = RunResultJson(r.ExitCode(), r.diagnostic, r);
+      } catch (const InputError& e) {
+        doc = {{"exit_code", 2}, {"message", e.what()}};
+      } catch (const Interrupted& e) {
+        doc = {{"exit_code", 128 + (InterruptSignal() ? InterruptSignal() : 2)}, {"message", e.what()}};
+      } catch (const std::exception& e) {
+        doc = {{"exit_code", 3}, {"message", std::string("internal error: ") + e.what()}};
+      } catch (...) {
+        doc = {{"exit_code", 3}, {"message", "the run threw an exception that is no std::exception"}};
+      }
+      WriteAll(fd, doc.dump());
+      return 0;
     });
-    nlohmann::json doc;
-    try {
-      RunOptions o;
-      o.write_outputs = false;
-      const RunResult r = RunScenario(s, plan, o);
-      doc = RunResultJson(r.ExitCode(), r.diagnostic, r);
-    } catch (const InputError& e) {
-      doc = {{"exit_code", 2}, {"message", e.what()}};
-    } catch (const Interrupted& e) {
-      doc = {{"exit_code", 128 + (InterruptSignal() ? InterruptSignal() : 2)}, {"message", e.what()}};
-    } catch (const std::exception& e) {
-      doc = {{"exit_code", 3}, {"message", std::string("internal error: ") + e.what()}};
-    } catch (...) {
-      doc = {{"exit_code", 3}, {"message", "the run threw an exception that is no std::exception"}};
-    }
-    WriteAll(fd, doc.dump());
-    _exit(0);
+  } catch (const IoError& e) {
+    *message = e.what();
+    return 2;
   }
-  close(fds[1]);
+  const pid_t pid = child.pid;
   int64_t term_sent_ms = -1, waited_ms = 0;
-  const std::string text = ReadFromChild(fds[0], [&] {
+  const std::string text = ReadFromChild(child.fd, [&] {
     waited_ms += 100;
     if (InterruptRequested()) {  // SIGTERM, then SIGKILL 2 s later; read on until it ends
       if (term_sent_ms < 0) {
@@ -172,10 +198,8 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
     }
     return true;
   });
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  close(child.fd);
+  const int status = WaitChild(pid);
   std::string library;
   for (const Phase& ph : s.phases) {
     if (ph.user_law && !ph.user_law->library.empty()) library = ph.user_law->library;
@@ -192,9 +216,8 @@ int RunIsolated(const Scenario& s, const RunPlan& plan, RunResult* out, std::str
     return 128 + (InterruptSignal() ? InterruptSignal() : 2);
   }
   if (WIFSIGNALED(status)) {
-    *message = "the run crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
-               strsignal(WTERMSIG(status)) + ") in its own process, with law library '" + library +
-               "' loaded; this variant has no results, the others are not affected";
+    *message = ChildSignalled(status, library) +
+               "; this variant has no results, the others are not affected";
   } else {
     *message = "the run's process ended (exit " + std::to_string(WEXITSTATUS(status)) +
                ") without a result, with law library '" + library + "' loaded";
