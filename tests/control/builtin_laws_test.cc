@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -26,6 +27,25 @@ TEST(BuiltInLaws, TheTaskLawsAreRegisteredForTheirTasks) {
   EXPECT_EQ(TaskLaws().Find("ft_pid")->tasks, std::vector<std::string>{"force_torque"});
   for (const char* task : {"joint_pd", "move", "hold", "force_torque"}) {
     EXPECT_NE(TaskLaws().Find(BuiltInLawFor(task)), nullptr) << task;
+  }
+}
+
+// ReadLawParams opens a group's map once, for its consecutive parameters: every law's groups
+// (force.*, torque.*) are declared together, and no name is declared twice.
+TEST(BuiltInLaws, EachGroupIsDeclaredInOneRunAndNoNameTwice) {
+  for (const std::string& name : TaskLaws().Names()) {
+    std::vector<std::string> closed, seen;
+    std::string open;
+    for (const LawParam& p : TaskLaws().Find(name)->params) {
+      EXPECT_EQ(std::count(seen.begin(), seen.end(), p.name), 0) << name << ": " << p.name;
+      seen.push_back(p.name);
+      const size_t dot = p.name.find('.');
+      const std::string g = dot == std::string::npos ? "" : p.name.substr(0, dot);
+      if (g == open) continue;
+      if (!open.empty()) closed.push_back(open);
+      if (!g.empty()) EXPECT_EQ(std::count(closed.begin(), closed.end(), g), 0) << name << ": " << g;
+      open = g;
+    }
   }
 }
 
