@@ -103,6 +103,7 @@ add_library(ftlab_lib STATIC
   src/sim/batch.cc
   src/sim/isolation.cc
   src/common/interrupt.cc
+  src/common/version.cc
   src/tune/tune.cc
   src/study/study.cc
   src/study/study_read.cc
@@ -143,8 +144,7 @@ add_executable(ftlab src/app/main.cc src/app/cli_util.cc src/app/run_command.cc
                src/app/study_command.cc src/app/tune_command.cc)
 target_include_directories(ftlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab PRIVATE ftlab_commands CLI11::CLI11)
-target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                         FTLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(ftlab PRIVATE FTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(ftlab PRIVATE -Wall -Wextra)
 
 # The declarations behind the manual's reference (scripts/make_reference.py).

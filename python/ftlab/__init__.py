@@ -39,6 +39,7 @@ __all__ = [
 ]
 
 law_api_version = _ftlab.law_api_version
+__version__ = _ftlab.__version__  # the CLI's `ftlab --version`, from CMake's project VERSION
 _python_laws = set()  # names registered by register_law (ftlab.sweep forks processes then)
 
 

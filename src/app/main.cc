@@ -12,6 +12,7 @@
 #include "app/cli.h"
 #include "common/allocator.h"
 #include "common/interrupt.h"
+#include "common/version.h"
 #include "io/input_file.h"
 #include "model/mujoco_errors.h"
 #include "scenario/scenario.h"
@@ -61,7 +62,7 @@ int Main(int argc, char** argv) {
   ftlab::InstallMujocoHandlers();
   CLI::App app{"ftlab: robot force-torque testbed on MuJoCo"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ftlab " FTLAB_VERSION);
+  app.set_version_flag("--version", std::string("ftlab ") + ftlab::Version());
   ftlab::cli::Shared shared;
   const std::vector<ftlab::cli::Command> commands = {
       ftlab::cli::AddRunCommand(app, shared),      ftlab::cli::AddRenderCommand(app, shared),

@@ -25,6 +25,7 @@
 #include "commands/render_command.h"
 #include "commands/sweep_command.h"
 #include "common/interrupt.h"
+#include "common/version.h"
 #include "control/law_registry.h"
 #include "ik/ik_json.h"
 #include "ik/ik_solver.h"
@@ -495,4 +496,5 @@ PYBIND11_MODULE(_ftlab, m) {
   BindCommands(m);
   BindCommandLayer(m);
   m.attr("law_api_version") = kLawApiVersion;
+  m.attr("__version__") = Version();
 }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/interrupt.h"
+#include "common/version.h"
 #include "common/progress.h"
 #include "ik/ik_json.h"
 #include "io/atomic_file.h"
@@ -225,7 +226,7 @@ nlohmann::json RunManifestInfo(const std::string& name, const std::string& file,
           {"scenario", name},
           {"scenario_file", file},
           {"scenario_sha256", Sha256File(staging + "/scenario.yaml")},
-          {"ftlab_version", FTLAB_VERSION}};
+          {"ftlab_version", Version()}};
 }
 
 RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& options) {

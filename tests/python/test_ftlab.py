@@ -334,3 +334,14 @@ def test_render_of_a_python_law_run(tmp_path):
         data = f.read()
     assert listed["video.mp4"]["size"] == len(data)
     assert listed["video.mp4"]["sha256"] == hashlib.sha256(data).hexdigest()
+
+
+def test_the_version_is_the_clis_and_every_run_states_it(tmp_path):
+    # One version: the CLI's --version, Python's ftlab.__version__, a run's manifest.
+    out = cli("--version").stdout.strip()
+    assert out == "ftlab " + ftlab.__version__, out
+    assert ftlab.__version__.count(".") == 2 and all(p.isdigit() for p in ftlab.__version__.split("."))
+    cli("run", os.path.join(SRC, "scenarios", "hold.yaml"), "--set", "duration=0.05", "--set",
+        "loads=[]", "--out", str(tmp_path / "run"), check=False)
+    with open(tmp_path / "run" / "manifest.json") as f:
+        assert json.load(f)["ftlab_version"] == ftlab.__version__

@@ -1,0 +1,7 @@
+#include "common/version.h"
+
+namespace ftlab {
+
+const char* Version() { return FTLAB_VERSION; }
+
+}  // namespace ftlab
