@@ -255,4 +255,14 @@ const LawRegistry& TaskLaws() {
   return *r;
 }
 
+const std::string& BuiltInLawFor(const std::string& task) {
+  for (const std::string& name : TaskLaws().Names()) {
+    const LawFactory* f = TaskLaws().Find(name);
+    for (const std::string& t : f->tasks) {
+      if (t == task) return f->name;
+    }
+  }
+  throw std::logic_error("no task law serves the task '" + task + "'");
+}
+
 }  // namespace ftlab

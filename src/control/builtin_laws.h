@@ -30,4 +30,9 @@ LawParams DefaultParams(const LawFactory& factory);
 /// The task laws (joint_pd, joint_pid, ft_pid), one registry for the process.
 const LawRegistry& TaskLaws();
 
+/// The name of the task law serving `task` ("joint_pd" -> "joint_pd", "move" / "hold" ->
+/// "joint_pid", "force_torque" -> "ft_pid", from the factories' own `tasks`): the scenario's
+/// default for `law:`. Throws std::logic_error for a task no task law serves.
+const std::string& BuiltInLawFor(const std::string& task);
+
 }  // namespace ftlab

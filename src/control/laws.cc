@@ -122,8 +122,5 @@ LawOutput ForceTorquePidLaw::Update(const LawInput& in) {
   return out;
 }
 
-const std::string& BuiltInLawFor(const std::string& task) {
-  return task == "joint_pd" ? kJointPd : task == "force_torque" ? kFtPid : kJointPid;
-}
 
 }  // namespace ftlab

@@ -130,8 +130,5 @@ class ForceTorquePidLaw : public ControlLaw {
   ft_pid::PathFollowing path_;
 };
 
-/// The built-in law of a task ("joint_pd" -> "joint_pd", "move" / "hold" -> "joint_pid",
-/// "force_torque" -> "ft_pid"): the scenario's default for `law:`.
-const std::string& BuiltInLawFor(const std::string& task);
 
 }  // namespace ftlab

@@ -1,4 +1,5 @@
 // The built-in control laws against hand-derived commands.
+#include "control/builtin_laws.h"
 #include "control/laws.h"
 
 #include <gtest/gtest.h>
