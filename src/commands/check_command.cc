@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "commands/text.h"
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/progress.h"
@@ -37,16 +38,6 @@ std::string XmlEscape(const std::string& text) {
     }
   }
   return out;
-}
-
-// printf into a string.
-template <typename... A>
-std::string Format(const char* format, A... args) {
-  const int n = std::snprintf(nullptr, 0, format, args...);
-  std::string s(static_cast<size_t>(std::max(n, 0)) + 1, '\0');
-  std::snprintf(s.data(), s.size(), format, args...);
-  s.pop_back();
-  return s;
 }
 
 // The stored baseline of `scenario` at `file` (null if there is none). Throws IoError.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "commands/text.h"
 #include "render/renderer.h"
 
 namespace ftlab {
@@ -26,10 +27,8 @@ bool RenderCommandOptions::IsValid(std::string* why) const {
 }
 
 std::string RenderCommandResult::BriefReport() const {
-  char line[128];
-  std::snprintf(line, sizeof line, " (%.0f fps end to end)\n",
+  return Format("rendered %ld frames to %s (%.0f fps end to end)\n", stats.frames, written.c_str(),
                 stats.frames / std::max(stats.total_s, 1e-9));
-  return "rendered " + std::to_string(stats.frames) + " frames to " + written + line;
 }
 
 RenderCommandResult RunRenderCommand(

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 
 #include "commands/check_command.h"
 #include "commands/plot_script.h"
+#include "commands/text.h"
 #include "common/errors.h"
 #include "io/run_folder.h"
 #include "render/renderer.h"
@@ -15,16 +15,6 @@
 
 namespace ftlab {
 namespace {
-
-std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Format(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
 
 // The metrics that apply, times at the controller-sample resolution they have.
 std::string MetricLines(const Scenario& s, const RunResult& r) {

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands/plot_script.h"
+#include "commands/text.h"
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/progress.h"
@@ -21,9 +22,7 @@ namespace {
 long ShardVariants(const Study& st, const Shard& shard) {
   long mine = 0;
   for (const auto& op : st.operations) {
-    const size_t n = SweepSize(op.axes);
-    if (n > static_cast<size_t>(shard.k - 1))
-      mine += static_cast<long>((n - shard.k + shard.n) / shard.n);
+    mine += ShardSize(SweepSize(op.axes), shard);
   }
   return mine;
 }
@@ -80,26 +79,20 @@ int StudyCommandResult::ExitCode() const {
 }
 
 std::string StudyCommandResult::BriefReport() const {
-  char line[512];
   if (shard) {
-    std::snprintf(line, sizeof line,
-                  "results: %s/parts/*/%s (%zu of %zu variants; join the parts with ftlab study %s "
+    return Format("results: %s/parts/*/%s (%zu of %zu variants; join the parts with ftlab study %s "
                   "--merge %s)\n",
                   dir.c_str(), SweepPartName(*shard).c_str(), variants, total, study.c_str(),
                   dir.c_str());
-    return line;
   }
   std::string out;
   for (size_t c = 0; c < outcomes.size(); ++c) {
-    std::snprintf(line, sizeof line, "claim %zu %s: %zu of %zu variants meet every goal (", c + 1,
+    out += Format("claim %zu %s: %zu of %zu variants meet every goal (%s)\n", c + 1,
                   outcomes[c].holds() ? "holds" : "does NOT hold", outcomes[c].passing,
-                  outcomes[c].variants);
-    out += line + claims[c] + ")\n";
+                  outcomes[c].variants, claims[c].c_str());
   }
-  std::snprintf(line, sizeof line,
-                "results: %s/{report.md,study.csv%s} (%zu variants, %zu failed to run)\n",
-                dir.c_str(), figures ? ",figures/" : "", variants, failed);
-  return out + line;
+  return out + Format("results: %s/{report.md,study.csv%s} (%zu variants, %zu failed to run)\n",
+                      dir.c_str(), figures ? ",figures/" : "", variants, failed);
 }
 
 StudyCommandResult RunStudyCommand(

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "commands/text.h"
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/progress.h"
@@ -32,6 +33,7 @@ SweepCommandResult MergeParts(const SweepCommandOptions& o,
   r.scenario = t.scenario;
   r.total = r.rows.size();
   r.merged = true;
+  r.dir = o.merge_dir;
   if (!o.write_outputs) return r;
   r.written = o.merge_dir + "/sweep.csv";
   if (before_write) before_write(r);
@@ -77,10 +79,7 @@ std::string SweepCommandResult::RowsTable() const {
   for (const SweepRow& r : rows) {
     std::string label;
     for (size_t k = 0; k < axes.size(); ++k) label += axes[k].key + "=" + r.values[k] + " ";
-    char line[64];
-    std::snprintf(line, sizeof line, " exit %d ", r.exit_code);
-    if (label.size() < 50) label.resize(50, ' ');
-    out += label + line + r.message + "\n";
+    out += Format("%-50s exit %d %s\n", label.c_str(), r.exit_code, r.message.c_str());
   }
   return out;
 }
@@ -90,7 +89,6 @@ std::string SweepCommandResult::Summary() const {
   if (merged)
     return "results: " + written + " (" + std::to_string(rows.size()) + " variants, merged)\n";
   if (!sharded) return "results: " + written + " (" + std::to_string(rows.size()) + " variants)\n";
-  const std::string dir = written.substr(0, written.rfind('/'));
   return "results: " + written + " (" + std::to_string(rows.size()) + " of " +
          std::to_string(total) + " variants; join the parts with ftlab sweep --merge " + dir +
          ")\n";
@@ -108,7 +106,8 @@ SweepCommandResult RunSweepCommand(
   r.scenario = base.name;
   r.total = SweepSize(o.axes);
   r.sharded = o.shard.has_value();
-  const std::string dir = o.out_dir.empty() ? "runs/" + base.name + "_sweep" : o.out_dir;
+  r.dir = o.out_dir.empty() ? "runs/" + base.name + "_sweep" : o.out_dir;
+  const std::string& dir = r.dir;
   const std::string part = dir + "/" + SweepPartName(shard);
   // A whole sweep holds its folder; the shards of one sweep share theirs (each writes its own
   // part).
@@ -122,9 +121,7 @@ SweepCommandResult RunSweepCommand(
     ClaimOutputFile(part, MadeFile::kSweepPart, "sweep --shard");
   }
   {
-    const long mine = static_cast<long>(
-        r.total > static_cast<size_t>(shard.k - 1) ? (r.total - shard.k + shard.n) / shard.n : 0);
-    Progress bar("sweep", mine, stderr, progress && isatty(fileno(stderr)));
+    Progress bar("sweep", ShardSize(r.total, shard), stderr, progress && isatty(fileno(stderr)));
     r.rows = RunSweep(o.scenario, o.axes, o.sets, o.jobs, shard, &bar);
     bar.Done();
   }

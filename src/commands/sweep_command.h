@@ -31,6 +31,7 @@ struct SweepCommandResult {
   std::vector<SweepRow> rows;
   std::string scenario;  ///< the scenario's name
   size_t total = 0;      ///< variants of the whole sweep (all shards)
+  std::string dir;       ///< the sweep's folder (the merged one with merge_dir)
   std::string written;   ///< the table's file: DIR/sweep.csv or the part ("" if none)
   bool merged = false, sharded = false;
 

@@ -184,39 +184,25 @@ const std::vector<Binding<FtLawParams>>& FtPidBindings() {
 }  // namespace
 
 LawFactory JointPdLawFactory() {
-  LawFactory f;
-  f.name = "joint_pd";
-  f.meaning = "joint PD to a fixed target with gravity and Coriolis feed-forward";
-  f.tasks = {"joint_pd"};
-  f.params = Declare(JointPdBindings());
-  f.make = [](const LawParams& p, double) {
-    return std::make_unique<JointPdLaw>(JointPdGainsFrom(p));
-  };
-  return f;
+  return {"joint_pd", "joint PD to a fixed target with gravity and Coriolis feed-forward",
+          {"joint_pd"}, Declare(JointPdBindings()), [](const LawParams& p, double) {
+            return std::make_unique<JointPdLaw>(JointPdGainsFrom(p));
+          }};
 }
 
 LawFactory JointPidLawFactory() {
-  LawFactory f;
-  f.name = "joint_pid";
-  f.meaning = "digital PID joint regulators with inverse-dynamics feed-forward (TDigital PID-RP)";
-  f.tasks = {"move", "hold"};
-  f.params = Declare(JointPidBindings());
-  f.make = [](const LawParams& p, double dt) {
-    return std::make_unique<JointPidLaw>(PositionGainsFrom(p), dt);
-  };
-  return f;
+  return {"joint_pid",
+          "digital PID joint regulators with inverse-dynamics feed-forward (TDigital PID-RP)",
+          {"move", "hold"}, Declare(JointPidBindings()), [](const LawParams& p, double dt) {
+            return std::make_unique<JointPidLaw>(PositionGainsFrom(p), dt);
+          }};
 }
 
 LawFactory FtPidLawFactory() {
-  LawFactory f;
-  f.name = "ft_pid";
-  f.meaning = "the seed's force-torque control: 3-D PIDs through J^T (Digital PID-F, PID-T)";
-  f.tasks = {"force_torque"};
-  f.params = Declare(FtPidBindings());
-  f.make = [](const LawParams& p, double dt) {
-    return std::make_unique<ForceTorquePidLaw>(FtLawParamsFrom(p, dt));
-  };
-  return f;
+  return {"ft_pid", "the seed's force-torque control: 3-D PIDs through J^T (Digital PID-F, PID-T)",
+          {"force_torque"}, Declare(FtPidBindings()), [](const LawParams& p, double dt) {
+            return std::make_unique<ForceTorquePidLaw>(FtLawParamsFrom(p, dt));
+          }};
 }
 
 JointPdGains JointPdGainsFrom(const LawParams& params) { return Bind(JointPdBindings(), params); }

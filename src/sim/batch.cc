@@ -213,6 +213,11 @@ std::string ShardProblem(const Shard& sh) {
          ": expected K/N with 1 <= K <= N <= " + std::to_string(kMaxShards) + " (e.g. 2/8)";
 }
 
+long ShardSize(size_t total, const Shard& sh) {
+  const size_t first = static_cast<size_t>(sh.k - 1);  // the indices first, first + N, ...
+  return total > first ? static_cast<long>((total - first + sh.n - 1) / sh.n) : 0;
+}
+
 size_t SweepSize(const std::vector<SweepAxis>& axes) {
   size_t n = 1;
   for (const auto& a : axes) n *= a.values.size();

@@ -85,6 +85,8 @@ constexpr int kMaxShards = 100000;  ///< the most slices a sweep is cut into
 Shard ParseShard(const std::string& spec);  ///< "K/N"; throws ScenarioError
 /// "" if 1 <= K <= N <= kMaxShards, else the one line saying what is expected.
 std::string ShardProblem(const Shard& shard);
+/// How many of `total` variants (indices 0 .. total - 1) shard K of N runs.
+long ShardSize(size_t total, const Shard& shard);
 
 /// The number of variants (product of the axes' lengths).
 size_t SweepSize(const std::vector<SweepAxis>& axes);

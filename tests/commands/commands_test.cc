@@ -254,6 +254,10 @@ TEST(SweepCommand, TheVariantsAreTheProductFirstAxisFastestAndAShardIsEveryNth) 
   o.shard = Shard{2, 4};
   const SweepCommandResult part = RunSweepCommand(o);
   ASSERT_EQ(part.rows.size(), 2u);
+  EXPECT_EQ(ShardSize(6, Shard{2, 4}), 2);  // the indices 1 and 5, counted by hand
+  EXPECT_EQ(ShardSize(6, Shard{4, 4}), 1);  // 3
+  EXPECT_EQ(ShardSize(6, Shard{7, 8}), 0);  // none: the 7th slice starts past the last
+  EXPECT_EQ(ShardSize(0, Shard{1, 1}), 0);
   EXPECT_EQ(part.rows[0].index, 1u);
   EXPECT_EQ(part.rows[1].index, 5u);
   EXPECT_EQ(part.total, 6u);

@@ -127,7 +127,8 @@ TEST(RunMetrics, AForcePhaseThatNeverTouchesFailsNamingTheClosestApproach) {
   EXPECT_TRUE(m.Result(std::nullopt, std::nullopt)["force_settling_time_s"].is_null());
 }
 
-TEST(RunMetrics, JointErrorsOnlyWhereThereIsAJointReference) {
+// Four samples of 1 ms: a hold (samples 0, 1), then a force phase (2, 3).
+RunMetricsSetup HoldThenForceSetup() {
   RunMetricsSetup s;
   s.ts = kTs;
   s.n_samples = 4;
@@ -138,6 +139,11 @@ TEST(RunMetrics, JointErrorsOnlyWhereThereIsAJointReference) {
   ft.kind = TaskKind::kForceTorque;
   ft.k_start = 2;
   s.phases = {hold, ft};
+  return s;
+}
+
+TEST(RunMetrics, JointErrorsOnlyWhereThereIsAJointReference) {
+  const RunMetricsSetup s = HoldThenForceSetup();
   RunMetrics m(s);
   for (long k = 0; k < 4; ++k) {
     Sample x;
@@ -167,16 +173,7 @@ TEST(RunMetrics, APartSeesItsForceSamplesAndItsSlots) {
     void Put(nlohmann::json* out) const override { (*out)["recorder_samples"] = ks.size(); }
     std::vector<std::string> Failures() const override { return {"recorder failed"}; }
   };
-  RunMetricsSetup s;
-  s.ts = kTs;
-  s.n_samples = 4;
-  s.duration = 0.004;
-  RunMetricsSetup::PhaseInfo hold;
-  hold.kind = TaskKind::kHold;
-  RunMetricsSetup::PhaseInfo ft;
-  ft.kind = TaskKind::kForceTorque;
-  ft.k_start = 2;
-  s.phases = {hold, ft};
+  const RunMetricsSetup s = HoldThenForceSetup();
   RunMetrics m(s);
   auto rec = std::make_unique<Recorder>();
   const Recorder* r = rec.get();
