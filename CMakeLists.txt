@@ -63,7 +63,8 @@ target_include_directories(ftlab_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ftlab_math PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ftlab_math PRIVATE -Wall -Wextra)
 
-# The operations' parts: one folder each under src/ops/ (ops/registry.cc lists them).
+# The phase kinds and the operations' parts: one folder each under src/ops/ (ops/registry.cc
+# lists them).
 file(GLOB FTLAB_OPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/ops/*/*.cc)
 
 # Everything that touches MuJoCo, files or scenarios.
@@ -78,10 +79,11 @@ add_library(ftlab_lib STATIC
   src/schema/overrides.cc
   src/schema/key_spec.cc
   src/ops/registry.cc
+  src/ops/phase_kind.cc
+  src/ops/targets.cc
   ${FTLAB_OPS_SOURCES}
   src/scenario/scenario_keys.cc
   src/scenario/scenario.cc
-  src/scenario/read_pose.cc
   src/scenario/read_phase.cc
   src/scenario/read_plant.cc
   src/scenario/run_plan.cc

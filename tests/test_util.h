@@ -12,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "control/control_law.h"
 #include "model/arm_model.h"
+#include "model/arm_state.h"
 
 namespace ftlab::test {
 
@@ -29,6 +33,24 @@ inline ArmNames ShippedArm(bool with_ft_sensor = true) {
     n.torque_sensor = "ft_torque";
   }
   return n;
+}
+
+/// An arm state for a task's tests: joints q at rest, the tool turned 0.3 rad about y_B.
+inline ArmState TaskState(const Vec6& q = Vec6::Zero()) {
+  ArmState st;
+  st.q = q;
+  st.qd.setZero();
+  st.R_BT = Eigen::AngleAxisd(0.3, Vec3::UnitY()).toRotationMatrix();
+  return st;
+}
+
+/// A law input at controller sample k of period ts (t = k ts).
+inline LawInput SampleAt(long k, double ts) {
+  LawInput in;
+  in.k = k;
+  in.t = k * ts;
+  in.dt = ts;
+  return in;
 }
 
 /// A fresh folder under the build tree, private to the running test (ctest runs tests in parallel

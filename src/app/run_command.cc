@@ -72,7 +72,7 @@ int RunInOwnProcess(const std::string& scenario_path, const std::string& library
   const pid_t pid = child.pid;
   const int status = WaitPassingSignals(pid);
   unsigned char sent = 0;
-  const bool said = read(child.fd, &sent, 1) == 1;
+  const bool said = ::read(child.fd, &sent, 1) == 1;
   close(child.fd);
   if (said && WIFEXITED(status) && WEXITSTATUS(status) == sent) return sent;
   ftlab::RemoveStagingOf(out_dir, pid);

@@ -109,7 +109,7 @@ std::string ReadNow(const std::string& path, size_t max_bytes, const std::string
   std::string out;
   char buf[1 << 16];
   for (;;) {
-    const ssize_t n = read(f.fd, buf, sizeof(buf));
+    const ssize_t n = ::read(f.fd, buf, sizeof(buf));
     if (n > 0) {
       out.append(buf, static_cast<size_t>(n));
       if (out.size() > max_bytes) {

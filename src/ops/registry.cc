@@ -4,12 +4,27 @@
 
 #include "metrics/metric_names.h"
 #include "metrics/run_metrics.h"
+#include "ops/force_torque/force_torque.h"
+#include "ops/hold/hold.h"
+#include "ops/joint_pd/joint_pd.h"
 #include "ops/lift_off/lift_off.h"
 #include "ops/motion/motion.h"
+#include "ops/move/move.h"
+#include "ops/phase_kind.h"
 #include "ops/screw/screw.h"
 
 namespace ftlab::ops {
 namespace {
+
+// The phase kinds: one line per kind, in the order of the `controller:` choices.
+std::vector<const PhaseKind*> ListedKinds() {
+  return {
+      &JointPdKind(),
+      &MoveKind(),
+      &HoldKind(),
+      &ForceTorqueKind(),
+  };
+}
 
 // The registration list: one line per part, in the order of their calls, columns and metrics.
 std::vector<const ForcePart*> Listed() {
@@ -21,6 +36,24 @@ std::vector<const ForcePart*> Listed() {
 }
 
 }  // namespace
+
+const std::vector<const PhaseKind*>& PhaseKinds() {
+  static const std::vector<const PhaseKind*> kKinds = ListedKinds();
+  return kKinds;
+}
+
+const PhaseKind* FindPhaseKind(const std::string& name) {
+  for (const PhaseKind* k : PhaseKinds()) {
+    if (k->Name() == name) return k;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> PhaseKindNames() {
+  std::vector<std::string> names;
+  for (const PhaseKind* k : PhaseKinds()) names.push_back(k->Name());
+  return names;
+}
 
 const std::vector<RegisteredPart>& ForceParts() {
   static const std::vector<RegisteredPart> kParts = [] {

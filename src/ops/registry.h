@@ -1,5 +1,6 @@
-// The list of operations' parts (ops/registry.cc: one line each) and what derives from it: each
-// part's record slots, the record's columns, the metrics beside the core's, the accumulators.
+// The lists of phase kinds and of operations' parts (ops/registry.cc: one line each) and what
+// derives from them: the `controller:` choices, each part's record slots, the record's columns,
+// the metrics beside the core's, the accumulators.
 #pragma once
 
 #include <string>
@@ -13,6 +14,17 @@ class RunMetrics;
 }
 
 namespace ftlab::ops {
+
+class PhaseKind;
+
+/// Every phase kind, in registration order (the `controller:` choices keep it).
+const std::vector<const PhaseKind*>& PhaseKinds();
+
+/// The kind named `name` (a `controller:`), or null.
+const PhaseKind* FindPhaseKind(const std::string& name);
+
+/// The kinds' names, in registration order.
+std::vector<std::string> PhaseKindNames();
 
 /// A registered part and the first of its record slots in Sample::parts.
 struct RegisteredPart {

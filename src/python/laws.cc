@@ -28,6 +28,7 @@
 #include "io/run_folder.h"
 #include "model/arm_model.h"
 #include "model/mujoco_errors.h"
+#include "ops/registry.h"
 #include "orientation/orientation_json.h"
 #include "orientation/rotation.h"
 #include "render/replay.h"
@@ -111,9 +112,10 @@ void RegisterPythonLaw(const std::string& name, py::object make,
                        const std::string& meaning) {
   if (name.empty()) throw InputError("register_law: the name is empty");
   for (const std::string& t : tasks) {
-    if (t != "force_torque" && t != "move" && t != "hold" && t != "joint_pd") {
-      throw InputError("register_law: task '" + t +
-                       "' is none of force_torque, move, hold, joint_pd");
+    if (!ops::FindPhaseKind(t)) {
+      std::string kinds;
+      for (const std::string& k : ops::PhaseKindNames()) kinds += (kinds.empty() ? "" : ", ") + k;
+      throw InputError("register_law: task '" + t + "' is none of " + kinds);
     }
   }
   if (!PyCallable_Check(make.ptr())) throw InputError("register_law: make is not callable");

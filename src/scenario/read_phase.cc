@@ -1,5 +1,5 @@
-// The phases of a scenario: each controller's keys, force-torque setpoints, gains, motion,
-// the operations' parts (ops/) and approach, and a users' law.
+// The phases of a scenario: every phase's keys and its law (a users' law from a library, too);
+// each kind reads its own keys (ops/<kind>/).
 #include "scenario/readers.h"
 
 #include <algorithm>
@@ -16,103 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 
 }  // namespace
-
-// Every parameter `law` declares, read from `m` by its type and range into *out: a
-// `group.key` from the map `group` (optional, as the map itself). One reader for ftlab's own
-// laws (their gains) and users' laws (their law.params).
-void ReadLawParams(MapReader& m, const LawFactory& law, LawParams* out) {
-  std::optional<MapReader> group;
-  std::string group_name;
-  for (const LawParam& p : law.params) {
-    const size_t dot = p.name.find('.');
-    const std::string g = dot == std::string::npos ? "" : p.name.substr(0, dot);
-    const std::string key = dot == std::string::npos ? p.name : p.name.substr(dot + 1);
-    if (g != group_name) {
-      if (group) group->Done();
-      group.reset();
-      group_name = g;
-      if (!g.empty()) group.emplace(m.Map(g, true));
-    }
-    MapReader& r = group ? *group : m;
-    const Range range{p.min, p.max, p.min_open, false};
-    switch (p.type) {
-      case LawParam::Type::kNumber: (*out)[p.name] = r.Number(key, p.def, range); break;
-      case LawParam::Type::kFlag: (*out)[p.name] = r.Bool(key, p.def != 0.0) ? 1.0 : 0.0; break;
-      case LawParam::Type::kJoints: {
-        const Eigen::VectorXd v = r.Vector(key, 6, Eigen::VectorXd::Constant(6, p.def), range);
-        for (int i = 0; i < 6; ++i) (*out)[JointParamName(p.name, i)] = v[i];
-        break;
-      }
-    }
-  }
-  if (group) group->Done();
-}
-
-// The task law's parameters from the phase's `gains:` map.
-LawParams TaskGains(MapReader& r, const std::string& task) {
-  LawParams g;
-  MapReader m = r.Map("gains", true);
-  ReadLawParams(m, *TaskLaws().Find(BuiltInLawFor(task)), &g);
-  m.Done();
-  return g;
-}
-
-MovePhase ReadMove(MapReader& r) {
-  MovePhase p;
-  p.path = r.String("path", "cartesian", {"cartesian", "joint"}) == "joint" ? MovePhase::Path::kJoint
-                                                                             : MovePhase::Path::kCartesian;
-  p.profile = Profile::ParseKind(r.String("profile", "quintic", {"quintic", "trapezoidal"}));
-  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
-  if (r.Has("target_pose")) {
-    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
-    MapReader pose = r.Map("target_pose");
-    p.target_pose = ReadPose(pose);
-  } else if (!p.target_q) {
-    r.Fail("target_pose", "missing; a move needs target_pose or target_q / target_q_deg");
-  }
-  p.approach_distance = r.Number("approach_distance", 0.0, Range::Closed(0.0, 1.0));
-  if (p.approach_distance > 0 && !p.target_pose) {
-    r.Fail("approach_distance", "needs a target_pose (the approach axis is the pose's a axis)");
-  }
-  {
-    MapReader l = r.Map("limits", true);
-    MoveLimits& m = p.limits;
-    m.linear_velocity = l.Number("linear_velocity", m.linear_velocity, Range::Positive());
-    m.linear_acceleration = l.Number("linear_acceleration", m.linear_acceleration, Range::Positive());
-    m.angular_velocity = l.Number("angular_velocity", m.angular_velocity, Range::Positive());
-    m.angular_acceleration = l.Number("angular_acceleration", m.angular_acceleration, Range::Positive());
-    m.joint_velocity = l.Vector("joint_velocity", 6, Eigen::VectorXd(m.joint_velocity), Range::Positive());
-    m.joint_acceleration =
-        l.Vector("joint_acceleration", 6, Eigen::VectorXd(m.joint_acceleration), Range::Positive());
-    l.Done();
-  }
-  p.gains = TaskGains(r, "move");
-  return p;
-}
-
-ForceTorquePhase ReadForceTorque(MapReader& r) {
-  ForceTorquePhase p;
-  p.force = ReadSetpoint(r, "force");
-  p.torque = ReadSetpoint(r, "torque");
-  p.computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
-  p.gains = TaskGains(r, "force_torque");
-  for (const ops::RegisteredPart& part : ops::ForceParts()) {
-    if (r.Has(part.part->Key().name)) p.parts.push_back({&part, part.part->Read(r, p.Core())});
-  }
-  if (r.Has("approach")) {
-    MapReader a = r.Map("approach");
-    p.approach = true;
-    p.approach_speed = a.Number("speed", p.approach_speed, Range::Positive());
-    p.touch_threshold = a.Number("touch_threshold", p.touch_threshold, Range::Positive());
-    p.tare = a.Bool("tare", false);
-    p.regulate_after_touch = a.Has("regulate_after")
-                                 ? a.Number("regulate_after", std::nullopt, Range::NonNegative())
-                                 : -1.0;  // resolved with the reference time constant
-    a.Done();
-    if (p.force.magnitude <= 0) r.Fail("approach", "needs a force setpoint (it moves along it)");
-  }
-  return p;
-}
 
 // law: {name, library, params: {...}}: a users' law from a library, for the phase's task, with
 // every declared parameter read as a number in its range.
@@ -168,22 +71,10 @@ void ReadUserLaw(MapReader& l, const std::string& scenario_dir, Phase* ph) {
                        "' phase");
   }
   MapReader p = l.Map("params", true);
-  ReadLawParams(p, *law.factory, &ph->law_params);
+  ops::ReadLawParams(p, *law.factory, &ph->law_params);
   p.Done();
   l.Done();
   ph->user_law = std::make_shared<const UserLaw>(std::move(law));
-}
-
-JointPdPhase ReadJointPd(MapReader& r) {
-  JointPdPhase p;
-  p.target_q = ReadAngles6(r, "target_q", std::nullopt, false);
-  if (r.Has("target_pose")) {
-    if (p.target_q) r.Fail("target_pose", "give either a joint target or a pose target, not both");
-    MapReader pose = r.Map("target_pose");
-    p.target_pose = ReadPose(pose);
-  }
-  ReadLawParams(r, *TaskLaws().Find("joint_pd"), &p.gains);  // the phase's own kp, kd
-  return p;
 }
 
 // Entry k of `phases:` (`last`: the final one), starting at *t_phase (advanced by its
@@ -192,9 +83,9 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
                 double* t_phase, YAML::Node& resolved) {
   Phase ph;
   ph.name = r.String("name", "phase" + std::to_string(k));
-  ph.controller =
-      r.String("controller", std::nullopt, {"joint_pd", "move", "hold", "force_torque"});
-  r.SetVariant(ph.controller);  // the task's keys
+  ph.controller = r.String("controller", std::nullopt, ops::PhaseKindNames());
+  ph.kind = ops::FindPhaseKind(ph.controller);
+  r.SetVariant(ph.controller);  // the kind's keys
   // The control law of the task: its built-in law (control/laws.h), or a users' law from a
   // library with typed parameters (control/law_registry.h).
   const std::string& law = BuiltInLawFor(ph.controller);
@@ -236,15 +127,12 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
                              " s");
     }
   }
-  if (ph.controller == "joint_pd") ph.spec = ReadJointPd(r);
-  if (ph.controller == "move") ph.spec = ReadMove(r);
-  if (ph.controller == "hold") ph.spec = HoldPhase{TaskGains(r, "hold")};
-  if (ph.controller == "force_torque") ph.spec = ReadForceTorque(r);
+  ph.spec = ph.kind->Read(r);
   if (ph.user_law) {
     ph.law_factory = ph.user_law->factory;
   } else if (ph.law == law) {  // the task's law with the phase's gains
     ph.law_factory = TaskLaws().Find(law);
-    std::visit([&](const auto& spec) { ph.law_params = spec.gains; }, ph.spec);
+    ph.law_params = ph.spec->Gains();
   }
   r.Done();
   return ph;

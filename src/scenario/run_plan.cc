@@ -9,50 +9,17 @@
 namespace ftlab {
 namespace {
 
-// Plans a move phase: target (solved by IK from the previous target), optional approach pose,
-// and the sampled program at the controller period. Failures are bad input naming the key.
-std::shared_ptr<const JointProgram> PlanMove(const Scenario& s, IkSolver& solver,
-                                             const std::string& key, const Vec6& q_start,
-                                             const MovePhase* mv) {
-  auto program = std::make_shared<JointProgram>();
-  auto plan_to = [&](const Vec6& q0, const Vec3& p, const Mat3& R, const std::string& what) {
-    JointProgram seg;
-    std::string error;
-    if (mv->path == MovePhase::Path::kCartesian) {
-      if (!PlanCartesianMove(solver, q0, p, R, mv->profile, mv->limits, s.controller_period, &seg,
-                             &error)) {
-        throw ScenarioError(mv->target_pose ? mv->target_pose->where + ": " + key + ": " + what +
-                                                  ": " + error
-                                            : s.file + ": " + key + ": " + error);
-      }
-    } else {
-      IkOptions o = mv->target_pose ? mv->target_pose->ik : IkOptions();
-      IkResult r = solver.Solve({p, R}, &q0, o);
-      if (!r.converged) {
-        throw ScenarioError(s.file + ": " + key + ": " + what + ": unreachable: " + r.message);
-      }
-      seg = PlanJointMove(solver, q0, r.q, mv->profile, mv->limits, s.controller_period);
-    }
-    program->Append(seg);
-  };
-  if (mv->target_pose) {
-    const PoseSpec& pose = *mv->target_pose;
-    // With an approach distance the move stops at the pre-contact approach pose, backed off
-    // along the pose's approach axis a; a following move to the same pose goes straight in.
-    const Vec3 goal = pose.position - mv->approach_distance * pose.R.col(2);
-    plan_to(q_start, goal, pose.R, mv->approach_distance > 0 ? "approach pose" : "target pose");
-  } else {
-    Vec3 p;
-    Mat3 R;
-    solver.Fk(*mv->target_q, &p, &R);
-    if (mv->path == MovePhase::Path::kJoint) {
-      program->Append(PlanJointMove(solver, q_start, *mv->target_q, mv->profile, mv->limits,
-                                    s.controller_period));
-    } else {
-      plan_to(q_start, p, R, "target");
-    }
-  }
-  return program;
+// What the phase kinds are given to plan phase k (`solve`: for pose targets).
+ops::PlanContext MakePlanContext(const Scenario& s, const ArmModel& arm, IkSolver& solver,
+                                 size_t k) {
+  ops::PlanContext ctx;
+  ctx.arm = &arm;
+  ctx.solver = &solver;
+  ctx.file = s.file;
+  ctx.key = "phases." + std::to_string(k);
+  ctx.controller_period = s.controller_period;
+  ctx.duration = s.phases.at(k).duration;
+  return ctx;
 }
 
 // The drive's reflected rotor inertia is the MJCF armature; they must agree.
@@ -112,16 +79,10 @@ void CheckInitialPenetration(const Scenario& s, const ArmModel& arm, const Vec6&
 
 }  // namespace
 
-namespace {
-
-}  // namespace
-
 std::vector<ProbePlan> ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k) {
   std::vector<ProbePlan> probes;
-  const auto* ft = std::get_if<ForceTorquePhase>(&s.phases.at(k).spec);
-  if (!ft) return probes;
   const mjModel* m = arm.model();
-  for (const ops::PartUse& use : ft->parts) {
+  for (const ops::PartUse& use : s.phases.at(k).spec->Parts()) {
     const ops::ForcePart& part = *use.registered->part;
     for (const ops::JointProbe& probe : part.Probes(*use.spec)) {
       const int j = mj_name2id(m, mjOBJ_JOINT, probe.joint.c_str());
@@ -140,10 +101,9 @@ std::vector<ProbePlan> ResolveProbes(const Scenario& s, const ArmModel& arm, siz
   return probes;
 }
 
-std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
-                                                  const Vec6& q_start) {
-  return PlanMove(s, solver, "phases." + std::to_string(k), q_start,
-                  &std::get<MovePhase>(s.phases.at(k).spec));
+std::shared_ptr<const JointProgram> ReplanPhase(const Scenario& s, const ArmModel& arm,
+                                                IkSolver& solver, size_t k, const Vec6& q_start) {
+  return s.phases.at(k).spec->Replan(MakePlanContext(s, arm, solver, k), q_start);
 }
 
 RunPlan PlanScenario(const Scenario& s) {
@@ -180,29 +140,16 @@ RunPlan PlanScenario(const Scenario& s) {
   plan.phases.resize(s.phases.size());
   const Vec6* previous = &plan.q0;
   for (size_t k = 0; k < s.phases.size(); ++k) {
-    const std::string key = "phases." + std::to_string(k);
+    ops::PlanContext ctx = MakePlanContext(s, arm, solver, k);
+    ctx.solve = solve;
     PhasePlan& pp = plan.phases[k];
-    if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec)) {
-      pp.target_q = pd->target_pose ? solve(*pd->target_pose, key + ".target_pose", previous)
-                                    : pd->target_q;
-      if (pp.target_q) previous = &*pp.target_q;
-    } else if (std::holds_alternative<HoldPhase>(s.phases[k].spec)) {
-      pp.q_hold = *previous;
-    } else if (const auto* mv = std::get_if<MovePhase>(&s.phases[k].spec)) {
-      pp.program = PlanMove(s, solver, key, *previous, mv);
+    pp = s.phases[k].spec->Plan(ctx, *previous);
+    pp.probes = ResolveProbes(s, arm, k);
+    // The next phase starts where this one's plan ends: its program's end, or its target.
+    if (pp.program) {
       previous = &pp.program->q.back();
-      if (s.phases[k].duration && pp.program->duration() > *s.phases[k].duration + 1e-9) {
-        throw ScenarioError(s.file + ": " + key + ".duration: the planned move takes " +
-                            std::to_string(pp.program->duration()) +
-                            " s within its limits; expected a phase at least that long");
-      }
-    } else if (const auto* ft = std::get_if<ForceTorquePhase>(&s.phases[k].spec)) {
-      pp.regulate_after_touch = ft->regulate_after_touch >= 0
-                                    ? ft->regulate_after_touch
-                                    : ft->force.ramp_time +
-                                          4 * FtLawParamsFrom(ft->gains, s.controller_period)
-                                                  .gains.response_time_constant;
-      pp.probes = ResolveProbes(s, arm, k);
+    } else if (pp.target_q) {
+      previous = &*pp.target_q;
     }
   }
   if (s.drives.dc_motor) CheckDrivesAgainstModel(s, arm);

@@ -23,23 +23,7 @@ struct IkReport {
   IkOptions options;
 };
 
-/// A joint a phase's part watches (ops::JointProbe), resolved in the model: its position and
-/// velocity go into record slots q_slot and qd_slot (of Sample::parts) each sample.
-struct ProbePlan {
-  int q_slot = 0, qd_slot = 0;
-  int qpos_adr = -1, dof_adr = -1;
-};
-
-/// What preparation resolved for one phase (only the fields of the phase's task are set).
-struct PhasePlan {
-  std::optional<Vec6> target_q;                 ///< joint_pd: rad (nullopt: hold the start q)
-  std::shared_ptr<const JointProgram> program;  ///< move: the planned program
-  Vec6 q_hold = Vec6::Zero();                   ///< hold: the previous phase's final target
-  double regulate_after_touch = 0.0;            ///< force_torque: s, resolved default
-  std::vector<ProbePlan> probes;                ///< force_torque: the joints its parts watch
-};
-
-/// The joints the parts of force phase `k` watch (none for another phase), resolved in `arm`'s
+/// The joints the parts of phase `k` watch (none for a phase without parts), resolved in `arm`'s
 /// model: each a hinge outside the arm, else ScenarioError naming the part's key.
 std::vector<ProbePlan> ResolveProbes(const Scenario& s, const ArmModel& arm, size_t k);
 
@@ -57,10 +41,11 @@ struct RunPlan {
 /// ScenarioError (an unreachable pose names its key and the best pose's errors).
 RunPlan PlanScenario(const Scenario& s);
 
-/// Plans move phase k from q_start, as PlanScenario does from the previous target. The run
-/// re-plans a move that follows a force phase this way at its start, from where the contact (the
-/// touch, the slip, a lift-off) left the arm. Throws ScenarioError naming the phase's key.
-std::shared_ptr<const JointProgram> PlanMovePhase(const Scenario& s, IkSolver& solver, size_t k,
-                                                  const Vec6& q_start);
+/// Plans phase k again from q_start (ops::PhaseSpec::Replan): the run does it at the start of a
+/// phase that follows one ending off its plan (a force phase: the touch, the slip, a lift-off
+/// left the arm elsewhere). A new program, or null (the plan stands); ScenarioError naming the
+/// phase's key if it cannot be planned.
+std::shared_ptr<const JointProgram> ReplanPhase(const Scenario& s, const ArmModel& arm,
+                                                IkSolver& solver, size_t k, const Vec6& q_start);
 
 }  // namespace ftlab

@@ -131,7 +131,7 @@ LoadEvent ReadLoad(MapReader& r, size_t k, const Scenario& s) {
   l.start = r.Number("start", std::nullopt, Range::Closed(0.0, s.duration));
   l.after_touch = r.String("relative_to", "run", {"run", "touch"}) == "touch";
   if (l.after_touch && std::none_of(s.phases.begin(), s.phases.end(), [](const Phase& ph) {
-        return ph.controller == "force_torque";
+        return ph.spec->Touches();
       })) {
     r.Fail("relative_to", "'touch' needs a force_torque phase (the touch it counts from); this "
                           "scenario has none, so the load would never act (use 'run')");

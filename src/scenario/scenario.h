@@ -3,105 +3,29 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "common/types.h"
-#include "control/joint_pd.h"
-#include "control/ft_feedback.h"
 #include "control/builtin_laws.h"
-#include "control/laws.h"
-#include "control/surface_normal.h"
-#include "control/position_regulator.h"
-#include "plan/path.h"
+#include "control/ft_feedback.h"
 #include "drives/dc_motor.h"
-#include "ik/ik_solver.h"
-#include "plan/program.h"
+#include "model/arm_model.h"
+#include "ops/phase_kind.h"
+#include "ops/registry.h"
+#include "ops/targets.h"
 #include "scenario/law_library.h"
 #include "scenario/render_spec.h"
 #include "schema/yaml_reader.h"
-#include "model/arm_model.h"
-#include "ops/registry.h"
 
 namespace ftlab {
-
-/// A TCP pose target in the base frame, in any orientation form, solved by the Ceres IK.
-struct PoseSpec {
-  Vec3 position = Vec3::Zero();  ///< m, TCP in the robot base frame B
-  Mat3 R = Mat3::Identity();     ///< TCP orientation in B
-  std::string form;              ///< the orientation form it was given in (e.g. "rpy")
-  IkOptions ik;                  ///< residual form follows `form` unless ik.residual is given
-  std::optional<Vec6> seed;      ///< IK seed (rad); default: the previous target / nominal pose
-  std::string where;             ///< file:line:col of the pose, for messages
-};
-
-/// Joint-space PD hold/track of a fixed target (phase controller "joint_pd").
-struct JointPdPhase {
-  std::optional<Vec6> target_q;      ///< rad; nullopt = the joint positions at the phase start
-  std::optional<PoseSpec> target_pose;  ///< solved into PhasePlan::target_q by PlanScenario
-  LawParams gains;  ///< the joint_pd law's parameters, kp / kd / bias_compensation (JointPdGainsFrom)
-};
-
-/// Position-controlled move along a planned program q_p(t) (the seed's M mode): digital PID
-/// joint regulators with inverse-dynamics feed-forward (phase controller "move").
-struct MovePhase {
-  enum class Path { kJoint, kCartesian };
-  Path path = Path::kCartesian;
-  Profile::Kind profile = Profile::Kind::kQuintic;
-  std::optional<Vec6> target_q;         ///< rad (or target_pose)
-  std::optional<PoseSpec> target_pose;
-  double approach_distance = 0.0;       ///< m: first to the pose backed off along -a, then in
-  MoveLimits limits;
-  LawParams gains;  ///< `gains:` of the joint_pid law (PositionGainsFrom)
-};
-
-/// A force or torque setpoint (eq. 11): magnitude along a unit direction, stepped or ramped
-/// from `initial` at the phase start (or at first touch) to `magnitude`.
-struct SetpointSpec {
-  double magnitude = 0.0;          ///< N or N*m
-  double initial = 0.0;            ///< N or N*m at the start (in contact); at touch: the measured
-  Vec3 direction = Vec3::UnitX();  ///< unit, in `frame`
-  enum class Frame { kBase, kTool, kWorld };
-  Frame frame = Frame::kBase;      ///< `direction`'s frame: base B, the TCP frame at the phase
-                                   ///< start, or the world W
-  double ramp_time = 0.0;          ///< s; 0 = step (a quintic ramp otherwise)
-};
-
-/// Closed-loop force-torque control through J^T (eqs. 11-15; controller "force_torque").
-struct ForceTorquePhase {
-  SetpointSpec force, torque;
-  bool computed_feedback = false;  ///< false: FT sensor; true: (J^T)^-1 Q_r from joint torques
-  LawParams gains;  ///< `gains:` of the ft_pid law: PIDs, reference model, damping (FtLawParamsFrom)
-  bool approach = false;            ///< start in free space: move along the force direction
-  double approach_speed = 0.01;     ///< m/s
-  double touch_threshold = 1.0;     ///< N: |F_r| at which contact is detected
-  /// Zero the feedback at the approach's first sample (in free space, as a real FT sensor is
-  /// tared before contact): the wrench it reads then is subtracted for the rest of the phase.
-  bool tare = false;
-  /// s after first touch before the PIDs start (the feed-forward alone handles the impact);
-  /// negative = ramp_time + 4 * response_time_constant.
-  double regulate_after_touch = -1.0;
-  /// The operations' parts the phase names (ops/registry.h: `motion:`, `screw:`, `lift_off:`),
-  /// in registration order.
-  std::vector<ops::PartUse> parts;
-
-  /// What the parts see of the phase.
-  ops::ForceCore Core() const {
-    return {force.magnitude, torque.magnitude, torque.ramp_time, force.ramp_time, force.direction};
-  }
-};
-
-/// Holds the last commanded joint target still while loads act (the seed's C mode; "hold").
-struct HoldPhase {
-  LawParams gains;  ///< `gains:` of the joint_pid law holding the previous phase's final target
-};
 
 /// One entry of `phases:`; phases run in order.
 struct Phase {
   std::string name;
-  std::string controller;           ///< the task: "joint_pd", "move", "hold", "force_torque"
+  std::string controller;           ///< the task's kind: "joint_pd", "move", "hold", "force_torque"
   std::string law;                  ///< the control law (`law:`; default by task, see laws.h)
   std::shared_ptr<const UserLaw> user_law;  ///< a users' law from a library (`law: {name, library}`)
   /// The law that runs the phase, the task's built-in one (TaskLaws) or user_law's: null only
@@ -110,7 +34,10 @@ struct Phase {
   LawParams law_params;             ///< its validated parameters (`law.params`, or the gains)
   double law_timeout_s = 5.0;       ///< `law.update_timeout_s`: a library law's call budget (s)
   std::optional<double> duration;   ///< s; nullopt only for the last phase (runs to the end)
-  std::variant<JointPdPhase, MovePhase, HoldPhase, ForceTorquePhase> spec;  ///< per controller
+  /// The task's kind (ops/registry.h) and its keys as read: every layer asks the spec what the
+  /// phase is (null only in a Phase made by hand for a law's tests).
+  const ops::PhaseKind* kind = nullptr;
+  std::shared_ptr<const ops::PhaseSpec> spec;
   double start = 0.0;               ///< s, from the phase durations
 };
 

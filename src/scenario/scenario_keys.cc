@@ -3,7 +3,9 @@
 #include "scenario/scenario_keys.h"
 
 #include "control/builtin_laws.h"
+#include "ops/phase_kind.h"
 #include "ops/registry.h"
+#include "ops/targets.h"
 
 namespace ftlab {
 namespace {
@@ -13,112 +15,8 @@ using T = KeyType;
 KeySpec K(std::string name, T type, std::string unit, std::string meaning) {
   return DeclareKey(std::move(name), type, std::move(unit), std::move(meaning));
 }
-// A key in radians that also takes `name_deg` in degrees.
 KeySpec Angles(std::string name, std::string meaning) {
-  return KeySpec{std::move(name), T::kNumbers, "rad", std::move(meaning), true, ""};
-}
-
-// The keys of a law's parameters in `group` ("" for its plain ones; "force" for force.kp, ...),
-// from the law's own declarations (control/builtin_laws.h); a group is one map key, with its
-// meaning from `groups`.
-std::vector<KeySpec> LawKeys(const LawFactory& law, const std::string& group,
-                             const std::map<std::string, std::string>& groups = {}) {
-  std::vector<KeySpec> out;
-  std::string last_group;
-  for (const LawParam& p : law.params) {
-    const size_t dot = p.name.find('.');
-    const std::string g = dot == std::string::npos ? "" : p.name.substr(0, dot);
-    if (!group.empty()) {
-      if (g == group) out.push_back(K(p.name.substr(dot + 1), T::kNumber, p.unit, p.meaning));
-      continue;
-    }
-    if (!g.empty()) {
-      if (g != last_group) out.push_back(K(g, T::kMap, "", groups.at(g)));
-      last_group = g;
-      continue;
-    }
-    const T type = p.type == LawParam::Type::kFlag     ? T::kBool
-                   : p.type == LawParam::Type::kJoints ? T::kNumbers
-                                                       : T::kNumber;
-    out.push_back(K(p.name, type, p.unit, p.meaning));
-  }
-  return out;
-}
-
-// {form, values, degrees, extrinsic}: an orientation in any form.
-std::vector<KeySpec> OrientationKeys() {
-  return {
-      K("form", T::kString, "",
-        "the form: `rpy`, `oa`, `axis-angle`, `quat`, `matrix`, `rotvec`, `euler-zyz`, "
-        "`cardan-xyz`, ... (the 6 Euler and 6 Cardan sequences)"),
-      K("values", T::kNumbers, "", "the form's values (angles in rad unless `degrees`)"),
-      K("degrees", T::kBool, "", "angles in degrees"),
-      K("extrinsic", T::kBool, "", "euler-/cardan- sequences about fixed axes"),
-  };
-}
-
-// A pose target at `at` ("initial.pose", "phases[].target_pose").
-void AddPose(std::vector<SectionSpec>* s, const std::string& at) {
-  s->push_back(
-      {at,
-       "",
-       "a TCP pose, solved by the IK when the scenario is prepared",
-       {K("position", T::kNumbers, "m",
-          "the TCP in the base frame (3); an unreachable pose is bad input naming its key (exit "
-          "2), and the IK's outcome goes to metrics.json under `ik`"),
-        K("orientation", T::kMap, "", "the TCP's orientation in any form"),
-        K("ik", T::kMap, "", "the IK's options"),
-        Angles("seed", "IK seed (6): picks the arm's branch (elbow, wrist flip)")
-            .Default("the previous target (or q0); for `initial.pose` the nominal pose")}});
-  s->push_back({at + ".orientation", "", "the pose's orientation", OrientationKeys()});
-  s->push_back(
-      {at + ".ik",
-       "",
-       "options of the bounded least-squares IK",
-       {K("residual", T::kString, "",
-          "the orientation residual: `oa` (6), `axis-angle`, `rpy`, `rotvec`")
-            .Default("follows the form"),
-        K("mode", T::kString, "", "`analytic` derivatives or `jacobian-free` (numeric)"),
-        K("position_tolerance", T::kNumber, "m", "converged below this position error"),
-        K("orientation_tolerance", T::kNumber, "rad", "converged below this rotation angle"),
-        K("max_restarts", T::kInteger, "",
-          "seeded restarts: results are deterministic unless the time budget runs out"),
-        K("time_budget_s", T::kNumber, "s", "wall-time budget of the solve")}});
-}
-
-// A force or torque setpoint at `at` ("phases[].force").
-void AddSetpoint(std::vector<SectionSpec>* s, const std::string& at, const std::string& unit) {
-  s->push_back(
-      {at,
-       "",
-       "a setpoint vector (F_p or T_p, the seed's eq. 11)",
-       {K("magnitude", T::kNumber, unit, "its modulus: F_p or T_p (the seed's eq. 11)"),
-        K("initial", T::kNumber, unit,
-          "the setpoint at the phase start: in-contact steps go from initial to magnitude"),
-        K("direction", T::kAny, "",
-          "a vector `[x, y, z]` (normalised); an axis of an orientation `{form, values, "
-          "degrees, extrinsic, axis: n | o | a}`, e.g. Fig. 4's `{form: rpy, degrees: true, "
-          "values: [0, 85, 0], axis: a}`; or a direction on a cone `{form: cone, normal, "
-          "reference, inclination, azimuth}` (below)")
-            .Default("[1, 0, 0]"),
-        K("frame", T::kString, "", "`base`, `world`, or `tool` (the TCP frame at the phase start)"),
-        K("ramp_time", T::kNumber, "s",
-          "quintic ramp from the start (or from the force measured at the touch), rounded to "
-          "whole controller samples: the program is exactly at its final value after "
-          "round(ramp_time/Ts) samples")}});
-  std::vector<KeySpec> axis = OrientationKeys();
-  axis.push_back(K("axis", T::kString, "", "which axis of the orientation: `n`, `o` or `a`"));
-  s->push_back({at + ".direction", "", "the direction as an axis of an orientation", axis});
-  s->push_back(
-      {at + ".direction",
-       "cone",
-       "the direction on a cone about a normal",
-       {K("form", T::kString, "", "`cone`"), K("normal", T::kNumbers, "", "the cone's axis (3)"),
-        K("reference", T::kNumbers, "",
-          "the zero of the azimuth: its part across the normal (3; not parallel to it)"),
-        K("inclination", T::kNumber, "deg", "angle from the normal, in [0, 180]"),
-        K("azimuth", T::kNumber, "deg",
-          "about the normal from the reference, +90° towards normal × reference")}});
+  return AnglesKey(std::move(name), std::move(meaning));
 }
 
 std::vector<KeySpec> PhaseCommonKeys() {
@@ -136,67 +34,9 @@ std::vector<KeySpec> PhaseCommonKeys() {
   };
 }
 
-std::vector<KeySpec> With(std::vector<KeySpec> keys, const std::vector<KeySpec>& more) {
-  keys.insert(keys.end(), more.begin(), more.end());
-  return keys;
-}
-
-// A phase and its keys per controller.
-std::vector<SectionSpec> PhaseKinds() {
-  std::vector<SectionSpec> s;
-  // joint_pd: default q at the phase start; move: one of them required.
-  const auto target = [](const std::string& def) {
-    return std::vector<KeySpec>{
-        Angles("target_q", "joint target (6)").Default(def),
-        K("target_pose", T::kMap, "", "a pose target, solved by the IK (instead of target_q)")
-            .Default(def),
-    };
-  };
-  s.push_back({"phases[]", "", "one phase: a task with its control law", PhaseCommonKeys()});
-  s.push_back({"phases[]", "joint_pd",
-               "joint-space PD, derivative on the measurement, output clamped to the motor limits",
-               With(With(PhaseCommonKeys(), target("q at the phase start")),
-                    LawKeys(JointPdLawFactory(), ""))});
-  s.push_back(
-      {"phases[]", "move", "position control along a program planned when the scenario is prepared",
-       With(
-           With(PhaseCommonKeys(), target("required: target_q or target_pose")),
-           {K("path", T::kString, "",
-              "`cartesian`: a straight TCP line with the orientation on the SO(3) geodesic, the IK "
-              "solved each controller sample (its branch kept); `joint`: joint-space "
-              "interpolation"),
-            K("profile", T::kString, "",
-              "`quintic` or `trapezoidal`: one s(t) for all coordinates, so every axis arrives "
-              "together"),
-            K("approach_distance", T::kNumber, "m",
-              "stop short of a pose target, backed off along its approach axis a (the pre-contact "
-              "approach pose); a following `move` to the same pose (a YAML anchor avoids repeating "
-              "it) goes straight in"),
-            K("limits", T::kMap, "", "the program's speed and acceleration limits"),
-            K("gains", T::kMap, "", "the joint regulators' gains")})});
-  s.push_back({"phases[]", "hold", "holds the previous phase's final joint target",
-               With(PhaseCommonKeys(), {K("gains", T::kMap, "", "the joint regulators' gains")})});
-  s.push_back(
-      {"phases[]", "force_torque", "the seed's force-torque control (eqs. 11-15)",
-       With(PhaseCommonKeys(),
-            {K("force", T::kMap, "", "the force setpoint F_p"),
-             K("torque", T::kMap, "", "the torque setpoint T_p"),
-             K("feedback", T::kString, "",
-               "`sensor` (the FT sensor) or `computed` ((J^T)⁻¹ Q_r from the drives' torques, the "
-               "seed's eq. 12)"),
-             K("gains", T::kMap, "", "the force-torque law's gains"),
-             K("approach", T::kMap, "",
-               "start in free space: move along the force direction until the touch, then ramp the "
-               "force from the measured value; a phase that never touches fails the run")})});
-  for (const ops::RegisteredPart& part : ops::ForceParts()) s.back().keys.push_back(part.part->Key());
-  return s;
-}
-
-// A phase's pose target, users' law and position control.
-std::vector<SectionSpec> PositionParts() {
-  std::vector<SectionSpec> s;
-  AddPose(&s, "phases[].target_pose");
-  s.push_back(
+// A users' law's keys inside a phase.
+std::vector<SectionSpec> LawSections() {
+  return {
       {"phases[].law",
        "",
        "a users' law from a library (or one the embedding program registered)",
@@ -207,80 +47,35 @@ std::vector<SectionSpec> PositionParts() {
             .Default("none: a law the embedding program registered (a Python law)"),
         K("params", T::kMap, "", "the law's declared parameters, each a number in its range"),
         K("update_timeout_s", T::kNumber, "s",
-          "one call of the law may take this long before the watchdog stops the run")}});
-  s.push_back(
-      {"phases[].law.params", "", "the law's parameters, as the law declares them", {}, true});
-  s.push_back({"phases[].limits",
-               "",
-               "limits of a planned move",
-               {K("linear_velocity", T::kNumber, "m/s", "TCP speed"),
-                K("linear_acceleration", T::kNumber, "m/s²", "TCP acceleration"),
-                K("angular_velocity", T::kNumber, "rad/s", "TCP angular speed"),
-                K("angular_acceleration", T::kNumber, "rad/s²", "TCP angular acceleration"),
-                K("joint_velocity", T::kNumbers, "rad/s",
-                  "per joint (6); programs are stretched until they hold"),
-                K("joint_acceleration", T::kNumbers, "rad/s²", "per joint (6)")}});
-  s.push_back({"phases[].gains", "", "joint position regulators: a triple real pole at −ω per joint",
-               LawKeys(JointPidLawFactory(), "")});
-  return s;
+          "one call of the law may take this long before the watchdog stops the run")}},
+      {"phases[].law.params", "", "the law's parameters, as the law declares them", {}, true},
+  };
 }
 
-// The force-torque law's gains and PIDs.
-std::vector<SectionSpec> ForceGains() {
-  std::vector<SectionSpec> s;
-  const LawFactory ft_pid = FtPidLawFactory();
-  const std::map<std::string, std::string> pids = {
-      {"force",
-       "the force PID `{kp, ki, kd, tf}`: the same on each axis (identical X/Y/Z dynamics), on "
-       "the reference-model error"},
-      {"torque",
-       "the torque PID `{kp, ki, kd, tf}`: the same on each axis, on the reference-model error"}};
-  s.push_back(
-      {"phases[].gains", "force_torque", "the force-torque law `ft_pid`", LawKeys(ft_pid, "", pids)});
-  for (const auto& [group, meaning] : pids) {
-    s.push_back({"phases[].gains." + group, "", "a digital PID (derivative filtered by tf)",
-                 LawKeys(ft_pid, group)});
-  }
-  return s;
-}
-
-// A force phase's setpoints, approach, motion, screwing and lift-off.
-std::vector<SectionSpec> ForceParts() {
-  std::vector<SectionSpec> s;
-  AddSetpoint(&s, "phases[].force", "N");
-  AddSetpoint(&s, "phases[].torque", "N·m");
-  s.push_back(
-      {"phases[].approach",
-       "",
-       "approach the surface from free space along the force direction",
-       {K("speed", T::kNumber, "m/s",
-          "the approach's speed along the force direction; the impact is about m_eff·v/τ_c (2 "
-          "mm/s ≈ 5 N at τ_c 5 ms)"),
-        K("touch_threshold", T::kNumber, "N", "the touch: |F_r| reaches this"),
-        K("tare", T::kBool, "",
-          "zero the feedback at the approach's first sample (in free space, as an FT sensor is "
-          "tared before contact): the wrench read then is subtracted for the rest of the phase, "
-          "so a payload error, a bias or a drift up to then no longer reads as a touch; "
-          "`feedback_error_sensor_N` still judges the untared sensor path"),
-        K("regulate_after", T::kNumber, "s",
-          "the PIDs start this long after the touch, in whole samples (the feed-forward alone "
-          "takes the impact); default the force ramp + 4 τ_d")
-            .Default("the force ramp + 4 τ_d")}});
-  return s;
-}
-
-// The maps inside a phase, after the phase itself.
+// A phase and its keys per kind, then the maps inside a phase: each kind's and each part's
+// (ops/registry.h) own sections, and the users' law's. A section two kinds share (a pose
+// target, the joint regulators' gains) is declared once, by the first.
 std::vector<SectionSpec> Phases() {
-  std::vector<SectionSpec> s = PhaseKinds();
-  for (auto part : {PositionParts, ForceGains, ForceParts}) {
-    for (SectionSpec& x : part()) s.push_back(std::move(x));
+  std::vector<SectionSpec> s;
+  s.push_back({"phases[]", "", "one phase: a task with its control law", PhaseCommonKeys()});
+  for (const ops::PhaseKind* kind : ops::PhaseKinds()) {
+    std::vector<KeySpec> keys = PhaseCommonKeys();
+    for (KeySpec& k : kind->Keys()) keys.push_back(std::move(k));
+    s.push_back({"phases[]", kind->Name(), kind->Meaning(), std::move(keys)});
   }
-  // The operations' parts (ops/registry.h) declare their own sections inside a phase.
-  for (const ops::RegisteredPart& part : ops::ForceParts()) {
-    for (SectionSpec& x : part.part->Sections()) {
-      x.path = "phases[]." + x.path;
-      s.push_back(std::move(x));
+  auto add = [&](SectionSpec x) {
+    x.path = "phases[]." + x.path;
+    for (const SectionSpec& y : s) {
+      if (y.path == x.path && y.variant == x.variant) return;
     }
+    s.push_back(std::move(x));
+  };
+  for (const ops::PhaseKind* kind : ops::PhaseKinds()) {
+    for (SectionSpec& x : kind->Sections()) add(std::move(x));
+  }
+  for (SectionSpec& x : LawSections()) s.push_back(std::move(x));
+  for (const ops::RegisteredPart& part : ops::ForceParts()) {
+    for (SectionSpec& x : part.part->Sections()) add(std::move(x));
   }
   return s;
 }
@@ -391,7 +186,7 @@ std::vector<SectionSpec> Rest() {
                {Angles("q", "initial joint positions (6)").Default("required, or `pose`"),
                 K("pose", T::kMap, "", "an initial TCP pose instead of q"),
                 K("qd", T::kNumbers, "rad/s", "initial joint velocities (6)")}});
-  AddPose(&s, "initial.pose");
+  AddPoseSections(&s, "initial.pose");
   s.push_back(
       {"loads[]",
        "",

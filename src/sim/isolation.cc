@@ -80,7 +80,7 @@ std::string ReadFromChild(int fd, const std::function<bool()>& on_idle) {
     pollfd p{fd, POLLIN, 0};
     const int ready = poll(&p, 1, 100);
     if (ready > 0) {
-      const ssize_t n = read(fd, buf, sizeof(buf));
+      const ssize_t n = ::read(fd, buf, sizeof(buf));
       if (n > 0) {
         text.append(buf, static_cast<size_t>(n));
         continue;

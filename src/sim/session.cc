@@ -24,18 +24,11 @@ void CopySensed(const ArmState& s, Record* r) {
   r->R_BT = s.R_BT;
 }
 
-// The run's final commanded TCP pose: the last move's end or the last joint_pd pose target.
+// The run's final commanded TCP pose: the last phase's goal that has one (a move's end, a
+// joint_pd's pose target).
 void FinalGoal(const Scenario& s, const RunPlan& plan, Sample* out) {
   for (size_t k = 0; k < s.phases.size(); ++k) {
-    if (std::holds_alternative<MovePhase>(s.phases[k].spec)) {
-      out->has_goal = true;
-      out->p_goal = plan.phases[k].program->p_BT.back();
-      out->R_goal = plan.phases[k].program->R_end;
-    } else if (const auto* pd = std::get_if<JointPdPhase>(&s.phases[k].spec); pd && pd->target_pose) {
-      out->has_goal = true;
-      out->p_goal = pd->target_pose->position;
-      out->R_goal = pd->target_pose->R;
-    }
+    if (s.phases[k].spec->Goal(plan.phases[k], &out->p_goal, &out->R_goal)) out->has_goal = true;
   }
 }
 
@@ -112,32 +105,7 @@ RunMetricsSetup MakeMetricsSetup(const Scenario& s, const RunPlan& plan) {
     RunMetricsSetup::PhaseInfo p;
     p.name = ph.name;
     p.k_start = std::lround(ph.start / s.controller_period);
-    if (const auto* pd = std::get_if<JointPdPhase>(&ph.spec)) {
-      p.kind = TaskKind::kJointPd;
-      p.moves = pd->target_q || pd->target_pose;
-    } else if (std::holds_alternative<MovePhase>(ph.spec)) {
-      p.kind = TaskKind::kMove;
-      p.moves = true;
-      p.q_program = &plan.phases[k].program->q;
-      p.p_program = &plan.phases[k].program->p_BT;
-      p.program_duration = plan.phases[k].program->duration();
-    } else if (std::holds_alternative<HoldPhase>(ph.spec)) {
-      p.kind = TaskKind::kHold;
-    } else {
-      const auto& ft = std::get<ForceTorquePhase>(ph.spec);
-      p.kind = TaskKind::kForceTorque;
-      p.moves = ft.approach;
-      p.from_free_space = ft.approach;
-      p.F_initial = ft.force.initial;
-      p.F_magnitude = ft.force.magnitude;
-      p.T_initial = ft.torque.initial;
-      p.T_magnitude = ft.torque.magnitude;
-      p.touch_threshold = ft.touch_threshold;
-      for (const ops::PartUse& use : ft.parts) {  // the first event of its parts
-        const std::optional<double> end = use.registered->part->StepWindowEnd(*use.spec);
-        if (end && !(p.step_ends_after <= *end)) p.step_ends_after = *end;
-      }
-    }
+    ph.spec->Describe(plan.phases[k], &p);
     m.phases.push_back(p);
   }
   for (const LoadEvent& l : s.loads) {
@@ -174,10 +142,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
   fb_ring_.assign(state_ring_.size(), FtFeedback{});
   ops::PartRunSetup parts;  // what the parts' metrics need of the run
-  for (const Phase& ph : s.phases) {
-    const auto* ft = std::get_if<ForceTorquePhase>(&ph.spec);
-    parts.phases.push_back(ft ? ft->Core() : ops::ForceCore{});
-  }
+  for (const Phase& ph : s.phases) parts.phases.push_back(ph.spec->Core());
   parts.n_samples = ScheduledSamples(s);
   ops::AddPartAccumulators(&metrics_, parts);
   AddObserver(&metrics_);
@@ -354,18 +319,19 @@ void RunSession::Delay() {
 
 bool RunSession::StartPhase(int k) {
   const Phase* prev = phase_ >= 0 ? &s_.phases[phase_] : nullptr;
-  const bool after_force = prev && std::holds_alternative<ForceTorquePhase>(prev->spec);
+  const bool off_plan = prev && prev->spec->EndsOffPlan();
   phase_ = k;
   const Phase& ph = s_.phases[k];
-  // The plan's move starts at the previous target; after a force phase the arm is elsewhere (the
-  // touch's place, the slip, a lift-off), so the move is planned again from the joints seen.
+  // The plan's program starts at the previous target; after a force phase the arm is elsewhere
+  // (the touch's place, the slip, a lift-off), so a program is planned again from the joints
+  // seen.
   std::shared_ptr<const JointProgram> program;
-  if (after_force && std::holds_alternative<MovePhase>(ph.spec)) {
+  if (off_plan) {
     if (!replanner_) replanner_ = std::make_unique<IkSolver>(arm_);
     const std::string phase = "phases." + std::to_string(k) + " '" + ph.name + "': the move ";
     const double t = k_ * s_.controller_period;
     try {
-      program = PlanMovePhase(s_, *replanner_, static_cast<size_t>(k), seen_->q);
+      program = ReplanPhase(s_, arm_, *replanner_, static_cast<size_t>(k), seen_->q);
     } catch (const std::exception& e) {
       Stop(RunStatus::kDiverged,
            phase + "cannot be planned from where the force phase left the arm: " +
@@ -373,7 +339,7 @@ bool RunSession::StartPhase(int k) {
            t);
       return false;
     }
-    if (ph.duration && program->duration() > *ph.duration + 1e-9) {
+    if (program && ph.duration && program->duration() > *ph.duration + 1e-9) {
       char took[200];
       std::snprintf(took, sizeof(took),
                     "planned from where the force phase left the arm takes %.6f s within its "
@@ -382,10 +348,13 @@ bool RunSession::StartPhase(int k) {
       Stop(RunStatus::kDiverged, phase + took, t);
       return false;
     }
+  }
+  if (program) {
     replanned_.push_back(program);
     metrics_.ReplanMove(k, &program->q, &program->p_BT, program->duration());
   }
-  task_ = MakeTask(s_, plan_, k, after_force, program);
+  task_ = MakeTask(s_, plan_, k, off_plan, program);
+  computed_feedback_ = ph.spec->ComputedFeedback();
   in_.q = seen_->q;
   in_.R_BT = seen_->R_BT;
   task_->Start(*seen_, &in_);
@@ -410,7 +379,6 @@ bool RunSession::StartPhase(int k) {
 }
 
 void RunSession::Regulate() {
-  const auto* ft = std::get_if<ForceTorquePhase>(&s_.phases[phase_].spec);
   const ArmState& seen = *seen_;
   const FtFeedback& fb = *seen_fb_;
   CopySensed(seen, &in_);
@@ -418,7 +386,7 @@ void RunSession::Regulate() {
   in_.bias = seen.bias;
   in_.J = fb.J;
   in_.twist = fb.twist;
-  in_.feedback = ft && ft->computed_feedback ? fb.computed : fb.sensor;
+  in_.feedback = computed_feedback_ ? fb.computed : fb.sensor;
   // Program: the task's setpoints (the motion fields only a force task with motion sets).
   task_status_.R_ref.setConstant(kNaN);
   task_status_.parts = ops::IdleRecord();

@@ -138,6 +138,7 @@ class RunSession {
   Vec6 tau_applied_ = Vec6::Zero();
   // The arm joints' dry friction (frictionloss) forces of the last step, when any joint has one.
   bool joint_friction_ = false;
+  bool computed_feedback_ = false;  // the phase's law takes the computed wrench, not the sensor's
   Vec6 friction_ = Vec6::Zero();
   ContactReading contact_;  // of the last physics step (read after it, before the next mj_step1)
   double t_touch_ = std::numeric_limits<double>::quiet_NaN();

@@ -253,12 +253,13 @@ std::vector<std::string> TuneKeys(const std::string& file, const std::vector<std
       continue;
     }
     if (ph.user_law) continue;  // its own parameters, not ftlab's gains
+    // The phases that run ftlab's joint_pid (move, hold) or ft_pid (force_torque) law.
     if (loop == TuneLoop::kPosition) {
-      if (std::holds_alternative<MovePhase>(ph.spec) || std::holds_alternative<HoldPhase>(ph.spec)) {
+      if (ph.law_factory == TaskLaws().Find("joint_pid")) {
         keys.push_back(base + "bandwidth");
         if (!v0) v0 = PositionGainsFrom(ph.law_params).bandwidth;
       }
-    } else if (std::holds_alternative<ForceTorquePhase>(ph.spec)) {
+    } else if (ph.law_factory == TaskLaws().Find("ft_pid")) {
       const FtLawParams law = FtLawParamsFrom(ph.law_params, s.controller_period);
       const PidGains& g = loop == TuneLoop::kForce ? law.gains.force : law.gains.torque;
       keys.push_back(base + (loop == TuneLoop::kForce ? "force.ki" : "torque.ki"));

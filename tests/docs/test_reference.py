@@ -49,8 +49,8 @@ def read_keys(paths):
 
 
 def part_sources():
-    """The operations' parts' sources (src/ops/<part>/*.cc): each reads its own keys and declares
-    its own metrics."""
+    """The phase kinds' and the operations' parts' sources (src/ops/<kind or part>/*.cc): each reads
+    its own keys, and a part declares its own metrics."""
     ops = os.path.join(SRC, "src", "ops")
     return sorted(os.path.join("src", "ops", d, f) for d in os.listdir(ops)
                   if os.path.isdir(os.path.join(ops, d))
@@ -73,9 +73,9 @@ def test_the_reference_is_what_the_code_gives_now():
 
 
 def test_every_key_a_scenario_reader_reads_is_in_the_reference():
-    code = read_keys(["src/scenario/scenario.cc", "src/scenario/read_pose.cc",
+    code = read_keys(["src/scenario/scenario.cc", "src/ops/targets.cc",
                       "src/scenario/read_phase.cc", "src/scenario/read_plant.cc",
-                          "src/control/builtin_laws.cc"] + part_sources())
+                      "src/control/builtin_laws.cc"] + part_sources())
     # The degrees twins are read as key + "_deg".
     code |= {k + "_deg" for k in ("q", "target_q", "seed")}
     documented = documented_keys(page("scenario.md"))

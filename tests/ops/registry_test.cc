@@ -4,20 +4,36 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
 
+#include "control/builtin_laws.h"
 #include "metrics/metric_names.h"
+#include "ops/force_torque/force_torque.h"
+#include "ops/move/move.h"
+#include "ops/phase_kind.h"
+#include "scenario/scenario.h"
 #include "scenario/scenario_keys.h"
 #include "sim/timeseries_log.h"
 #include "test_util.h"
 
 namespace ftlab::ops {
 namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
 
 TEST(Registry, EveryScalarMetricOfTheStoredBaselinesIsKnown) {
   // The baselines hold what metrics.json wrote when they were made (nested entries flattened:
@@ -78,6 +94,61 @@ TEST(Registry, SlotsColumnsAndTheSchemaFollowTheList) {
   const SectionSpec* sec = ScenarioSchema().Find("phases[].lift_off", "");
   ASSERT_NE(sec, nullptr);
   EXPECT_EQ(sec->Names(), (std::vector<std::string>{"after", "ramp_time", "speed", "distance"}));
+}
+
+// The phase kinds: the `controller:` choices in registration order, each kind's keys in its
+// variant of phases[] after every phase's, its law a task law serving it, and a section two kinds
+// share declared once.
+TEST(Registry, PhaseKindsGiveTheControllersTheirKeysAndLaws) {
+  EXPECT_EQ(PhaseKindNames(),
+            (std::vector<std::string>{"joint_pd", "move", "hold", "force_torque"}));
+  EXPECT_EQ(FindPhaseKind("polish"), nullptr);
+  const std::vector<std::string> common = {"name", "controller", "law", "duration"};
+  for (const PhaseKind* kind : PhaseKinds()) {
+    EXPECT_EQ(FindPhaseKind(kind->Name()), kind);
+    const SectionSpec* sec = ScenarioSchema().Find("phases[]", kind->Name());
+    ASSERT_NE(sec, nullptr) << kind->Name();
+    EXPECT_EQ(sec->variant, kind->Name());
+    ASSERT_GE(sec->keys.size(), common.size() + kind->Keys().size());
+    for (size_t i = 0; i < common.size(); ++i) EXPECT_EQ(sec->keys[i].name, common[i]);
+    for (const KeySpec& k : kind->Keys()) EXPECT_TRUE(sec->Declares(k.name)) << k.name;
+    const LawFactory* law = TaskLaws().Find(BuiltInLawFor(kind->Name()));
+    ASSERT_NE(law, nullptr) << kind->Name();
+    EXPECT_NE(std::find(law->tasks.begin(), law->tasks.end(), kind->Name()), law->tasks.end());
+  }
+  EXPECT_TRUE(ScenarioSchema().Find("phases[]", "hold")->Declares("gains"));
+  EXPECT_FALSE(ScenarioSchema().Find("phases[]", "hold")->Declares("target_pose"));
+  int poses = 0;
+  for (const SectionSpec& s : ScenarioSchema().sections) poses += s.path == "phases[].target_pose";
+  EXPECT_EQ(poses, 1);  // joint_pd's and move's, once
+}
+
+// A scenario's phases as their kinds read them: each spec is its kind's type, and what the run
+// asks of it follows the kind (a force phase ends off its plan and touches; a hold does not).
+TEST(Registry, EachPhaseIsReadByItsKind) {
+  const Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_then_move.yaml"));
+  ASSERT_GE(s.phases.size(), 2u);
+  bool force = false, move = false;
+  for (const Phase& ph : s.phases) {
+    ASSERT_NE(ph.kind, nullptr);
+    EXPECT_EQ(ph.kind->Name(), ph.controller);
+    if (ph.controller == "force_torque") {
+      force = true;
+      EXPECT_NE(dynamic_cast<const ForceTorqueSpec*>(ph.spec.get()), nullptr);
+      EXPECT_TRUE(ph.spec->EndsOffPlan() && ph.spec->Touches());
+    } else if (ph.controller == "move") {
+      move = true;
+      EXPECT_NE(dynamic_cast<const MoveSpec*>(ph.spec.get()), nullptr);
+      EXPECT_FALSE(ph.spec->EndsOffPlan() || ph.spec->Touches() || ph.spec->ComputedFeedback());
+      EXPECT_TRUE(ph.spec->Parts().empty());
+    }
+  }
+  EXPECT_TRUE(force && move);
+  EXPECT_NE(ErrorOf([] {
+              LoadScenario(test::SourcePath("scenarios/hold.yaml"),
+                           {"phases.0.controller=polish"});
+            }).find("expected one of 'joint_pd' 'move' 'hold' 'force_torque'"),
+            std::string::npos);
 }
 
 }  // namespace

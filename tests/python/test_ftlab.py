@@ -171,6 +171,8 @@ def test_register_law_refuses_bad_definitions():
         ftlab.register_law("x", 42, tasks=["hold"], params=[])
     with pytest.raises(ftlab.InputError):
         ftlab.register_law("x", lambda p, dt: None, tasks=["polish"], params=[])
+    with pytest.raises(ftlab.InputError, match="none of joint_pd, move, hold, force_torque"):
+        ftlab.register_law("x", lambda p, dt: None, tasks=["hold", "polish"], params=[])
 
 
 # --- the step-wise session -------------------------------------------------------------------

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "ops/force_torque/force_torque.h"
+#include "ops/joint_pd/joint_pd.h"
 #include "orientation/rotation.h"
 #include "test_util.h"
 
@@ -67,7 +69,7 @@ TEST(Scenario, ValidFileWithDefaultsAndDegrees) {
   EXPECT_EQ(s.substeps, 2);
   EXPECT_NEAR(s.q0[1], -M_PI / 2, 1e-15);
   ASSERT_EQ(s.phases.size(), 1u);
-  const auto& pd = std::get<JointPdPhase>(s.phases[0].spec);
+  const auto& pd = ops::PhaseSpecAs<ops::JointPdSpec>(*s.phases[0].spec);
   EXPECT_EQ(JointPdGainsFrom(pd.gains).kp[3], 300.0);
   EXPECT_EQ(JointPdGainsFrom(pd.gains).kd[0], JointPdGains().kd[0]);  // default filled
   ASSERT_EQ(s.loads.size(), 1u);
@@ -156,7 +158,7 @@ TEST(Scenario, SetOverridesAnyValueAndIsNamedInErrors) {
   const Scenario s = LoadScenario(Write(BaseScenario()),
                                   {"duration=0.25", "phases.0.kd=[1,2,3,4,5,6]", "name=other"});
   EXPECT_EQ(s.duration, 0.25);
-  EXPECT_EQ(JointPdGainsFrom(std::get<JointPdPhase>(s.phases[0].spec).gains).kd[5], 6.0);
+  EXPECT_EQ(JointPdGainsFrom(ops::PhaseSpecAs<ops::JointPdSpec>(*s.phases[0].spec).gains).kd[5], 6.0);
   EXPECT_EQ(s.name, "other");
   const std::string err = ErrorOf(BaseScenario(), {"physics.timestp=0.002"});
   EXPECT_NE(err.find("--set physics.timestp=0.002: physics.timestp: unknown key; did you mean "
@@ -174,7 +176,7 @@ TEST(Scenario, ConeDirectionIsReadAndChecked) {
   const std::string key = "phases.0.force.direction=";
   const Scenario s = LoadScenario(fig4, {key + "{form: cone, normal: [1, 0, 0], reference: [0, 0, 1], "
                                                "inclination: 5}"});
-  const Vec3 d = std::get<ForceTorquePhase>(s.phases[0].spec).force.direction;
+  const Vec3 d = ops::PhaseSpecAs<ops::ForceTorqueSpec>(*s.phases[0].spec).force.direction;
   EXPECT_NEAR((d - RpyToMatrix(Vec3(0, 85 * M_PI / 180, 0)).col(2)).norm(), 0, 1e-15);
   auto error = [&](const std::string& dir) {
     try {

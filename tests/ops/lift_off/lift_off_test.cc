@@ -170,7 +170,7 @@ std::string LoadError(const std::string& file, const std::vector<std::string>& s
 TEST(LiftOff, KeysAreCheckedWhereAScenarioReadsThem) {
   const Scenario s =
       LoadScenario(test::SourcePath("scenarios/follow_line.yaml"), {"phases.0.lift_off={}"});
-  const auto& parts = std::get<ForceTorquePhase>(s.phases[0].spec).parts;
+  const auto& parts = s.phases[0].spec->Parts();
   ASSERT_EQ(parts.size(), 2u);  // the line's motion, then the lift-off (registration order)
   EXPECT_EQ(parts[0].registered->part->Key().name, "motion");
   EXPECT_EQ(parts[1].registered->part, &LiftOffPart());

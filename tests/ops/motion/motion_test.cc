@@ -13,7 +13,7 @@ namespace {
 
 // Phase k's motion as read.
 const MotionSpec& Motion(const Scenario& s, size_t k) {
-  for (const PartUse& use : std::get<ForceTorquePhase>(s.phases[k].spec).parts) {
+  for (const PartUse& use : s.phases[k].spec->Parts()) {
     if (use.registered->part == &MotionPart()) return SpecAs<MotionSpec>(*use.spec);
   }
   throw std::logic_error("phase without motion");
