@@ -1,5 +1,7 @@
 #include "ops/phase_kind.h"
 
+#include <stdexcept>
+
 #include "control/builtin_laws.h"
 
 namespace ftlab::ops {
@@ -67,10 +69,21 @@ void ReadLawParams(MapReader& m, const LawFactory& law, LawParams* out) {
   if (group) group->Done();
 }
 
-LawParams ReadTaskGains(MapReader& phase, const std::string& task) {
+std::string PhaseKind::Law() const { return BuiltInLawFor(Name()); }
+
+const LawFactory& KindLaw(const PhaseKind& kind) {
+  const LawFactory* law = TaskLaws().Find(kind.Law());
+  if (!law) {
+    throw std::logic_error("ftlab: phase kind '" + kind.Name() + "' runs law '" + kind.Law() +
+                           "', which is no task law (control/builtin_laws.h)");
+  }
+  return *law;
+}
+
+LawParams ReadTaskGains(MapReader& phase, const PhaseKind& kind) {
   LawParams g;
   MapReader m = phase.Map("gains", true);
-  ReadLawParams(m, *TaskLaws().Find(BuiltInLawFor(task)), &g);
+  ReadLawParams(m, KindLaw(kind), &g);
   m.Done();
   return g;
 }

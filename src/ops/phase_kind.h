@@ -114,6 +114,10 @@ class PhaseKind {
   virtual std::string Name() const = 0;
   /// What a phase of the kind does (the reference's words for its keys).
   virtual std::string Meaning() const = 0;
+  /// The name of its built-in law in TaskLaws() (control/builtin_laws.h), which runs a phase
+  /// without `law:` on the phase's gains: by default the task law that names the kind among its
+  /// `tasks` (a new kind may run an existing law by naming it here).
+  virtual std::string Law() const;
   /// Its keys of the phase's map, beside every phase's (name, controller, law, duration).
   virtual std::vector<KeySpec> Keys() const = 0;
   /// The sections of its maps, their paths relative to the phase ("target_pose").
@@ -138,8 +142,11 @@ std::vector<KeySpec> LawKeys(const LawFactory& law, const std::string& group,
 /// laws (their gains) and users' laws (their law.params).
 void ReadLawParams(MapReader& m, const LawFactory& law, LawParams* out);
 
-/// The parameters of `task`'s built-in law from the phase's `gains:` map.
-LawParams ReadTaskGains(MapReader& phase, const std::string& task);
+/// The kind's built-in law (PhaseKind::Law) in TaskLaws().
+const LawFactory& KindLaw(const PhaseKind& kind);
+
+/// The parameters of the kind's built-in law from the phase's `gains:` map.
+LawParams ReadTaskGains(MapReader& phase, const PhaseKind& kind);
 
 }  // namespace ops
 }  // namespace ftlab

@@ -88,7 +88,7 @@ Phase ReadPhase(MapReader& r, size_t k, bool last, const std::string& path, cons
   r.SetVariant(ph.controller);  // the kind's keys
   // The control law of the task: its built-in law (control/laws.h), or a users' law from a
   // library with typed parameters (control/law_registry.h).
-  const std::string& law = BuiltInLawFor(ph.controller);
+  const std::string law = ph.kind->Law();
   if (r.IsMap("law")) {
     MapReader l = r.Map("law");
     ReadUserLaw(l, fs::path(path).parent_path().string(), &ph);

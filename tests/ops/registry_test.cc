@@ -112,8 +112,11 @@ TEST(Registry, PhaseKindsGiveTheControllersTheirKeysAndLaws) {
     ASSERT_GE(sec->keys.size(), common.size() + kind->Keys().size());
     for (size_t i = 0; i < common.size(); ++i) EXPECT_EQ(sec->keys[i].name, common[i]);
     for (const KeySpec& k : kind->Keys()) EXPECT_TRUE(sec->Declares(k.name)) << k.name;
-    const LawFactory* law = TaskLaws().Find(BuiltInLawFor(kind->Name()));
+    // Each shipped kind runs the task law that names it (laws_test.cc: the names by hand).
+    const LawFactory* law = TaskLaws().Find(kind->Law());
     ASSERT_NE(law, nullptr) << kind->Name();
+    EXPECT_EQ(&KindLaw(*kind), law);
+    EXPECT_EQ(kind->Law(), BuiltInLawFor(kind->Name()));
     EXPECT_NE(std::find(law->tasks.begin(), law->tasks.end(), kind->Name()), law->tasks.end());
   }
   EXPECT_TRUE(ScenarioSchema().Find("phases[]", "hold")->Declares("gains"));

@@ -169,7 +169,7 @@ class ForceTorque : public PhaseKind {
 
 std::vector<SectionSpec> ForceTorque::Sections() const {
   std::vector<SectionSpec> s;
-  const LawFactory& ft_pid = *TaskLaws().Find(BuiltInLawFor(Name()));
+  const LawFactory& ft_pid = KindLaw(*this);
   const std::map<std::string, std::string> pids = {
       {"force",
        "the force PID `{kp, ki, kd, tf}`: the same on each axis (identical X/Y/Z dynamics), on "
@@ -209,7 +209,7 @@ std::shared_ptr<const PhaseSpec> ForceTorque::Read(MapReader& r) const {
   p->force = read::ReadSetpoint(r, "force");
   p->torque = read::ReadSetpoint(r, "torque");
   p->computed_feedback = r.String("feedback", "sensor", {"sensor", "computed"}) == "computed";
-  p->gains = ReadTaskGains(r, Name());
+  p->gains = ReadTaskGains(r, *this);
   for (const RegisteredPart& part : ForceParts()) {
     if (r.Has(part.part->Key().name)) p->parts.push_back({&part, part.part->Read(r, p->Core())});
   }

@@ -14,11 +14,11 @@ class Hold : public PhaseKind {
   }
   std::vector<SectionSpec> Sections() const override {
     return {{"gains", "", "joint position regulators: a triple real pole at −ω per joint",
-             LawKeys(*TaskLaws().Find("joint_pid"), "")}};
+             LawKeys(KindLaw(*this), "")}};
   }
   std::shared_ptr<const PhaseSpec> Read(MapReader& phase) const override {
     auto spec = std::make_shared<HoldSpec>();
-    spec->gains = ReadTaskGains(phase, Name());
+    spec->gains = ReadTaskGains(phase, *this);
     return spec;
   }
 };

@@ -13,7 +13,7 @@ class JointPd : public PhaseKind {
   }
   std::vector<KeySpec> Keys() const override {
     std::vector<KeySpec> keys = TargetKeys("q at the phase start");
-    for (KeySpec& k : LawKeys(JointPdLawFactory(), "")) keys.push_back(std::move(k));
+    for (KeySpec& k : LawKeys(KindLaw(*this), "")) keys.push_back(std::move(k));
     return keys;
   }
   std::vector<SectionSpec> Sections() const override {
@@ -24,7 +24,7 @@ class JointPd : public PhaseKind {
   std::shared_ptr<const PhaseSpec> Read(MapReader& r) const override {
     auto p = std::make_shared<JointPdSpec>();
     read::ReadTarget(r, &p->target_q, &p->target_pose);
-    ReadLawParams(r, *TaskLaws().Find(BuiltInLawFor(Name())), &p->gains);  // its own kp, kd
+    ReadLawParams(r, KindLaw(*this), &p->gains);  // its own kp, kd
     return p;
   }
 };

@@ -75,7 +75,7 @@ class Move : public PhaseKind {
                      "per joint (6); programs are stretched until they hold"),
           DeclareKey("joint_acceleration", T::kNumbers, "rad/s²", "per joint (6)")}});
     s.push_back({"gains", "", "joint position regulators: a triple real pole at −ω per joint",
-                 LawKeys(*TaskLaws().Find("joint_pid"), "")});
+                 LawKeys(KindLaw(*this), "")});
     return s;
   }
   std::shared_ptr<const PhaseSpec> Read(MapReader& r) const override {
@@ -93,7 +93,7 @@ class Move : public PhaseKind {
       r.Fail("approach_distance", "needs a target_pose (the approach axis is the pose's a axis)");
     }
     ReadLimits(r, &p->limits);
-    p->gains = ReadTaskGains(r, Name());
+    p->gains = ReadTaskGains(r, *this);
     return p;
   }
 
