@@ -89,6 +89,7 @@ add_library(ftlab_lib STATIC
   src/scenario/run_plan.cc
   src/scenario/law_library.cc
   src/model/mujoco_errors.cc
+  src/model/contact_probe.cc
   src/model/arm_model.cc
   src/model/arm_state.cc
   src/sim/session.cc
@@ -161,6 +162,8 @@ if(FTLAB_BUILD_BENCH)
   add_executable(ftlab_bench_ik bench/ik_bench.cc)
   target_include_directories(ftlab_bench_ik PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(ftlab_bench_ik PRIVATE ftlab_lib CLI11::CLI11 ${orocos_kdl_LIBRARIES})
+  add_executable(ftlab_bench_friction bench/friction_bench.cc)
+  target_link_libraries(ftlab_bench_friction PRIVATE ftlab_lib)
   add_executable(ftlab_bench_loop bench/loop_bench.cc)
   target_link_libraries(ftlab_bench_loop PRIVATE ftlab_lib)
   add_executable(ftlab_bench_sweep bench/sweep_bench.cc)

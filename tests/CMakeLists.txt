@@ -61,6 +61,7 @@ ftlab_add_test(lib_tests
   sim/timeseries_log_test.cc
   sim/contact_stage_test.cc
   model/mujoco_errors_test.cc
+  model/contact_probe_test.cc
   ik/ik_solver_test.cc
   plan/program_test.cc
   LIBS ftlab_lib)
