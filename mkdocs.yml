@@ -52,6 +52,7 @@ nav:
   - Contributing: contributing.md
   - Notes:
       - notes/index.md
+      - notes/coulomb-friction.md
       - notes/phase-kinds-as-units.md
       - notes/one-law-system-and-commands.md
       - notes/operations-as-parts.md

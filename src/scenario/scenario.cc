@@ -243,6 +243,14 @@ void ReadEnvironment(MapReader& top, Scenario* s) {
   }
   if (e.Has("friction")) s->friction = e.Number("friction", std::nullopt, Range::Closed(0, 10));
   if (e.Has("impratio")) s->impratio = e.Number("impratio", std::nullopt, Range{0.0, 1e3, true});
+  if (e.Has("condim")) s->condim = e.Integer("condim", std::nullopt, Range::Count(1, 6));
+  if (s->condim && *s->condim != 1 && *s->condim != 3 && *s->condim != 4 && *s->condim != 6) {
+    e.Fail("condim", "expected 1, 3, 4 or 6 (MuJoCo's contact dimensions), got " +
+                         std::to_string(*s->condim));
+  }
+  if (e.Has("noslip_iterations")) {
+    s->noslip_iterations = e.Integer("noslip_iterations", std::nullopt, Range::Count(0, 1000));
+  }
   e.Done();
 }
 

@@ -118,6 +118,13 @@ struct Scenario {
   std::optional<double> friction;  ///< sliding friction of every geom (`environment.friction`)
   std::optional<double> impratio;  ///< MuJoCo's frictional-to-normal impedance ratio (elliptic
                                    ///< cones; `environment.impratio`)
+  /// MuJoCo's noslip post-solve iterations (`environment.noslip_iterations`): they make the
+  /// friction Coulomb (stick without creep, slide at mu F_n) over a weak main-solve friction.
+  std::optional<int> noslip_iterations;
+  /// Contact dimensions of every geom (`environment.condim`): 3 is sliding friction only; 6 adds
+  /// torsional and rolling friction, which share the elliptic cone and which MuJoCo 2.2.2's
+  /// noslip leaves viscous.
+  std::optional<int> condim;
   std::string out_dir;          ///< default "runs/<name>"
   int log_decimation = 1;       ///< log every Nth controller sample
   std::vector<Bound> expect;

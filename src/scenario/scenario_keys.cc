@@ -210,6 +210,15 @@ std::vector<SectionSpec> Rest() {
             .Default("the MJCF's"),
         K("friction", T::kNumber, "", "sliding friction coefficient").Default("the MJCF's"),
         K("impratio", T::kNumber, "", "MuJoCo's frictional-to-normal impedance ratio")
+            .Default("the MJCF's"),
+        K("condim", T::kInteger, "",
+          "contact dimensions of every geom: 3 (sliding friction), 4 (and torsional), 6 (and "
+          "rolling); MuJoCo 2.2.2's noslip makes only condim 3 contacts Coulomb")
+            .Default("the MJCF's"),
+        K("noslip_iterations", T::kInteger, "",
+          "MuJoCo's noslip post-solve: with a small impratio (0.01) it makes the friction "
+          "Coulomb, sticking without creep below μF_n and sliding at μF_n with a steady normal "
+          "force (docs/notes/coulomb-friction.md)")
             .Default("the MJCF's")}});
   s.push_back({"outputs",
                "",

@@ -42,6 +42,10 @@ MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) 
     for (int e = 0; e < model->neq; ++e) model->eq_solref[2 * e] = *s.contact_time_constant;
   }
   if (s.impratio) model->opt.impratio = *s.impratio;
+  if (s.noslip_iterations) model->opt.noslip_iterations = *s.noslip_iterations;
+  if (s.condim) {  // MuJoCo takes the larger of a contact's two geoms: set every geom's
+    for (int g = 0; g < model->ngeom; ++g) model->geom_condim[g] = *s.condim;
+  }
   if (s.friction) {  // MuJoCo takes the larger of a contact's two geoms: set every geom's
     for (int g = 0; g < model->ngeom; ++g) model->geom_friction[3 * g] = *s.friction;
   }

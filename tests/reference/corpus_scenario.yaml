@@ -9,6 +9,10 @@ model:
   force_sensor: ft_force
   torque_sensor: ft_torque
 duration: 3
+environment:   # MuJoCo's Coulomb contact (docs/notes/coulomb-friction.md)
+  impratio: 0.01
+  noslip_iterations: 10
+  condim: 3
 initial:
   q: [0, -1.5707963, 1.5707963, -1.5707963, -1.5707963, 0]
 phases:

@@ -9,6 +9,7 @@
 
 #include "orientation/rotation.h"
 #include "sim/runner.h"
+#include "sim/session.h"
 #include "test_run_table.h"
 #include "test_util.h"
 
@@ -251,6 +252,38 @@ TEST(Screwing, AJointAtItsLimitFailsTheRunWithOneLine) {
   EXPECT_EQ(r.failures[0].rfind("joint 6 'wrist_3' reached its limit at t = ", 0), 0u) << r.failures[0];
   EXPECT_NE(r.failures[0].find("range [-6.28319, 6.28319]"), std::string::npos) << r.failures[0];
   EXPECT_EQ(r.failures[0].find('\n'), std::string::npos);
+}
+
+// environment.noslip_iterations and environment.condim reach the run's model (every geom's
+// condim; the MJCF's values without them), and their bad values are refused naming the key.
+TEST(ContactEnvironment, NoslipAndCondimGoToTheRunModel) {
+  const std::string file = test::SourcePath("scenarios/follow_line.yaml");
+  const ArmModel arm = ArmModel::Load(LoadScenario(file).model);
+  const MjModelPtr shipped = MakeRunModel(LoadScenario(file), arm, Vec6::Zero());
+  EXPECT_EQ(shipped->opt.noslip_iterations, 0);
+  const int tip = mj_name2id(shipped.get(), mjOBJ_GEOM, "tool_tip");
+  ASSERT_GE(tip, 0);
+  EXPECT_EQ(shipped->geom_condim[tip], 6);  // the MJCF's
+  const Scenario s = LoadScenario(
+      file, {"environment.noslip_iterations=10", "environment.condim=3"});
+  const MjModelPtr m = MakeRunModel(s, arm, Vec6::Zero());
+  EXPECT_EQ(m->opt.noslip_iterations, 10);
+  EXPECT_EQ(m->opt.impratio, 0.01);  // the scenario's own
+  for (int g = 0; g < m->ngeom; ++g) EXPECT_EQ(m->geom_condim[g], 3) << g;
+  auto error = [&](const std::string& set) {
+    try {
+      LoadScenario(file, {set});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("environment.condim=2").find("environment.condim: expected 1, 3, 4 or 6"),
+            std::string::npos);
+  EXPECT_NE(error("environment.noslip_iterations=-1").find("environment.noslip_iterations"),
+            std::string::npos);
+  EXPECT_NE(error("environment.noslip_iterations=2.5").find("environment.noslip_iterations"),
+            std::string::npos);
 }
 
 }  // namespace
