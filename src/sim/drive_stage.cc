@@ -29,6 +29,10 @@ void DriveStage::Preset(const Vec6& tau, mjData* d) {
     tau_act_[i] = std::clamp(tau[i], -arm_.torque_limit()[i], arm_.torque_limit()[i]);
     d->ctrl[arm_.actuator(i)] = tau_act_[i] / arm_.gear(i);
     drives_[i].Preset(tau_act_[i]);
+    if (dc_motor_) {  // the state at t = 0 is logged, so it counts in the peaks
+      current_peak_[i] = std::max(current_peak_[i], std::abs(drives_[i].current()));
+      voltage_peak_[i] = std::max(voltage_peak_[i], std::abs(drives_[i].voltage()));
+    }
   }
   tau_est_ = tau_act_;  // the preset is the command the drives hold
 }

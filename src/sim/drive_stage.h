@@ -29,7 +29,8 @@ class DriveStage {
   /// Motor currents (A) and voltages (V) now; NaN for ideal drives.
   Vec6 current() const;
   Vec6 voltage() const;
-  const Vec6& current_peak() const { return current_peak_; }  ///< over every physics step
+  /// |current| and |voltage| peaks over the preset and every physics step since.
+  const Vec6& current_peak() const { return current_peak_; }
   const Vec6& voltage_peak() const { return voltage_peak_; }
   bool dc_motor() const { return dc_motor_; }
 

@@ -9,7 +9,8 @@ docs/metrics.md and the metric reference, written again here in numpy.
 A metric is equal when both are null, or both are numbers within 1e-9 relative (+ a small
 absolute floor for values that are rounding noise around zero). Drive peaks (motor_*_peak_*)
 are taken over every physics step by definition and cannot come from a controller-rate log;
-they are the only metrics not recomputed.
+they are the only metrics not recomputed, but every logged sample's |current| and |voltage| is
+one of the states they are taken over, so they are checked to be at least the log's largest.
 """
 import json
 import math
@@ -500,7 +501,7 @@ def close(a, b):
 
 
 def check(run_dir):
-    _, _, reported = load(run_dir)
+    cols, _, reported = load(run_dir)
     mine = recompute(run_dir)
     bad, n = [], 0
     for name, value in reported.items():
@@ -511,6 +512,14 @@ def check(run_dir):
             bad.append(f"{name}: not recomputed")
         elif not close(mine[name], value):
             bad.append(f"{name}: metrics.json {value}, recomputed {mine[name]}")
+    for name, col in (("motor_current_peak_A", "i"), ("motor_voltage_peak_V", "u")):
+        peaks = reported.get(name)
+        if peaks is None:
+            continue
+        for j, peak in enumerate(peaks):
+            logged = float(np.nanmax(np.abs(cols[f"{col}{j + 1}"])))
+            if peak < logged * (1 - 1e-12):
+                bad.append(f"{name}[{j}]: {peak} below the logged {logged}")
     for b in bad:
         print(f"{run_dir}: MISMATCH {b}")
     print(f"{run_dir}: {n - len(bad)} of {n} metrics recomputed equal")
