@@ -2,7 +2,8 @@
 // face with 20 N, no arm), per contact setting: the creep at 0.9 mu F_n, the break-away ratio, and
 // while sliding at 0.5-10 cm/s the friction ratio F_t/F_n against mu, the normal force's spread
 // and the share of steps without contact. Every force is the contact list's.
-//   ftlab_bench_friction [--mu MU]... [--mass KG] (default mu 0.2, 0.5, 1.0; a 0.5 kg tip)
+//   ftlab_bench_friction [--mu MU]... [--mass KG] [--coupling KG]
+//   (default mu 0.2, 0.5, 1.0; a 0.5 kg tip; no coupling: see ContactSettings::coupling)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -17,10 +18,11 @@ struct Variant {
   ftlab::ContactSettings c;
 };
 
-std::vector<Variant> Variants(double mu, double mass) {
+std::vector<Variant> Variants(double mu, double mass, double coupling) {
   ftlab::ContactSettings ftlab_contact;  // the shipped arm's: solref 0.005 1, solimp 0.95 0.99
   ftlab_contact.mu = mu;
   ftlab_contact.tip_mass = mass;
+  ftlab_contact.coupling = coupling;
   std::vector<Variant> v;
   auto add = [&](const std::string& name, auto change) {
     ftlab::ContactSettings c = ftlab_contact;
@@ -55,15 +57,17 @@ std::vector<Variant> Variants(double mu, double mass) {
 
 int main(int argc, char** argv) {
   std::vector<double> mus;
-  double mass = 0.5;
+  double mass = 0.5, coupling = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mu" && i + 1 < argc) {
       mus.push_back(std::atof(argv[++i]));
     } else if (a == "--mass" && i + 1 < argc) {
       mass = std::atof(argv[++i]);
+    } else if (a == "--coupling" && i + 1 < argc) {
+      coupling = std::atof(argv[++i]);
     } else {
-      std::printf("Usage: ftlab_bench_friction [--mu MU]... [--mass KG]\n");
+      std::printf("Usage: ftlab_bench_friction [--mu MU]... [--mass KG] [--coupling KG]\n");
       return a == "-h" || a == "--help" ? 0 : 2;
     }
   }
@@ -72,7 +76,7 @@ int main(int argc, char** argv) {
   std::printf("%-38s %5s %10s %8s | %6s %9s %8s %8s %8s %6s\n", "contact", "mu", "creep mm/s",
               "break", "v cm/s", "Ft/Fn/mu", "Fn min", "Fn max", "Fn std", "open%");
   for (double mu : mus) {
-    for (const Variant& v : Variants(mu, mass)) {
+    for (const Variant& v : Variants(mu, mass, coupling)) {
       const ftlab::StickResult stick = ftlab::ProbeStick(v.c, 0.9);
       const double brk = ftlab::ProbeBreakaway(v.c);
       for (size_t i = 0; i < speeds.size(); ++i) {
@@ -90,8 +94,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "tip %.3g kg on 20 N; creep: mean speed at F_t = 0.9 mu F_n; break: F_t / (mu F_n) "
-      "when the tip first exceeds 1 mm/s under a ramp of mu F_n per 2 s\n",
-      mass);
+      "tip %.3g kg (coupling %.3g kg) on 20 N; creep: mean speed at F_t = 0.9 mu F_n; break: "
+      "F_t / (mu F_n) when the tip first exceeds 1 mm/s under a ramp of mu F_n per 2 s\n",
+      mass, coupling);
   return 0;
 }

@@ -37,21 +37,26 @@ class Probe {
     if (!m_) throw std::runtime_error(std::string("contact probe: ") + error);
     d_.reset(mj_makeData(m_.get()));
     tip_ = mj_name2id(m_.get(), mjOBJ_GEOM, "tip");
+    body_ = mj_name2id(m_.get(), mjOBJ_BODY, "tip");
     // Start resting on the face: the normal force settles the penetration.
-    d_->qpos[2] = 0.0;
     mj_forward(m_.get(), d_.get());
   }
 
   double t() const { return d_->time; }
-  double x() const { return d_->qpos[0]; }
-  double xd() const { return d_->qvel[0]; }
+  // The tip's position and velocity along the push (x), in the world.
+  double x() const { return d_->xpos[3 * body_]; }
+  double xd() const {
+    mjtNum v[6];
+    mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, body_, v, 0);
+    return v[3];
+  }
   bool finite() const { return finite_; }
 
   // One physics step with the normal force and a tangential force `ft` along x.
   void Step(double ft) {
-    mju_zero(d_->qfrc_applied, m_->nv);
-    d_->qfrc_applied[0] = ft;
-    d_->qfrc_applied[2] = -c_.normal_force;
+    mju_zero(d_->xfrc_applied, 6 * m_->nbody);
+    d_->xfrc_applied[6 * body_ + 0] = ft;
+    d_->xfrc_applied[6 * body_ + 2] = -c_.normal_force;
     if (!GuardedMjCall(mj_step, m_.get(), d_.get()).empty()) finite_ = false;
     for (int i = 0; i < m_->nv; ++i) finite_ = finite_ && std::isfinite(d_->qvel[i]);
   }
@@ -77,7 +82,7 @@ class Probe {
   ContactSettings c_;
   MjModelPtr m_;
   MjDataPtr d_;
-  int tip_ = -1;
+  int tip_ = -1, body_ = -1;
   bool finite_ = true;
 };
 
@@ -88,12 +93,12 @@ void Settle(Probe& p) {
 }  // namespace
 
 std::string ContactSettings::Describe() const {
-  char buf[320];
+  char buf[360];
   std::snprintf(buf, sizeof(buf),
                 "mu %.2f dt %.2g ms solref %.3g %.3g solimp %.3g %.3g %.3g impratio %.3g %s "
-                "condim %d noslip %d %s",
+                "condim %d noslip %d %s coupling %.3g kg",
                 mu, timestep * 1e3, time_constant, damping_ratio, solimp[0], solimp[1], solimp[2],
-                impratio, cone.c_str(), condim, noslip_iterations, integrator.c_str());
+                impratio, cone.c_str(), condim, noslip_iterations, integrator.c_str(), coupling);
   return buf;
 }
 
@@ -104,6 +109,8 @@ std::string ContactProbeMjcf(const ContactSettings& c) {
                 "solimp=\"%.17g %.17g %.17g\"",
                 c.condim, c.mu, c.time_constant, c.damping_ratio, c.solimp[0], c.solimp[1],
                 c.solimp[2]);
+  // Joints a and b span the plane of the normal (z) and the push (x) at 45°, with the coupling
+  // inertia on a; y is across.
   char xml[2048];
   std::snprintf(xml, sizeof(xml),
                 "<mujoco model=\"contact_probe\">\n"
@@ -113,16 +120,16 @@ std::string ContactProbeMjcf(const ContactSettings& c) {
                 "  <worldbody>\n"
                 "    <geom name=\"face\" type=\"box\" size=\"1 1 0.05\" pos=\"0 0 -0.05\" %s/>\n"
                 "    <body name=\"tip\" pos=\"0 0 %.17g\">\n"
-                "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/>\n"
+                "      <joint name=\"a\" type=\"slide\" axis=\"1 0 1\" armature=\"%.17g\"/>\n"
                 "      <joint name=\"y\" type=\"slide\" axis=\"0 1 0\"/>\n"
-                "      <joint name=\"z\" type=\"slide\" axis=\"0 0 1\"/>\n"
+                "      <joint name=\"b\" type=\"slide\" axis=\"-1 0 1\"/>\n"
                 "      <geom name=\"tip\" type=\"sphere\" size=\"%.17g\" mass=\"%.17g\" %s/>\n"
                 "    </body>\n"
                 "  </worldbody>\n"
                 "</mujoco>\n",
                 c.timestep, c.integrator.c_str(), c.solver.c_str(), c.cone.c_str(), c.impratio,
-                c.noslip_iterations, c.iterations, contact, c.tip_radius, c.tip_radius, c.tip_mass,
-                contact);
+                c.noslip_iterations, c.iterations, contact, c.tip_radius, c.coupling, c.tip_radius,
+                c.tip_mass, contact);
   return xml;
 }
 

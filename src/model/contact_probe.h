@@ -28,6 +28,10 @@ struct ContactSettings {
   double tip_radius = 0.01;          ///< m: the shipped probe's 10 mm sphere
   double tip_mass = 0.5;             ///< kg
   double normal_force = 20.0;        ///< N, pressing the tip on the face
+  /// kg: an inertia on one of the tip's slide joints, whose axes are skewed 45° between the
+  /// face's normal and the push. The contact's inverse inertia then couples its normal and
+  /// tangential directions, as an arm's does at its tool (0: a point mass, no coupling).
+  double coupling = 0.0;
   /// The settings as one line ("mu 0.5 dt 0.5 ms solref 0.005 1 ...") for tables.
   std::string Describe() const;
 };

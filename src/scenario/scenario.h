@@ -118,8 +118,9 @@ struct Scenario {
   std::optional<double> friction;  ///< sliding friction of every geom (`environment.friction`)
   std::optional<double> impratio;  ///< MuJoCo's frictional-to-normal impedance ratio (elliptic
                                    ///< cones; `environment.impratio`)
-  /// MuJoCo's noslip post-solve iterations (`environment.noslip_iterations`): they make the
-  /// friction Coulomb (stick without creep, slide at mu F_n) over a weak main-solve friction.
+  /// MuJoCo's noslip post-solve iterations (`environment.noslip_iterations`): over a weak
+  /// main-solve friction they make a decoupled contact's friction Coulomb (stick without creep,
+  /// slide at mu F_n); not an arm's, whose inertia couples normal and tangent (model/contact_probe.h).
   std::optional<int> noslip_iterations;
   /// Contact dimensions of every geom (`environment.condim`): 3 is sliding friction only; 6 adds
   /// torsional and rolling friction, which share the elliptic cone and which MuJoCo 2.2.2's

@@ -216,9 +216,9 @@ std::vector<SectionSpec> Rest() {
           "rolling); MuJoCo 2.2.2's noslip makes only condim 3 contacts Coulomb")
             .Default("the MJCF's"),
         K("noslip_iterations", T::kInteger, "",
-          "MuJoCo's noslip post-solve: with a small impratio (0.01) it makes the friction "
-          "Coulomb, sticking without creep below μF_n and sliding at μF_n with a steady normal "
-          "force (docs/notes/coulomb-friction.md)")
+          "MuJoCo's noslip post-solve: with a small impratio (0.01) it makes the friction of a "
+          "contact without normal-tangential inertia coupling Coulomb (no creep below μF_n, "
+          "sliding at μF_n); an arm's contact has such coupling (docs/notes/coulomb-friction.md)")
             .Default("the MJCF's")}});
   s.push_back({"outputs",
                "",

@@ -73,5 +73,19 @@ TEST(ContactProbe, WithoutNoslipTheFrictionIsViscousOrTheContactChatters) {
   EXPECT_EQ(ProbeSlide(stiff, 0.005).open_fraction, 0.0);  // P = 0.0125: steady
 }
 
+// With an inertia that couples the contact's normal and tangential directions (as an arm's does),
+// the same setting no longer holds (MuJoCo 2.2.2): the tip creeps and breaks away far below mu,
+// and the contact opens while it slides. The decoupled tip of the tests above is the best case.
+TEST(ContactProbe, WithACoupledInertiaNoslipNeitherSticksNorSlidesCleanly) {
+  ContactSettings c = Sliding(0.5);
+  c.coupling = 5.0;
+  EXPECT_GT(ProbeStick(c, 0.9).creep_speed, 5e-3);  // > 5 mm/s at 0.9 mu
+  EXPECT_LT(ProbeBreakaway(c) / c.mu, 0.5);
+  const SlideResult s = ProbeSlide(c, 0.02);
+  EXPECT_GT(s.open_fraction, 0.05);
+  c.coupling = 0.0;
+  EXPECT_EQ(ProbeSlide(c, 0.02).open_fraction, 0.0);
+}
+
 }  // namespace
 }  // namespace ftlab
