@@ -159,7 +159,8 @@ std::vector<SectionSpec> Hardware() {
   return s;
 }
 
-std::vector<SectionSpec> Rest() {
+// The model, the simulation's steps, the initial state and the loads.
+std::vector<SectionSpec> Setup() {
   std::vector<SectionSpec> s;
   s.push_back(
       {"model",
@@ -200,8 +201,12 @@ std::vector<SectionSpec> Rest() {
         K("relative_to", T::kString, "", "`run` or `touch`: `start` counts from the first touch"),
         K("duration", T::kNumber, "s", "how long it acts (default to the end)"),
         K("rise_time", T::kNumber, "s", "linear ramp up and down; 0 = a step")}});
-  for (SectionSpec& h : Hardware()) s.push_back(std::move(h));
-  for (SectionSpec& p : Plant()) s.push_back(std::move(p));
+  return s;
+}
+
+// Contact and friction given to every geom.
+std::vector<SectionSpec> Environment() {
+  std::vector<SectionSpec> s;
   s.push_back(
       {"environment",
        "",
@@ -220,6 +225,12 @@ std::vector<SectionSpec> Rest() {
           "contact without normal-tangential inertia coupling Coulomb (no creep below μF_n, "
           "sliding at μF_n); an arm's contact has such coupling (docs/notes/coulomb-friction.md)")
             .Default("the MJCF's")}});
+  return s;
+}
+
+// Where runs go, the video and the checks of the metrics.
+std::vector<SectionSpec> Outputs() {
+  std::vector<SectionSpec> s;
   s.push_back({"outputs",
                "",
                "where runs go",
@@ -262,6 +273,15 @@ std::vector<SectionSpec> Rest() {
                     .Default("none (give min, max or both)"),
                 K("max", T::kNumber, "", "the metric is at most this")
                     .Default("none (give min, max or both)")}});
+  return s;
+}
+
+// Every section outside the phases, in the reference's order.
+std::vector<SectionSpec> Rest() {
+  std::vector<SectionSpec> s;
+  for (auto part : {Setup, Hardware, Plant, Environment, Outputs}) {
+    for (SectionSpec& x : part()) s.push_back(std::move(x));
+  }
   return s;
 }
 

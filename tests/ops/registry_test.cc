@@ -6,9 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -112,11 +113,16 @@ TEST(Registry, PhaseKindsGiveTheControllersTheirKeysAndLaws) {
     ASSERT_GE(sec->keys.size(), common.size() + kind->Keys().size());
     for (size_t i = 0; i < common.size(); ++i) EXPECT_EQ(sec->keys[i].name, common[i]);
     for (const KeySpec& k : kind->Keys()) EXPECT_TRUE(sec->Declares(k.name)) << k.name;
-    // Each shipped kind runs the task law that names it (laws_test.cc: the names by hand).
+    // Each shipped kind runs the task law the seed's controllers name, written here by hand,
+    // and that law lists the kind among its tasks.
+    const std::map<std::string, std::string> laws = {{"joint_pd", "joint_pd"},
+                                                     {"move", "joint_pid"},
+                                                     {"hold", "joint_pid"},
+                                                     {"force_torque", "ft_pid"}};
+    EXPECT_EQ(kind->Law(), laws.at(kind->Name()));
     const LawFactory* law = TaskLaws().Find(kind->Law());
     ASSERT_NE(law, nullptr) << kind->Name();
     EXPECT_EQ(&KindLaw(*kind), law);
-    EXPECT_EQ(kind->Law(), BuiltInLawFor(kind->Name()));
     EXPECT_NE(std::find(law->tasks.begin(), law->tasks.end(), kind->Name()), law->tasks.end());
   }
   EXPECT_TRUE(ScenarioSchema().Find("phases[]", "hold")->Declares("gains"));
@@ -129,7 +135,8 @@ TEST(Registry, PhaseKindsGiveTheControllersTheirKeysAndLaws) {
 // A scenario's phases as their kinds read them: each spec is its kind's type, and what the run
 // asks of it follows the kind (a force phase ends off its plan and touches; a hold does not).
 TEST(Registry, EachPhaseIsReadByItsKind) {
-  const Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_then_move.yaml"));
+  const Scenario s =
+      LoadScenario(test::SourcePath("examples/scenarios/follow_line_then_move.yaml"));
   ASSERT_GE(s.phases.size(), 2u);
   bool force = false, move = false;
   for (const Phase& ph : s.phases) {
@@ -148,8 +155,7 @@ TEST(Registry, EachPhaseIsReadByItsKind) {
   }
   EXPECT_TRUE(force && move);
   EXPECT_NE(ErrorOf([] {
-              LoadScenario(test::SourcePath("scenarios/hold.yaml"),
-                           {"phases.0.controller=polish"});
+              LoadScenario(test::SourcePath("scenarios/hold.yaml"), {"phases.0.controller=polish"});
             }).find("expected one of 'joint_pd' 'move' 'hold' 'force_torque'"),
             std::string::npos);
 }
