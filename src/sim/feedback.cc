@@ -6,13 +6,12 @@ FeedbackStage::FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bo
     : arm_(arm), weld_fixture_(weld_fixture), sensor_model_(sensor) {}
 
 void FeedbackStage::Compute(const mjModel* m, mjData* d, const mjData* model_d,
-                            const ArmState& state, const Vec6& tau_act,
-                            const Vec6& joint_friction, double t, double dt, FtFeedback* fb) {
+                            const ArmState& state, const Vec6& tau_act, const Wrench& truth,
+                            double t, double dt, FtFeedback* fb) {
   const Mat3 R_WB = BodyRotation(d, arm_.base_body());
-  scratch_.resize(7 * static_cast<size_t>(m->nv));
+  scratch_.resize(6 * static_cast<size_t>(m->nv));
   mjtNum* jp = scratch_.data();
   mjtNum* jr = jp + 3 * m->nv;
-  mjtNum* Mqacc = jr + 3 * m->nv;
   mj_jacSite(m, d, jp, jr, arm_.tcp_site());
   for (int i = 0; i < kArmDof; ++i) {
     const int c = arm_.dof_adr(i);
@@ -29,18 +28,7 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const mjData* model_d,
   const double mass = arm_.tool_mass();
   const Vec3 c_W_plant(d->subtree_com + 3 * arm_.ft_body());
   const double mass_plant = arm_.ft_body() >= 0 ? m->body_subtreemass[arm_.ft_body()] : 0.0;
-  // Ground truth from the equations of motion: the generalized constraint force that produced
-  // the last step's acceleration, M qacc - qfrc_smooth (contacts, fixture), is J^T W_env; the
-  // tool's wrench on the environment is -J^-T of it. (d->qfrc_constraint and the site sensors are
-  // inconsistent with qacc when a weld closes the loop: MuJoCo issue #2533.)
-  mj_mulM(m, d, Mqacc, d->qacc);
-  Vec6 Q_c;
-  for (int i = 0; i < kArmDof; ++i) {
-    Q_c[i] = -(Mqacc[arm_.dof_adr(i)] - d->qfrc_smooth[arm_.dof_adr(i)]);
-  }
-  if (!joint_friction.isZero(0)) Q_c += joint_friction;  // the joints' own, not the environment's
-  const WrenchMap eq12(fb->J);
-  fb->truth = eq12.Exact(Q_c);
+  fb->truth = truth;
   // Sensor path: MuJoCo's site sensors, or with a weld fixture the reading the physics implies.
   Wrench raw{state.f_S, state.tau_S};
   if (weld_fixture_) {
@@ -57,7 +45,7 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const mjData* model_d,
   for (int i = 0; i < kArmDof; ++i) {
     Q_r[i] = tau_act[i] + model_d->qfrc_passive[arm_.dof_adr(i)] - state.bias[i];
   }
-  fb->computed = eq12.Damped(Q_r);
+  fb->computed = WrenchMap(fb->J).Damped(Q_r);
 }
 
 }  // namespace ftlab

@@ -20,7 +20,7 @@ struct FtFeedback {
   Vec6 twist = Vec6::Zero();  ///< TCP (v; w) in B
   Wrench sensor;              ///< sensor path: raw reading -> realism model -> tool wrench
   Wrench computed;            ///< eq. 12: damped (J^T)^-1 (tau_act + passive - bias)
-  Wrench truth;               ///< -(J^T)^-1 (M qacc - qfrc_smooth): the constraint wrench
+  Wrench truth;               ///< the referee (sim/contact_stage): contacts' and fixture's
   Wrench raw;                 ///< the sensor's raw reading in S, before its realism model
 };
 
@@ -33,18 +33,16 @@ class FeedbackStage {
   FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bool weld_fixture);
   /// Fills `fb` at controller time t (s); dt is the controller period (s) for the sensor's
   /// filter. No allocation after the first call.
-  void Compute(const mjModel* m, mjData* d, const ArmState& state, const Vec6& tau_act, double t,
-               double dt, FtFeedback* fb) {
-    Compute(m, d, d, state, tau_act, Vec6::Zero(), t, dt, fb);
+  void Compute(const mjModel* m, mjData* d, const ArmState& state, const Vec6& tau_act,
+               const Wrench& truth, double t, double dt, FtFeedback* fb) {
+    Compute(m, d, d, state, tau_act, truth, t, dt, fb);
   }
   /// The same with the controller's own model data `model_d` (at the plant's joint state): the
   /// tool's centre of mass and the passive torques the compensation and eq. 12 use come from it,
-  /// the ground truth and the sensor's physics from the plant (m, d). `joint_friction` (N*m) is
-  /// the arm joints' dry friction of the last step (MuJoCo's frictionloss rows), which the
-  /// constraint force holds beside the environment's and the ground truth leaves out.
+  /// the sensor's physics from the plant (m, d). `truth` is the last step's referee wrench
+  /// (ContactStage), which a weld fixture's synthesised reading is made from.
   void Compute(const mjModel* m, mjData* d, const mjData* model_d, const ArmState& state,
-               const Vec6& tau_act, const Vec6& joint_friction, double t, double dt,
-               FtFeedback* fb);
+               const Vec6& tau_act, const Wrench& truth, double t, double dt, FtFeedback* fb);
   bool synthesised_sensor() const { return weld_fixture_; }
 
  private:

@@ -142,7 +142,6 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
     dc_ = ctrl_data_.get();
     ApplyPlant(s.plant, arm_, model_.get(), d_);
   }
-  for (int i = 0; i < kArmDof; ++i) joint_friction_ = joint_friction_ || m_->dof_frictionloss[arm_.dof_adr(i)] > 0;
   state_ring_.assign(static_cast<size_t>(s.plant.measurement_delay) + 1, ArmState{});
   fb_ring_.assign(state_ring_.size(), FtFeedback{});
   ops::PartRunSetup parts;  // what the parts' metrics need of the run
@@ -170,7 +169,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   cmd_ring_.assign(static_cast<size_t>(s.plant.actuation_delay) + 1, tau_cmd_);
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
   if (StopOnMujocoError(error, 0.0)) return;
-  contacts_.Measure(m_, d_, &contact_);
+  contacts_.Measure(m_, d_, &contact_, &truth_);
   n_steps_ = std::lround(s.duration / s.timestep);
   faults_ = std::make_unique<FaultMonitor>(s, arm_, d_);
   in_.dt = s.controller_period;
@@ -217,18 +216,7 @@ bool RunSession::Step() {
   if (StopOnFault(faults_->CheckWarnings(d_), t)) return false;
   steps_ = ++step_;
   // The contacts and their forces are of one step only now (mj_step1 renews the contact list).
-  if (step_ % s_.substeps == 0) {
-    contacts_.Measure(m_, d_, &contact_);
-    if (joint_friction_) {  // the solver's rows are consistent with qacc now (after mj_step2)
-      friction_.setZero();
-      for (int r = 0; r < d_->nefc; ++r) {
-        if (d_->efc_type[r] != mjCNSTR_FRICTION_DOF) continue;
-        for (int i = 0; i < kArmDof; ++i) {
-          if (d_->efc_id[r] == arm_.dof_adr(i)) friction_[i] = d_->efc_force[r];
-        }
-      }
-    }
-  }
+  if (step_ % s_.substeps == 0) contacts_.Measure(m_, d_, &contact_, &truth_);
   if (InterruptRequested()) {
     Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
          d_->time);
@@ -251,7 +239,7 @@ bool RunSession::ControllerSample() {
   try {
     // Force-Torque Sensor: the feedback paths (the computed one from the torques the
     // controller infers from the motor currents).
-    feedback_.Compute(m_, d_, dc_, state_, drives_.torque_estimate(), friction_, t,
+    feedback_.Compute(m_, d_, dc_, state_, drives_.torque_estimate(), truth_, t,
                       s_.controller_period, &fb_);
     if (StopOnFault(faults_->CheckSensor(fb_.raw), t)) return false;
     Delay();

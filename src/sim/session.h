@@ -136,11 +136,10 @@ class RunSession {
   // The actuation delay: the last n + 1 commands; the drives follow tau_applied_.
   std::vector<Vec6> cmd_ring_;
   Vec6 tau_applied_ = Vec6::Zero();
-  // The arm joints' dry friction (frictionloss) forces of the last step, when any joint has one.
-  bool joint_friction_ = false;
   bool computed_feedback_ = false;  // the phase's law takes the computed wrench, not the sensor's
-  Vec6 friction_ = Vec6::Zero();
-  ContactReading contact_;  // of the last physics step (read after it, before the next mj_step1)
+  // The last physics step's ground truth (read after it, before the next mj_step1).
+  ContactReading contact_;
+  Wrench truth_;  // the referee wrench (contacts' and fixture's), B, about the TCP
   double t_touch_ = std::numeric_limits<double>::quiet_NaN();
   LawInput in_;
   TaskStatus task_status_;

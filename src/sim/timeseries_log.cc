@@ -23,7 +23,11 @@ void Put(const V& v, double* out) {
   for (int i = 0; i < N; ++i) out[i] = v[i];
 }
 
-const Wrench& Regulated(const Sample& s) { return s.feedback; }
+// The regulated feedback, in force phases only (no wrench is regulated elsewhere).
+Wrench Regulated(const Sample& s) {
+  if (s.kind == TaskKind::kForceTorque) return s.feedback;
+  return {Vec3::Constant(kNaN), Vec3::Constant(kNaN)};
+}
 Vec3 SetF(const Sample& s) { return s.kind == TaskKind::kForceTorque ? s.F_p : Vec3::Constant(kNaN); }
 Vec3 SetT(const Sample& s) { return s.kind == TaskKind::kForceTorque ? s.T_p : Vec3::Constant(kNaN); }
 

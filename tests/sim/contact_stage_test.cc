@@ -1,6 +1,7 @@
 // The contact ground truth (sim/contact_stage, logged as contact_*, F_contact*, n_contacts,
-// t_touch) against two independent references: the equations of motion (F_true, from
-// M qacc - qfrc_smooth) and the workpiece's geometry in the MJCF.
+// t_touch, and the referee F_true/T_true) against independent references: the equations of
+// motion of the run replayed in MuJoCo alone (M qacc - qfrc_smooth, mapped through the TCP
+// Jacobian), and the workpiece's geometry in the MJCF.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstdio>
 
 #include "orientation/rotation.h"
+#include "sim/physics_recorder.h"
 #include "sim/runner.h"
 #include "sim/session.h"
 #include "test_run_table.h"
@@ -42,15 +44,14 @@ long CheckContactRows(const Table& tab, const Vec3& normal, double surface, int 
     // Where: on the surface, within the contact's 1 mm penetration (solimp width).
     EXPECT_NEAR(p[axis], surface, 1.5e-3) << "row " << i;
     EXPECT_NEAR((nn - normal).norm(), 0.0, 1e-6) << "row " << i;
-    // What: the contact list's force is the equations of motion's constraint wrench (no other
-    // constraint acts on the arm) to 1e-4 relative (measured: 2.1e-5 at 20 N, printed below).
-    EXPECT_NEAR((fc - ft).norm(), 0.0, 1e-4 * (1 + ft.norm())) << "row " << i;
+    // What: the referee's force is the contact list's (no fixture here).
+    EXPECT_EQ((fc - ft).norm(), 0.0) << "row " << i;
     worst = std::max(worst, (fc - ft).norm() / (1 + ft.norm()));
     // Normal and friction parts of it (the normal part pushes into the surface).
     EXPECT_NEAR(fn, -fc.dot(normal), 1e-9 * (1 + fn));
     EXPECT_NEAR(fs, (fc - fc.dot(normal) * normal).norm(), 1e-9 * (1 + fn));
   }
-  std::printf("contact force vs equations of motion: worst relative difference %.2g\n", worst);
+  std::printf("referee force vs contact list: worst relative difference %.2g\n", worst);
   // t_touch: NaN before, the first in_contact sample's time from then on.
   EXPECT_FALSE(std::isnan(first_touch));
   for (size_t i = 0; i < tab.t.rows(); ++i) {
@@ -84,6 +85,108 @@ TEST(ContactTruth, TopContactSeesTheSideLoadAsFrictionThatTheSensorHardlySees) {
     EXPECT_NEAR(tab.At(i, "F_contact_n"), 15.0, 0.05);
   }
   EXPECT_GT(held, 50);
+}
+
+// The referee against the run's equations of motion, replayed in MuJoCo alone from the inputs
+// the run recorded: after each physics step the constraint force on the arm's joints,
+// M qacc - qfrc_smooth, is J^T W_on_tool, so the tool's wrench on its environment about the TCP
+// is -(J^T)^-1 of it (only the tool's contacts or its fixture act on the arm in these runs: no
+// joint friction, no limits). The logged F_true/T_true of every sample agree with it to 1e-6
+// relative, and are 0 exactly where nothing acts on the arm (the equations of motion's < 1 nN).
+struct Agreement {
+  double worst = 0;  // largest relative difference over the samples in contact
+  long touching = 0, free = 0;
+};
+
+Agreement ReplayAgainstTheEquationsOfMotion(const std::string& rel,
+                                            const std::vector<std::string>& sets) {
+  Scenario s = LoadScenario(test::SourcePath(rel), sets);
+  const RunPlan plan = PlanScenario(s);
+  Table tab;
+  PhysicsRecord rec;
+  RunOptions o;
+  o.write_outputs = false;
+  o.table = &tab.t;
+  o.record = &rec;
+  const RunResult r = RunScenario(s, plan, o);
+  EXPECT_EQ(r.ExitCode(), 0) << r.diagnostic;
+  const mjModel* m = rec.model.get();
+  MjDataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_copyData(d, m, rec.initial.get());
+  // The arm's joints by name (mjcf/arm6.xml), and the TCP site.
+  const char* names[6] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2",
+                          "wrist_3"};
+  int dof[6];
+  for (int i = 0; i < 6; ++i) dof[i] = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, names[i])];
+  const int tcp = mj_name2id(m, mjOBJ_SITE, "tcp");
+  const size_t n_in = static_cast<size_t>(m->nu + 6 * m->nbody);
+  std::vector<mjtNum> Mqacc(m->nv), jp(3 * m->nv), jr(3 * m->nv);
+  Agreement a;
+  auto check = [&](long k) {
+    if (k % s.log_decimation != 0) return;
+    const size_t row = static_cast<size_t>(k / s.log_decimation);
+    if (row >= tab.t.rows()) return;
+    mj_mulM(m, d, Mqacc.data(), d->qacc);
+    mj_jacSite(m, d, jp.data(), jr.data(), tcp);
+    Mat6 J;
+    Vec6 Q;
+    for (int i = 0; i < 6; ++i) {
+      const int c = dof[i];
+      J.col(i) << jp[c], jp[m->nv + c], jp[2 * m->nv + c], jr[c], jr[m->nv + c], jr[2 * m->nv + c];
+      Q[i] = Mqacc[c] - d->qfrc_smooth[c];
+    }
+    const Vec6 W = -J.transpose().partialPivLu().solve(Q);  // arm6's base is the world frame
+    const Vec3 f = tab.At3(row, "F_truex", "F_truey", "F_truez");
+    const Vec3 t = tab.At3(row, "T_truex", "T_truey", "T_truez");
+    EXPECT_NEAR(tab.At(row, "t"), k * s.controller_period, 1e-12);
+    if (f.norm() + t.norm() == 0.0) {  // nothing touches the tool: nothing acts on the arm
+      EXPECT_LT(W.norm(), 1e-9) << "t " << tab.At(row, "t");
+      ++a.free;
+      return;
+    }
+    const double rel_f = (f - W.head<3>()).norm() / std::max(1.0, W.head<3>().norm());
+    const double rel_t = (t - W.tail<3>()).norm() / std::max(0.1, W.tail<3>().norm());
+    a.worst = std::max({a.worst, rel_f, rel_t});
+    ++a.touching;
+  };
+  check(0);  // sample 0: the state after the initial mj_forward
+  for (long j = 0; j < r.steps; ++j) {
+    mj_step1(m, d);
+    mju_copy(d->ctrl, rec.inputs.data() + n_in * j, m->nu);
+    mju_copy(d->xfrc_applied, rec.inputs.data() + n_in * j + m->nu, 6 * m->nbody);
+    mj_step2(m, d);
+    if ((j + 1) % s.substeps == 0) check((j + 1) / s.substeps);
+  }
+  return a;
+}
+
+TEST(ContactTruth, TheRefereeIsTheEquationsOfMotionsWrenchWhileSliding) {
+  const Agreement a = ReplayAgainstTheEquationsOfMotion("scenarios/follow_line.yaml",
+                                                        {"duration=1.5"});
+  std::printf("follow_line: referee vs equations of motion, worst %.2g over %ld samples\n",
+              a.worst, a.touching);
+  EXPECT_GT(a.touching, 500);
+  EXPECT_LT(a.worst, 1e-6);
+}
+
+TEST(ContactTruth, TheRefereeOfAWeldFixtureIsTheEquationsOfMotionsWrench) {
+  // Fig. 5: the tool welded into the socket (MuJoCo's own weld force disagrees with qacc there:
+  // FtPhysics.EquationsOfMotionGiveTheWeldTorqueWhereMujocoSensorsDoNot).
+  const Agreement a = ReplayAgainstTheEquationsOfMotion("scenarios/fig5_torque.yaml",
+                                                        {"duration=0.3"});
+  std::printf("fig5: referee vs equations of motion, worst %.2g over %ld samples\n", a.worst,
+              a.touching);
+  EXPECT_GT(a.touching, 100);
+  EXPECT_LT(a.worst, 1e-6);
+}
+
+TEST(ContactTruth, NothingIsLoggedInFreeSpace) {
+  // Fig. 3 never touches anything: the referee is 0 in every sample (it was up to 0.39 mN when
+  // it came from the next step's inertia with the last step's acceleration).
+  const Agreement a = ReplayAgainstTheEquationsOfMotion("scenarios/fig3_positioning.yaml", {});
+  EXPECT_EQ(a.touching, 0);
+  EXPECT_GT(a.free, 1000);
 }
 
 // Force control with motion on the face as shipped (mu = 0.5, impratio 0.01: README): the path

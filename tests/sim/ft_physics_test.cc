@@ -10,6 +10,7 @@
 #include "orientation/rotation.h"
 #include "model/arm_model.h"
 #include "model/arm_state.h"
+#include "sim/contact_stage.h"
 #include "sim/feedback.h"
 #include "test_util.h"
 
@@ -32,16 +33,20 @@ struct Probe {
   Mat6 J;          // TCP Jacobian (linear; angular), in B (= world for arm6)
   Wrench sensor;   // tool on environment from the FT sensor, about the TCP
   Wrench computed; // eq. 12 from the applied joint torques
-  Wrench truth;    // from the equations of motion
+  Wrench truth;    // the referee (sim/contact_stage): contacts' and fixture's
 };
 
 // The run's own Force-Torque Sensor stage (an ideal sensor: no bias, noise or filter).
 Probe Measure(const ArmModel& arm, const mjModel* m, mjData* d, const Vec6& tau) {
   FeedbackStage stage(arm, FtSensorSpec{}, /*weld_fixture=*/false);
+  ContactStage contacts(arm, m);
+  ContactReading contact;
+  Wrench truth;
+  contacts.Measure(m, d, &contact, &truth);
   ArmState s;
   SenseArm(arm, d, &s);
   FtFeedback fb;
-  stage.Compute(m, d, s, tau, 0.0, 1e-3, &fb);
+  stage.Compute(m, d, s, tau, truth, 0.0, 1e-3, &fb);
   return {fb.J, fb.sensor, fb.computed, fb.truth};
 }
 
@@ -162,7 +167,7 @@ TEST(FtPhysics, StaticContactAllFeedbackPathsAgreeWithMujocoContactForces) {
   ArmState s;
   SenseArm(arm, d, &s);
   FtFeedback fb;
-  welded.Compute(m, d, s, tau, 0.0, 1e-3, &fb);
+  welded.Compute(m, d, s, tau, p.truth, 0.0, 1e-3, &fb);
   EXPECT_TRUE(welded.synthesised_sensor());
   EXPECT_LT(Diff(fb.sensor, fb.truth.f, fb.truth.t), 1e-9);
 }
