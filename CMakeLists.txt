@@ -55,6 +55,7 @@ add_library(ftlab_math STATIC
   src/metrics/vector_step.cc
   src/metrics/streaming.cc
   src/metrics/run_metrics.cc
+  src/metrics/null_reasons.cc
   src/metrics/baseline.cc
   src/common/progress.cc
   src/common/allocator.cc

@@ -87,7 +87,9 @@ std::string RunCommandResult::Problems() const {
   for (const auto& c : run.checks) {
     if (c.pass) continue;
     out += "ftlab: " + c.bound.where + ": expect " + c.bound.metric + " failed: value " +
-           (c.value ? ReportNumber(*c.value) : std::string("null (does not apply)")) + ", bound " +
+           (c.value ? ReportNumber(*c.value)
+                    : "null (" + (c.null_reason.empty() ? "does not apply" : c.null_reason) + ")") +
+           ", bound " +
            BoundText(c.bound) + "\n";
   }
   return out;

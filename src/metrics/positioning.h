@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/types.h"
+#include "metrics/step_metrics.h"
 
 namespace ftlab {
 
@@ -24,6 +25,7 @@ struct PositioningMetrics {
   std::optional<double> settling_spread_xyz_pct;         ///< over the stepping axes
   std::optional<double> joint_overshoot_pct;             ///< max over stepping joints
   bool never_settles = false;                            ///< a stepping axis left its band at the end
+  std::array<std::optional<BandMiss>, 3> settling_miss_xyz;  ///< then: why, per axis
 };
 
 /// The TCP steps p0 -> p1 and the joints q0 -> q1 from t0; the window ends at t_end. An axis

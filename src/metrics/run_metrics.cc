@@ -24,11 +24,15 @@ std::optional<double> Scaled(const std::optional<double>& samples, double ts) {
 void Set(nlohmann::json* mt, MetricId id, nlohmann::json v) { (*mt)[MetricName(id)] = std::move(v); }
 
 // The worst (largest) value over phases.
+// The worst over phases; a phase that never settles (recovers) makes the worst "never": null.
 struct Worst {
   std::optional<double> v;
+  bool never = false;
   void Add(const std::optional<double>& x) {
     if (x) v = std::max(v.value_or(-INFINITY), *x);
   }
+  void Never(bool yes = true) { never = never || yes; }
+  std::optional<double> Get() const { return never ? std::nullopt : v; }
 };
 
 }  // namespace
@@ -399,6 +403,7 @@ void RunMetrics::PutMoves(nlohmann::json* out) const {
     nlohmann::json xyz = nlohmann::json::array();
     for (int c = 0; c < 3; ++c) {
       settling[c].Add(Scaled(pm.settling_xyz_s[c], ts));
+      settling[c].Never(pm.settling_miss_xyz[c].has_value());
       xyz.push_back(OrNull(Scaled(pm.settling_xyz_s[c], ts)));
     }
     moves.push_back({{"phase", setup_.phases[w.phase].name},
@@ -411,9 +416,9 @@ void RunMetrics::PutMoves(nlohmann::json* out) const {
   }
   const bool has_moves = !moves_.empty();
   Set(out, M::kPositionOvershootPct, OrNull(overshoot.v));
-  mt["settling_time_xyz_s"] = has_moves ? nlohmann::json({OrNull(settling[0].v),
-                                                           OrNull(settling[1].v),
-                                                           OrNull(settling[2].v)})
+  mt["settling_time_xyz_s"] = has_moves ? nlohmann::json({OrNull(settling[0].Get()),
+                                                           OrNull(settling[1].Get()),
+                                                           OrNull(settling[2].Get())})
                                         : nlohmann::json(nullptr);
   Set(out, M::kSettlingSpreadXyzPct, OrNull(spread.v));
   Set(out, M::kJointOvershootPct, OrNull(joint_overshoot.v));
@@ -456,7 +461,14 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
     t_rms.Add(tm.error_rms), t_peak.Add(tm.disturbance_peak);
     t_rec.Add(Scaled(tm.recovery_time_s, ts)), t_spread.Add(tm.axis_spread_pct);
     ratio.Add(r);
+    // A phase that never settles (recovers) makes these "never" for the run.
+    for (Worst* w : {&f_sse, &f_sse_abs, &f_settle, &f_after, &f_spread}) w->Never(fm.never_settles);
+    for (Worst* w : {&t_sse, &t_sse_abs, &t_settle, &t_after, &t_spread}) w->Never(tm.never_settles);
+    ratio.Never(fm.never_settles || tm.never_settles);
+    f_rec.Never(fm.recovery_miss.has_value()), t_rec.Never(tm.recovery_miss.has_value());
     const VectorStepMetrics cfm = fl.true_F.Result(), ctm = fl.true_T.Result();
+    for (Worst* w : {&c_f_sse, &c_f_settle}) w->Never(cfm.never_settles);
+    for (Worst* w : {&c_t_sse, &c_t_settle}) w->Never(ctm.never_settles);
     c_f_os.Add(cfm.overshoot_pct), c_f_sse.Add(cfm.steady_state_error_pct);
     c_f_settle.Add(Scaled(cfm.settling_time_s, ts));
     c_t_os.Add(ctm.overshoot_pct), c_t_sse.Add(ctm.steady_state_error_pct);
@@ -465,6 +477,7 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
       const DisturbanceMetrics cf = fl.contact_F.Result(), ct = fl.contact_T.Result();
       c_f_peak.Add(cf.peak), c_f_rec.Add(Scaled(cf.recovery_s, ts));
       c_t_peak.Add(ct.peak), c_t_rec.Add(Scaled(ct.recovery_s, ts));
+      c_f_rec.Never(cf.recovery_miss.has_value()), c_t_rec.Never(ct.recovery_miss.has_value());
     }
     if (!setup_.synthesised_sensor) {
       fb_sf.Add(std::sqrt(fl.sensor_err_f / n_fb));
@@ -515,7 +528,7 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
       {M::kFeedbackErrorSensorNm, &fb_st},
       {M::kFeedbackErrorComputedNm, &fb_ct},
   };
-  for (const auto& [id, w] : worst) Set(out, id, OrNull(w->v));
+  for (const auto& [id, w] : worst) Set(out, id, OrNull(w->Get()));
   mt["force_phases"] = ft_phases;
 }
 

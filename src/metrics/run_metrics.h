@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -73,6 +74,9 @@ class RunMetrics : public SampleObserver {
   /// before the phase's first sample; the vectors must outlive this object.
   void ReplanMove(int phase, const std::vector<Vec6>* q_program, const std::vector<Vec3>* p_program,
                   double duration);
+  /// Why a metric that applies is null (metric name -> one line): its signal never settled
+  /// or never recovered in its window. A metric absent here is null because it does not apply.
+  std::map<std::string, std::string> NullReasons() const;
   /// Reasons the run failed that are no bound (a force phase that never touched), one line each.
   std::vector<std::string> Failures() const;
   /// Feeds `acc` every force-phase sample with the record slots from `offset` of s.parts on: its

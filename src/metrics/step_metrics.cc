@@ -15,12 +15,20 @@ std::pair<size_t, size_t> Window(const std::vector<double>& t, double lo, double
 
 // Time from t_start after which |y - y1| <= band until the window ends; nullopt if the last sample
 // is outside the band. `interp`: the same at the interpolated crossing (BandCrossing).
+// `miss`: why, when the last sample is outside (from where the last stretch outside starts).
 std::optional<double> TimeToStayWithin(const std::vector<double>& t, const std::vector<double>& y,
                                        size_t b, size_t e, double y1, double band, double t_start,
-                                       std::optional<double>* interp) {
+                                       std::optional<double>* interp,
+                                       std::optional<BandMiss>* miss) {
   *interp = std::nullopt;
+  *miss = std::nullopt;
   if (b >= e) return std::nullopt;
-  if (std::abs(y[e - 1] - y1) > band) return std::nullopt;
+  if (std::abs(y[e - 1] - y1) > band) {
+    size_t left = e - 1;
+    while (left > b && std::abs(y[left - 1] - y1) > band) --left;
+    *miss = BandMiss{t[left], t[e - 1], std::abs(y[e - 1] - y1), band};
+    return std::nullopt;
+  }
   for (size_t i = e; i-- > b;) {
     if (std::abs(y[i] - y1) > band) {
       *interp = BandCrossing(t[i], y[i] - y1, t[i + 1], y[i + 1] - y1, band) - t_start;
@@ -49,7 +57,8 @@ StepMetrics AnalyzeStep(const std::vector<double>& t, const std::vector<double>&
     double worst = 0.0;
     for (size_t i = b; i < e; ++i) worst = std::max(worst, (y[i] - y1) * dir);
     out.overshoot_pct = 100.0 * worst / s;
-    out.settling_time_s = TimeToStayWithin(t, y, b, e, y1, 0.02 * s, t0, &out.settling_time_interp_s);
+    out.settling_time_s = TimeToStayWithin(t, y, b, e, y1, 0.02 * s, t0, &out.settling_time_interp_s,
+                                           &out.settling_miss);
     if (!out.settling_time_s) return out;  // never settles: no steady state either
     settle_abs = t0 + *out.settling_time_s;
   }
@@ -72,7 +81,8 @@ DisturbanceMetrics AnalyzeDisturbance(const std::vector<double>& t, const std::v
   double peak = 0.0;
   for (size_t i = b; i < e; ++i) peak = std::max(peak, std::abs(y[i] - y1));
   out.peak = peak;
-  out.recovery_s = TimeToStayWithin(t, y, b, e, y1, band_abs, t_load, &out.recovery_interp_s);
+  out.recovery_s = TimeToStayWithin(t, y, b, e, y1, band_abs, t_load, &out.recovery_interp_s,
+                                    &out.recovery_miss);
   return out;
 }
 

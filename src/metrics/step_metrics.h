@@ -12,6 +12,16 @@ namespace ftlab {
 /// this many samples at the end of the window (docs/metrics.md).
 constexpr size_t kSteadyStateMinSamples = 3;
 
+/// Why a settling or recovery time is null: the signal was outside its band at the window's end
+/// (it never settles), not a metric that does not apply. Times in the analysis' unit.
+struct BandMiss {
+  double t_left = 0;  ///< the first sample of the last stretch outside the band
+  double t_end = 0;   ///< the window's last sample (outside)
+  double error = 0;   ///< |y - y1| there
+  double band = 0;    ///< the band's half-width
+  int axis = -1;      ///< the vector component that misses (-1: a scalar or the modulus)
+};
+
 /// Metrics of one regulated signal y(t) whose setpoint steps from y0 to y1 at t0.
 struct StepMetrics {
   std::optional<double> overshoot_pct;           ///< 100*max(0, max (y-y1)*sign(y1-y0)) / s
@@ -21,6 +31,7 @@ struct StepMetrics {
   std::optional<double> steady_state_error_pct;  ///< over the last 10% of the settled window
   std::optional<double> steady_state_error_abs;  ///< same window, units of y
   std::optional<double> error_rms;               ///< RMS of y - y1 over [t0, t_end], units of y
+  std::optional<BandMiss> settling_miss;         ///< set when it never settles
 };
 
 /// Analyses samples (t[i], y[i]) with t ascending, restricted to t0 <= t <= t_end.
@@ -34,6 +45,7 @@ struct DisturbanceMetrics {
   std::optional<double> peak;        ///< max |y - y1| in [t_load, t_next), units of y
   std::optional<double> recovery_s;  ///< from t_load until |y-y1| stays within band; nullopt if never
   std::optional<double> recovery_interp_s;  ///< the same at the interpolated band crossing
+  std::optional<BandMiss> recovery_miss;    ///< set when it never recovers
 };
 
 /// band_abs: the recovery band in units of y (docs/metrics.md: 2% of the load's modulus).

@@ -9,6 +9,7 @@ void StayWithin::Add(double t, double y) {
   any_ = true;
   const double e = y - y1_;
   if (std::abs(e) > band_) {
+    if (!last_outside_) t_left_ = t;
     last_outside_ = ever_outside_ = true;
   } else if (last_outside_) {
     last_outside_ = false;
@@ -23,6 +24,11 @@ std::optional<double> StayWithin::Since(double t_start) const { return Entered(t
 
 std::optional<double> StayWithin::SinceInterpolated(double t_start) const {
   return Entered(t_cross_, t_start);
+}
+
+std::optional<BandMiss> StayWithin::Missed() const {
+  if (!any_ || !last_outside_) return std::nullopt;
+  return BandMiss{t_left_, t_prev_, std::abs(e_prev_), band_};
 }
 
 std::optional<double> StayWithin::Entered(double t_in, double t_start) const {
@@ -87,6 +93,7 @@ StepMetrics StepAccumulator::Result() const {
     out.overshoot_pct = 100.0 * worst_ / s;
     out.settling_time_s = settle_.Since(t0_);
     out.settling_time_interp_s = settle_.SinceInterpolated(t0_);
+    out.settling_miss = settle_.Missed();
     if (!out.settling_time_s) return out;
     settle_abs = t0_ + *out.settling_time_s;
   }
@@ -115,6 +122,7 @@ DisturbanceMetrics DisturbanceAccumulator::Result() const {
   out.peak = peak_;
   out.recovery_s = recover_.Since(t_load_);
   out.recovery_interp_s = recover_.SinceInterpolated(t_load_);
+  out.recovery_miss = recover_.Missed();
   return out;
 }
 
@@ -154,7 +162,10 @@ VectorStepMetrics VectorStepAccumulator::Result() const {
   VectorStepMetrics out;
   if (!any_settle_) return out;
   std::vector<StepMetrics> components;
-  for (int c : stepping_) components.push_back(comp_[c].Result());
+  for (int c : stepping_) {
+    components.push_back(comp_[c].Result());
+    if (components.back().settling_miss) components.back().settling_miss->axis = c;
+  }
   CombineComponentSteps(components, &out);
   if (!out.never_settles) {
     const double settle_abs = t0_ + out.settling_time_s.value_or(0.0);
@@ -169,6 +180,7 @@ VectorStepMetrics VectorStepAccumulator::Result() const {
     out.disturbance_peak = d.peak;
     out.recovery_time_s = d.recovery_s;
     out.recovery_time_interp_s = d.recovery_interp_s;
+    out.recovery_miss = d.recovery_miss;
   }
   return out;
 }
@@ -213,6 +225,7 @@ PositioningMetrics PositioningAccumulator::Result() const {
     out.settling_xyz_s[c] = m.settling_time_s;
     out.settling_xyz_interp_s[c] = m.settling_time_interp_s;
     if (!m.settling_time_s) out.never_settles = true;
+    if (m.settling_miss) out.settling_miss_xyz[c] = m.settling_miss;
     stepping.push_back(m.settling_time_s);
   }
   out.settling_spread_xyz_pct = SettlingSpreadPct(stepping);

@@ -29,6 +29,8 @@ class StayWithin {
   /// The same, at the band's crossing interpolated linearly between the last sample outside and
   /// the next one (sub-sample; for ranking only: reported metrics use Since).
   std::optional<double> SinceInterpolated(double t_start) const;
+  /// Why Since is nullopt after samples: the last stretch outside the band (the batch rule's).
+  std::optional<BandMiss> Missed() const;
 
  private:
   // t_in - t_start once the signal stays in its band (0 if it never left), nullopt while outside.
@@ -37,6 +39,7 @@ class StayWithin {
   double y1_ = 0, band_ = 0;
   bool any_ = false, last_outside_ = false, ever_outside_ = false;
   double t_back_in_ = 0;  // time of the first sample after the last one outside
+  double t_left_ = 0;     // time of the first sample of the current stretch outside
   double t_cross_ = 0;    // the interpolated crossing into the band before it
   double t_prev_ = 0, e_prev_ = 0;  // the previous sample: time and y - y1
 };

@@ -13,6 +13,11 @@ void CombineComponentSteps(const std::vector<StepMetrics>& components, VectorSte
     if (m.overshoot_pct) out->overshoot_pct = std::max(out->overshoot_pct.value_or(0.0), *m.overshoot_pct);
     settling.push_back(m.settling_time_s);
     if (!m.settling_time_s) out->never_settles = true;
+    const auto& miss = m.settling_miss;
+    if (miss && (!out->settling_miss || miss->error / miss->band >
+                                            out->settling_miss->error / out->settling_miss->band)) {
+      out->settling_miss = miss;
+    }
   }
   if (!settling.empty() && !out->never_settles) {
     double worst = 0;
@@ -44,6 +49,7 @@ VectorStepMetrics AnalyzeVectorStep(const std::vector<double>& t, const std::vec
     if (std::abs(y1[c] - y0[c]) < 0.05 * modulus) continue;
     for (size_t k = 0; k < n; ++k) comp[k] = y[k][c];
     components.push_back(AnalyzeStep(t, comp, y0[c], y1[c], t0, t_settle_end));
+    if (components.back().settling_miss) components.back().settling_miss->axis = c;
   }
   CombineComponentSteps(components, &out);
   // Steady state of the vector error over the last 10% of the settled window.
@@ -71,6 +77,7 @@ VectorStepMetrics AnalyzeVectorStep(const std::vector<double>& t, const std::vec
     out.disturbance_peak = d.peak;
     out.recovery_time_s = d.recovery_s;
     out.recovery_time_interp_s = d.recovery_interp_s;
+    out.recovery_miss = d.recovery_miss;
   }
   return out;
 }

@@ -22,6 +22,8 @@ struct VectorStepMetrics {
   /// they rank tuning candidates that tie at the sample period; never reported as metrics.
   std::optional<double> settling_time_interp_s, recovery_time_interp_s;
   bool never_settles = false;                 ///< a stepping component left its band at the end
+  std::optional<BandMiss> settling_miss;      ///< then: the component furthest out of its band
+  std::optional<BandMiss> recovery_miss;      ///< never recovers from the load
 };
 
 /// Folds the step metrics of the stepping components into `out`: the largest overshoot, the

@@ -35,13 +35,15 @@ nlohmann::json RunResultJson(int code, const std::string& message, const RunResu
   for (const CheckResult& c : r.checks) {
     checks.push_back({{"bound", BoundJson(c.bound)},
                       {"value", c.value ? nlohmann::json(*c.value) : nlohmann::json()},
-                      {"pass", c.pass}});
+                      {"pass", c.pass},
+                      {"null_reason", c.null_reason}});
   }
   return {{"exit_code", code},          {"message", message},
           {"status", static_cast<int>(r.status)},
           {"diagnostic", r.diagnostic}, {"metrics", r.metrics},
           {"ranking", r.ranking},       {"checks", checks},
-          {"failures", r.failures},     {"steps", r.steps},
+          {"failures", r.failures},     {"null_reasons", r.null_reasons},
+          {"steps", r.steps},
           {"sim_time_s", r.sim_time_s}, {"wall_time_s", r.wall_time_s},
           {"loop_time_s", r.loop_time_s}, {"metrics_document", r.metrics_document}};
 }
@@ -62,9 +64,11 @@ int RunResultFromJson(const nlohmann::json& j, RunResult* r, std::string* messag
     x.bound.where = b.at("where").get<std::string>();
     if (!c.at("value").is_null()) x.value = c.at("value").get<double>();
     x.pass = c.at("pass").get<bool>();
+    x.null_reason = c.at("null_reason").get<std::string>();
     r->checks.push_back(x);
   }
   r->failures = j.at("failures").get<std::vector<std::string>>();
+  r->null_reasons = j.at("null_reasons").get<std::map<std::string, std::string>>();
   r->steps = j.at("steps").get<long>();
   r->sim_time_s = j.at("sim_time_s").get<double>();
   r->wall_time_s = j.at("wall_time_s").get<double>();

@@ -57,9 +57,11 @@ std::string MetricsDocument(const Scenario& s, const RunPlan& plan, const RunRes
                       {"min", OrNull(c.bound.min)},
                       {"max", OrNull(c.bound.max)},
                       {"pass", c.pass}});
+    if (!c.null_reason.empty()) checks.back()["null_reason"] = c.null_reason;
   }
   doc["checks"] = checks;
   doc["failures"] = r.failures;
+  doc["null_reasons"] = r.null_reasons;
   nlohmann::json ik = nlohmann::json::array();
   for (const IkReport& rep : plan.ik_reports) {
     nlohmann::json j = IkResultJson(rep.result, plan.arm, rep.options);
@@ -105,7 +107,8 @@ int RunResult::ExitCode() const {
 }
 
 std::vector<CheckResult> CheckBounds(const std::vector<Bound>& bounds,
-                                     const nlohmann::json& metrics) {
+                                     const nlohmann::json& metrics,
+                                     const std::map<std::string, std::string>& null_reasons) {
   std::vector<CheckResult> out;
   for (const Bound& b : bounds) {
     CheckResult c;
@@ -114,6 +117,9 @@ std::vector<CheckResult> CheckBounds(const std::vector<Bound>& bounds,
     if (it != metrics.end() && it->is_number()) c.value = it->get<double>();
     c.pass = c.value && std::isfinite(*c.value) && (!b.min || *c.value >= *b.min) &&
              (!b.max || *c.value <= *b.max);
+    if (const auto why = null_reasons.find(b.metric); !c.value && why != null_reasons.end()) {
+      c.null_reason = why->second;
+    }
     out.push_back(c);
   }
   return out;
@@ -195,7 +201,13 @@ RunResult ScenarioRun::Finish() {
       drives.dc_motor() ? std::optional<Vec6>(drives.voltage_peak()) : std::nullopt);
   result.ranking = session.metrics().Ranking();
   result.failures = session.metrics().Failures();
-  result.checks = CheckBounds(s_.expect, result.metrics);
+  result.null_reasons = session.metrics().NullReasons();
+  result.checks = CheckBounds(s_.expect, result.metrics, result.null_reasons);
+  for (const CheckResult& c : result.checks) {  // docs/metrics.md: the failures name it
+    if (!c.null_reason.empty()) {
+      result.failures.push_back("expect " + c.bound.metric + " is null: " + c.null_reason);
+    }
+  }
   bool failed = !result.failures.empty();
   for (const CheckResult& c : result.checks) failed = failed || !c.pass;
   if (failed) result.status = RunResult::Status::kExpectFailed;

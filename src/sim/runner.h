@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,8 +44,9 @@ struct RunOptions {
 
 struct CheckResult {
   Bound bound;
-  std::optional<double> value;  ///< nullopt: the metric does not apply (a failed check)
+  std::optional<double> value;  ///< nullopt: null (a failed check)
   bool pass = false;
+  std::string null_reason;      ///< why the value is null when it applies ("": does not apply)
 };
 
 struct RunResult {
@@ -57,7 +59,9 @@ struct RunResult {
   nlohmann::json ranking;
   std::vector<CheckResult> checks;
   std::vector<std::string> failures;  ///< failures that are no bound (a phase never touched, a
-                                      ///< joint at its limit)
+                                      ///< joint at its limit), and a bound on a metric that is
+                                      ///< null because its signal never settled
+  std::map<std::string, std::string> null_reasons;  ///< RunMetrics::NullReasons()
   std::string out_dir;          ///< where outputs went ("" if none)
   long steps = 0;               ///< physics steps taken
   double sim_time_s = 0.0;
@@ -126,6 +130,7 @@ RunResult RunScenario(const Scenario& s, const RunPlan& plan, const RunOptions& 
 
 /// Checks `metrics` against the bounds.
 std::vector<CheckResult> CheckBounds(const std::vector<Bound>& bounds,
-                                     const nlohmann::json& metrics);
+                                     const nlohmann::json& metrics,
+                                     const std::map<std::string, std::string>& null_reasons = {});
 
 }  // namespace ftlab

@@ -33,6 +33,20 @@ TEST(StepMetrics, DownwardStepAndNeverSettling) {
   EXPECT_NEAR(*m.overshoot_pct, 5.0, 1e-12);
   EXPECT_FALSE(m.settling_time_s.has_value());
   EXPECT_FALSE(m.steady_state_error_pct.has_value());
+  // Why: outside the 2% band (0.2) from t = 3 (|1.0 - 0| = 1.0) to the window's end.
+  ASSERT_TRUE(m.settling_miss.has_value());
+  EXPECT_EQ(m.settling_miss->t_left, 3.0);
+  EXPECT_EQ(m.settling_miss->t_end, 3.0);
+  EXPECT_NEAR(m.settling_miss->error, 1.0, 1e-12);
+  EXPECT_NEAR(m.settling_miss->band, 0.2, 1e-12);
+  // Two samples outside at the end: the stretch starts at the first of them.
+  const StepMetrics m2 = AnalyzeStep({0, 1, 2, 3, 4}, {10, 0.1, -0.5, 1.0, 0.7}, 10.0, 0.0, 0.0, 4.0);
+  ASSERT_TRUE(m2.settling_miss.has_value());
+  EXPECT_EQ(m2.settling_miss->t_left, 2.0);
+  EXPECT_EQ(m2.settling_miss->t_end, 4.0);
+  EXPECT_NEAR(m2.settling_miss->error, 0.7, 1e-12);
+  // One that settles has no miss.
+  EXPECT_FALSE(AnalyzeStep({0, 1, 2}, {10, 0.1, 0.0}, 10.0, 0.0, 0.0, 2.0).settling_miss);
 }
 
 TEST(StepMetrics, NoOvershootIsZeroAndWindowRespected) {
@@ -49,6 +63,15 @@ TEST(Disturbance, PeakAndRecoveryByHand) {
   const DisturbanceMetrics d = AnalyzeDisturbance(t, y, 20.0, 1.0, 6.0, 0.4);
   EXPECT_NEAR(*d.peak, 3.0, 1e-12);
   EXPECT_NEAR(*d.recovery_s, 4.0 - 1.0, 1e-12);  // last outside 0.4 band: t = 3
+  EXPECT_FALSE(d.recovery_miss);
+  // Still 0.5 N off when the window ends: it never recovers, outside since t = 4.
+  const DisturbanceMetrics n = AnalyzeDisturbance(t, {20, 20, 23, 21, 20.5, 20.5, 25}, 20.0, 1.0,
+                                                  6.0, 0.4);
+  EXPECT_FALSE(n.recovery_s);
+  ASSERT_TRUE(n.recovery_miss);
+  EXPECT_EQ(n.recovery_miss->t_left, 2.0);
+  EXPECT_EQ(n.recovery_miss->t_end, 5.0);
+  EXPECT_NEAR(n.recovery_miss->error, 0.5, 1e-12);
 }
 
 TEST(StepMetrics, SubSampleSettlingAtTheInterpolatedBandCrossing) {

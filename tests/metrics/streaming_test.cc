@@ -16,6 +16,17 @@ void ExpectSame(const std::optional<double>& a, const std::optional<double>& b, 
   if (a) EXPECT_EQ(*a, *b) << what;
 }
 
+void ExpectSame(const std::optional<BandMiss>& a, const std::optional<BandMiss>& b,
+                const char* what) {
+  ASSERT_EQ(a.has_value(), b.has_value()) << what;
+  if (!a) return;
+  EXPECT_EQ(a->t_left, b->t_left) << what;
+  EXPECT_EQ(a->t_end, b->t_end) << what;
+  EXPECT_EQ(a->error, b->error) << what;
+  EXPECT_EQ(a->band, b->band) << what;
+  EXPECT_EQ(a->axis, b->axis) << what;
+}
+
 struct Signal {
   std::vector<double> t;
   std::vector<Vec3> y;
@@ -72,10 +83,13 @@ TEST(Streaming, StepAndDisturbanceEqualTheBatchAnalyses) {
     ExpectSame(a.steady_state_error_abs, b.steady_state_error_abs, "sse abs");
     ExpectSame(a.steady_state_error_pct, b.steady_state_error_pct, "sse pct");
     ExpectSame(a.error_rms, b.error_rms, "rms");
+    ExpectSame(a.settling_miss, b.settling_miss, "settling miss");
+    EXPECT_EQ(a.settling_miss.has_value(), !a.settling_time_s.has_value());
     const DisturbanceMetrics da = dist.Result(), db = AnalyzeDisturbance(s.t, y, y1, 0.3, 0.5, 0.02);
     ExpectSame(da.peak, db.peak, "peak");
     ExpectSame(da.recovery_s, db.recovery_s, "recovery");
     ExpectSame(da.recovery_interp_s, db.recovery_interp_s, "recovery interp");
+    ExpectSame(da.recovery_miss, db.recovery_miss, "recovery miss");
     // The crossing lies in the sample period before the reported time.
     if (a.settling_time_s && *a.settling_time_s > 0) {
       EXPECT_GT(*a.settling_time_interp_s, *a.settling_time_s - 1e-3 - 1e-12);
@@ -111,6 +125,9 @@ TEST(Streaming, VectorStepEqualsTheBatchAnalysis) {
     ExpectSame(a.recovery_time_s, b.recovery_time_s, "recovery");
     ExpectSame(a.settling_time_interp_s, b.settling_time_interp_s, "settling interp");
     ExpectSame(a.recovery_time_interp_s, b.recovery_time_interp_s, "recovery interp");
+    ExpectSame(a.settling_miss, b.settling_miss, "settling miss");
+    ExpectSame(a.recovery_miss, b.recovery_miss, "recovery miss");
+    EXPECT_EQ(a.settling_miss.has_value(), a.never_settles);
     (b.never_settles ? never : settled)++;
     // Memory: only the tail of the window is kept.
     EXPECT_LE(acc.kept(), s.t.size() / 10 + 2);

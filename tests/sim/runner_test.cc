@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
@@ -113,6 +115,43 @@ TEST(Runner, ImpossibleBoundFailsWithExit1) {
     if (c.bound.metric == "tcp_drift_max_m") found = !c.pass;
   }
   EXPECT_TRUE(found);
+}
+
+// A bound on a metric that is null because its signal never settled fails, the run's failures
+// name it with the reason, and metrics.json keeps the reason (docs/metrics.md). follow_line's
+// force never settles before the slide starts: the z component of 20 N along RPY(0, 85, 0)'s a
+// steps by 20 cos 85 deg = 1.743 N, so its 2% band is 0.0349 N, and the friction is still
+// growing along z when the motion starts. A metric that does not apply stays "does not apply".
+TEST(Runner, ABoundOnANeverSettlingMetricFailsAndSaysWhy) {
+  const std::string out = test::TempDir("never");
+  Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line.yaml"),
+                            {"duration=1.0", "expect={force_settling_time_s: {max: 0.1}, "
+                             "force_recovery_time_s: {max: 0.1}}"});
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.out_dir = out;
+  const RunResult r = RunScenario(s, plan, o);
+  EXPECT_EQ(r.ExitCode(), 1);
+  ASSERT_EQ(r.checks.size(), 2u);
+  EXPECT_FALSE(r.checks[0].pass);
+  EXPECT_FALSE(r.checks[0].value.has_value());
+  const std::string& why = r.checks[0].null_reason;
+  EXPECT_NE(why.find("never settles in phase 'follow_line': F_r's z"), std::string::npos) << why;
+  const double band = 0.02 * 20.0 * std::cos(85 * M_PI / 180);
+  char text[64];
+  std::snprintf(text, sizeof(text), "band of %.4g N", band);
+  EXPECT_NE(why.find(text), std::string::npos) << why << " | " << text;
+  // No load: the recovery does not apply, and says nothing.
+  EXPECT_FALSE(r.checks[1].pass);
+  EXPECT_TRUE(r.checks[1].null_reason.empty());
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0], "expect force_settling_time_s is null: " + why);
+  std::ifstream f(out + "/metrics.json");
+  const nlohmann::json doc = nlohmann::json::parse(f);
+  EXPECT_EQ(doc["null_reasons"]["force_settling_time_s"], why);
+  EXPECT_EQ(doc["checks"][0]["null_reason"], why);
+  EXPECT_FALSE(doc["null_reasons"].contains("force_recovery_time_s"));
+  EXPECT_TRUE(doc["metrics"]["force_settling_time_s"].is_null());
 }
 
 TEST(Runner, AbsurdLoadDivergesWithExit3AndPublishesItsEvidenceNeverAPass) {
