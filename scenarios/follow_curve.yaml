@@ -56,3 +56,5 @@ expect:   # issue 12's curved-surface goals at 2 cm/s
   motion_orientation_error_max_rad: {max: 0.0175}   # 1 deg
   motion_normal_angle_max_rad: {max: 0.0175}        # the force axis within 1 deg of the true normal
   motion_path_error_max_m: {max: 0.0001}            # as on the face
+  contact_motion_force_error_rms_pct: {max: 2}     # the same goal on the ground truth
+  contact_motion_normal_force_error_rms_pct: {max: 2}

@@ -57,3 +57,7 @@ expect:   # issue 12's flat-face goals at 2 cm/s
   motion_path_error_max_m: {max: 0.0001}
   motion_contact_lost_s: {max: 0}
   motion_orientation_error_max_rad: {max: 0.0175}   # 1 deg
+  contact_motion_force_error_rms_pct: {max: 1}     # the same goals on the ground truth
+  contact_motion_force_error_max_pct: {max: 3}
+  contact_motion_normal_force_error_rms_pct: {max: 1}   # 0.763% = 1/cos 5 - cos 5: the tilt
+  contact_motion_normal_force_error_max_pct: {max: 3}

@@ -378,7 +378,10 @@ def force_phases(r, scen, out):
 def motion(r, out):
     """Force control with motion (docs/metrics.md): rows of a force phase with a path program."""
     c = r.c
-    names = ["motion_force_error_rms_pct", "motion_force_error_max_pct", "motion_path_error_max_m",
+    names = ["motion_force_error_rms_pct", "motion_force_error_max_pct",
+             "contact_motion_force_error_rms_pct", "contact_motion_force_error_max_pct",
+             "contact_motion_normal_force_error_rms_pct",
+             "contact_motion_normal_force_error_max_pct", "motion_path_error_max_m",
              "motion_path_error_rms_m", "motion_orientation_error_max_rad", "motion_contact_lost_s",
              "motion_friction_force_mean_N", "motion_friction_ratio", "motion_normal_angle_max_rad"]
     for n in names:
@@ -396,6 +399,17 @@ def motion(r, out):
         rel = e / Fmag[cruise]
         out["motion_force_error_rms_pct"] = float(100 * math.sqrt((rel ** 2).mean()))
         out["motion_force_error_max_pct"] = float(100 * np.abs(rel).max())
+        # The twins: F_true along the axis; the contact's normal force along its own normal.
+        rel_t = ((vec(c, "F_true")[cruise] * n_hat).sum(axis=1) - Fmag[cruise]) / Fmag[cruise]
+        out["contact_motion_force_error_rms_pct"] = float(100 * math.sqrt((rel_t ** 2).mean()))
+        out["contact_motion_force_error_max_pct"] = float(100 * np.abs(rel_t).max())
+        fn_c = c["F_contact_n"][cruise]
+        n_out = np.stack([c["contact_nx"], c["contact_ny"], c["contact_nz"]], axis=1)[cruise]
+        along = -(Fp[cruise] * n_out).sum(axis=1)
+        e_n = np.where(fn_c > 0, fn_c - along, -Fmag[cruise])
+        rel_n = e_n / Fmag[cruise]
+        out["contact_motion_normal_force_error_rms_pct"] = float(100 * math.sqrt((rel_n ** 2).mean()))
+        out["contact_motion_normal_force_error_max_pct"] = float(100 * np.abs(rel_n).max())
         out["motion_friction_force_mean_N"] = float(c["F_contact_t"][cruise].mean())
         fn = c["F_contact_n"][cruise].sum()
         out["motion_friction_ratio"] = float(c["F_contact_t"][cruise].sum() / fn) if fn > 0 else None

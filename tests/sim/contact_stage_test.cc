@@ -225,6 +225,30 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
               path_err_max);
 }
 
+// The motion metrics' twins on the truth, by hand: follow_line regulates 20 N along a, 5 deg off
+// the face's normal, and the motion directions hold the TCP on its plane, so the face takes the
+// force along a with no tangential part in the tilt's plane: F_n cos 5 = 20 N. Against the
+// setpoint's share along the normal, 20 cos 5, the normal force is off by 1/cos 5 - cos 5 =
+// 0.763% of |F_p| (the sliding friction is normal to a and moves nothing of it); along a the
+// truth is within 0.01%.
+TEST(ForceWithMotion, TheTruthsTwinsOfTheMotionMetrics) {
+  Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line.yaml"));
+  const RunPlan plan = PlanScenario(s);
+  RunOptions o;
+  o.write_outputs = false;
+  const RunResult r = RunScenario(s, plan, o);
+  ASSERT_EQ(r.ExitCode(), 0) << r.diagnostic;
+  const double c5 = std::cos(5 * M_PI / 180);
+  EXPECT_NEAR(r.metrics["contact_motion_normal_force_error_rms_pct"].get<double>(),
+              100 * (1 / c5 - c5), 0.01);
+  EXPECT_LT(r.metrics["contact_motion_force_error_rms_pct"].get<double>(), 0.01);
+  EXPECT_LT(r.metrics["contact_motion_force_error_max_pct"].get<double>(), 0.05);
+  // A run without motion has none of them.
+  Scenario f = LoadScenario(test::SourcePath("scenarios/fig4_force.yaml"), {"duration=0.2"});
+  const RunResult rf = RunScenario(f, PlanScenario(f), o);
+  EXPECT_TRUE(rf.metrics["contact_motion_normal_force_error_rms_pct"].is_null());
+}
+
 // F_p as a program along the path (examples/scenarios/follow_line_program.yaml: 20 N, 30 N from
 // 3 cm, 25 N from 6 cm, 0.3 s quintic ramps): the logged program steps at the first sample whose
 // planned arclength reaches `at`, is the quintic's midpoint (the mean of its ends) 150 samples

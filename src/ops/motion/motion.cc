@@ -28,6 +28,24 @@ const PartMetricInfo kMetrics[] = {
      "axis; friction, normal to it, is not an error). The motion's start (`start_after` after "
      "the touch) is an event that ends the step metrics' window, so they judge the touch and "
      "the hold before it; judge the motion by these"},
+    {"contact_motion_force_error_rms_pct", "%", "force control with motion",
+     "the same as `motion_force_error_*_pct`, on the ground truth `F_true` instead of the "
+     "regulated feedback F_r: 100 · RMS and max of (F_true · n − |F_p|) / |F_p| at the cruise "
+     "speed (what the workpiece feels along the force axis)"},
+    {"contact_motion_force_error_max_pct", "%", "force control with motion",
+     "the same as `motion_force_error_*_pct`, on the ground truth `F_true` instead of the "
+     "regulated feedback F_r: 100 · RMS and max of (F_true · n − |F_p|) / |F_p| at the cruise "
+     "speed (what the workpiece feels along the force axis)"},
+    {"contact_motion_normal_force_error_rms_pct", "%", "force control with motion",
+     "at the cruise speed, along the surface's normal at the contact: 100 · RMS and max of "
+     "(`F_contact_n` − F_p · (−`contact_n*`)) / |F_p|, the contact's normal force against the "
+     "setpoint's part along the same normal (a sample out of contact counts −|F_p|: all of it "
+     "lost)"},
+    {"contact_motion_normal_force_error_max_pct", "%", "force control with motion",
+     "at the cruise speed, along the surface's normal at the contact: 100 · RMS and max of "
+     "(`F_contact_n` − F_p · (−`contact_n*`)) / |F_p|, the contact's normal force against the "
+     "setpoint's part along the same normal (a sample out of contact counts −|F_p|: all of it "
+     "lost)"},
     {"motion_path_error_max_m", "m", "force control with motion",
      "over the moving samples (`path_v` > 0): the distance, in the plane normal to the force "
      "axis, from the TCP to the polyline of the planned positions (`tcp_ref_*`) of the moving "
@@ -383,6 +401,14 @@ void MotionAccumulator::Add(const Sample& s, const double* record, double ts) {
     f_err_max_ = std::max(f_err_max_, std::abs(e) / F);
     ft_sum_ += s.contact.tangential_force;
     fn_sum_ += s.contact.normal_force;
+    // The truth's twins: along the force axis, and along the contact's normal.
+    const double et = ErrorAlong(s.truth.f, s.F_p, F);
+    truth_err_sq_ += et * et / (F * F);
+    truth_err_max_ = std::max(truth_err_max_, std::abs(et) / F);
+    const bool touching = s.contact.normal_force > 0;
+    const double en = touching ? s.contact.normal_force + s.F_p.dot(s.contact.normal_B) : -F;
+    normal_err_sq_ += en * en / (F * F);
+    normal_err_max_ = std::max(normal_err_max_, std::abs(en) / F);
   }
 }
 
@@ -391,6 +417,10 @@ MotionMetrics MotionAccumulator::Result() const {
   if (cruise_ > 0) {
     m.force_error_rms_pct = 100 * std::sqrt(f_err_sq_ / cruise_);
     m.force_error_max_pct = 100 * f_err_max_;
+    m.contact_force_error_rms_pct = 100 * std::sqrt(truth_err_sq_ / cruise_);
+    m.contact_force_error_max_pct = 100 * truth_err_max_;
+    m.contact_normal_force_error_rms_pct = 100 * std::sqrt(normal_err_sq_ / cruise_);
+    m.contact_normal_force_error_max_pct = 100 * normal_err_max_;
     m.friction_force_mean_N = ft_sum_ / cruise_;
     if (fn_sum_ > 0) m.friction_ratio = ft_sum_ / fn_sum_;
   }
@@ -425,7 +455,9 @@ MotionMetrics MotionAccumulator::Result() const {
 void MotionAccumulator::Put(nlohmann::json* out) const {
   const MotionMetrics m = Result();
   PutMetrics(out, kMetrics,
-             {m.force_error_rms_pct, m.force_error_max_pct, m.path_error_max_m, m.path_error_rms_m,
+             {m.force_error_rms_pct, m.force_error_max_pct, m.contact_force_error_rms_pct,
+              m.contact_force_error_max_pct, m.contact_normal_force_error_rms_pct,
+              m.contact_normal_force_error_max_pct, m.path_error_max_m, m.path_error_rms_m,
               m.orientation_error_max_rad, m.contact_lost_s, m.friction_force_mean_N,
               m.friction_ratio, m.normal_angle_max_rad});
 }

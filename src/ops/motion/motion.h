@@ -74,6 +74,9 @@ class MotionProgram : public PartProgram {
 
 struct MotionMetrics {
   std::optional<double> force_error_rms_pct, force_error_max_pct;  ///< at cruise speed
+  /// The same on the ground truth (along the force axis) and along the contact's normal.
+  std::optional<double> contact_force_error_rms_pct, contact_force_error_max_pct;
+  std::optional<double> contact_normal_force_error_rms_pct, contact_normal_force_error_max_pct;
   std::optional<double> path_error_max_m, path_error_rms_m;        ///< while moving
   std::optional<double> orientation_error_max_rad;                 ///< while moving
   std::optional<double> contact_lost_s;                            ///< while moving
@@ -94,6 +97,7 @@ class MotionAccumulator : public PartAccumulator {
   double ts_ = 1e-3;
   long cruise_ = 0;
   double f_err_sq_ = 0, f_err_max_ = 0, ft_sum_ = 0, fn_sum_ = 0;
+  double truth_err_sq_ = 0, truth_err_max_ = 0, normal_err_sq_ = 0, normal_err_max_ = 0;
   double orient_max_ = 0;
   long lost_ = 0;  // moving samples out of contact
   bool moved_ = false, normal_seen_ = false;
