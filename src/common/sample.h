@@ -56,6 +56,7 @@ struct Sample {
   bool touched_now = false;  ///< the touch was detected at this sample
   Wrench feedback;   ///< (F_r, T_r): the regulated feedback path
   Wrench sensor, computed, truth;  ///< the three feedback paths (sensor, eq. 12, physics)
+  Wrench tool_inertia;  ///< the model's inertial wrench of the tool below the sensor
   // Commands and drives.
   Vec6 tau_cmd = Vec6::Zero();   ///< N*m, regulator output tau*
   Vec6 tau_act = Vec6::Zero();   ///< N*m, delivered by the drives (last physics step)

@@ -72,6 +72,10 @@ struct FtSensorSpec {
   /// a run whose sensor load exceeds it stops as an overload (0 = no check).
   double force_range = 500.0;       ///< N
   double torque_range = 50.0;       ///< N*m
+  /// The feedback stage subtracts the tool's inertial wrench (the model's mass, centre of mass
+  /// and inertia of everything below the sensor, accelerated as the TCP's measured twist
+  /// changes) as well as its weight.
+  bool inertia_compensation = false;
 };
 
 /// Bias + noise, then a first-order low-pass (exact discretisation), then sample-and-hold.

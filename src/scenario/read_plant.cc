@@ -22,6 +22,7 @@ FtSensorSpec ReadSensor(MapReader& m) {
   const Vec3 mis_deg = ReadVec3(m, "misalignment_deg", Vec3::Zero());
   if (mis_deg.norm() > 30) m.Fail("misalignment_deg", "expected a rotation of at most 30 deg");
   s.misalignment = mis_deg * (M_PI / 180.0);
+  s.inertia_compensation = m.Bool("inertia_compensation", false);
   m.Done();
   return s;
 }

@@ -155,7 +155,11 @@ std::vector<SectionSpec> Hardware() {
         K("torque_drift", T::kNumbers, "N·m/s", "a bias growing linearly with time (3)"),
         K("scale_error_pct", T::kNumber, "%", "gain error of every axis"),
         K("misalignment_deg", T::kNumbers, "deg",
-          "rotation vector of the sensing axes against the mounting frame (3, at most 30°)")}});
+          "rotation vector of the sensing axes against the mounting frame (3, at most 30°)"),
+        K("inertia_compensation", T::kBool, "",
+          "the feedback subtracts the tool's inertial wrench (the model's mass, centre of mass "
+          "and inertia below the sensor, from the change of the TCP's twist) beside its weight; "
+          "`F_tool_inertia*` logs it either way")}});
   return s;
 }
 

@@ -22,6 +22,10 @@ struct FtFeedback {
   Wrench computed;            ///< eq. 12: damped (J^T)^-1 (tau_act + passive - bias)
   Wrench truth;               ///< the referee (sim/contact_stage): contacts' and fixture's
   Wrench raw;                 ///< the sensor's raw reading in S, before its realism model
+  /// The tool's inertial wrench from the model (B, about the TCP): what the sensor reads beyond
+  /// the contact's and the weight while the tool accelerates (subtracted from `sensor` with
+  /// FtSensorSpec::inertia_compensation).
+  Wrench inertia;
 };
 
 /// Computes the feedback paths from `d` (positions current, qacc of the last step) for the
@@ -44,12 +48,32 @@ class FeedbackStage {
   void Compute(const mjModel* m, mjData* d, const mjData* model_d, const ArmState& state,
                const Vec6& tau_act, const Wrench& truth, double t, double dt, FtFeedback* fb);
   bool synthesised_sensor() const { return weld_fixture_; }
+  /// Keeps the sensor's pose of the step whose force/torque readings `d` holds (after mj_forward,
+  /// or after mj_step2 before the next mj_step1: the kinematics the readings were computed at).
+  /// Compute then turns the reading into the tool's wrench in that pose, not in the one the
+  /// next mj_step1 moved on to (without a capture it uses d's current pose).
+  void Capture(const mjData* d);
 
  private:
   const ArmModel& arm_;
+  // The tool's inertial wrench in W about the TCP: the change of its momentum since the last
+  // sample (the model's bodies below the sensor, moving rigidly with the TCP's twist).
+  Wrench ToolInertia(const mjData* model_d, const Vec3& v_T, const Vec3& w, const Vec3& p_WT,
+                     double dt);
+
   bool weld_fixture_;
+  bool inertia_compensation_;
   FtSensorModel sensor_model_;
   std::vector<mjtNum> scratch_;
+  std::vector<int> tool_bodies_;  // the subtree of the FT body
+  struct Pose {
+    Mat3 R_WS = Mat3::Identity();
+    Vec3 p_WS = Vec3::Zero(), p_WT = Vec3::Zero(), c_W = Vec3::Zero();  // c_W: the plant's tool
+  };
+  bool captured_ = false;
+  Pose read_;  // the readings' pose
+  bool have_momentum_ = false;
+  Vec3 P_prev_ = Vec3::Zero(), H_prev_ = Vec3::Zero();  // linear; angular about the COM
 };
 
 }  // namespace ftlab

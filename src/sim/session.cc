@@ -170,6 +170,7 @@ RunSession::RunSession(const Scenario& s, const RunPlan& plan)
   if (error.empty()) error = GuardedMjCall(mj_forward, m_, d_);
   if (StopOnMujocoError(error, 0.0)) return;
   contacts_.Measure(m_, d_, &contact_, &truth_);
+  feedback_.Capture(d_);
   n_steps_ = std::lround(s.duration / s.timestep);
   faults_ = std::make_unique<FaultMonitor>(s, arm_, d_);
   in_.dt = s.controller_period;
@@ -216,7 +217,10 @@ bool RunSession::Step() {
   if (StopOnFault(faults_->CheckWarnings(d_), t)) return false;
   steps_ = ++step_;
   // The contacts and their forces are of one step only now (mj_step1 renews the contact list).
-  if (step_ % s_.substeps == 0) contacts_.Measure(m_, d_, &contact_, &truth_);
+  if (step_ % s_.substeps == 0) {  // the sensor's readings are of this step's pose, too
+    contacts_.Measure(m_, d_, &contact_, &truth_);
+    feedback_.Capture(d_);
+  }
   if (InterruptRequested()) {
     Stop(RunStatus::kInterrupted, "interrupted (signal " + std::to_string(InterruptSignal()) + ")",
          d_->time);
@@ -443,6 +447,7 @@ void RunSession::Observe(double t) {
   x.feedback = in_.feedback;
   x.sensor = seen_fb_->sensor;  // what the controller had (delayed); the truth is now
   x.computed = seen_fb_->computed;
+  x.tool_inertia = seen_fb_->inertia;
   x.truth = fb_.truth;
   x.tau_cmd = tau_cmd_;
   x.tau_act = drives_.torque();

@@ -717,7 +717,7 @@ TEST(CliBaseline, FeedForwardOffPassesTheBoundsButFailsTheBaselineWithATable) {
   const std::string xml = test::ReadFile(junit);
   EXPECT_NE(xml.find("<testsuite name=\"ftlab check\" tests=\"1\" failures=\"1\">"),
             std::string::npos) << xml;
-  EXPECT_NE(xml.find("force_overshoot_pct: baseline 0.0752236, now 0.236781 (+215%)"),
+  EXPECT_NE(xml.find("force_overshoot_pct: baseline 0.0752225, now 0.236787 (+215%)"),
             std::string::npos) << xml;
 }
 

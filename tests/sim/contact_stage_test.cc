@@ -322,6 +322,46 @@ TEST(ForceWithMotion, AMoveAfterTheLiftOffStartsWhereTheArmIs) {
   EXPECT_EQ(r.diagnostic.find('\n'), std::string::npos);
 }
 
+// The tool's inertia below the sensor, on the dome at 2 cm/s (follow_curve): the sensor carries
+// the force that turns the tool along the sphere, so the sensed normal force sits above the
+// contact's. The model's inertial wrench (F_tool_inertia, logged) is what the physics says the
+// difference is (sensor minus the contact list's truth, MuJoCo's site sensor against its
+// contacts); sensor.inertia_compensation subtracts it: the mean difference along the normal
+// falls from 2.2 mN to under 10% of it (measured 0.0095 mN).
+struct NormalGap {
+  double sensed_minus_truth = 0, model = 0;  // mean along the inward normal, N
+};
+
+NormalGap DomeGap(const std::vector<std::string>& sets) {
+  const Table tab = RunTable("scenarios/follow_curve.yaml", sets);
+  NormalGap g;
+  long n = 0;
+  for (size_t i = 0; i < tab.t.rows(); ++i) {
+    if (tab.At(i, "path_cruise") != 1.0) continue;
+    const Vec3 in = -tab.At3(i, "contact_nx", "contact_ny", "contact_nz");
+    const Vec3 d = tab.At3(i, "F_sensorx", "F_sensory", "F_sensorz") -
+                   tab.At3(i, "F_truex", "F_truey", "F_truez");
+    g.sensed_minus_truth += d.dot(in);
+    g.model += tab.At3(i, "F_tool_inertiax", "F_tool_inertiay", "F_tool_inertiaz").dot(in);
+    ++n;
+  }
+  EXPECT_GT(n, 3000);
+  g.sensed_minus_truth /= n;
+  g.model /= n;
+  return g;
+}
+
+TEST(ForceWithMotion, TheToolsInertiaIsWhatTheSensorReadsBeyondTheContact) {
+  const NormalGap off = DomeGap({});
+  std::printf("dome, 2 cm/s: sensed - truth along the normal %.4g mN, the model's inertia %.4g mN\n",
+              off.sensed_minus_truth * 1e3, off.model * 1e3);
+  EXPECT_GT(off.sensed_minus_truth, 1.5e-3);  // N: measured 2.2 mN
+  EXPECT_NEAR(off.model, off.sensed_minus_truth, 0.05 * off.sensed_minus_truth);
+  const NormalGap on = DomeGap({"sensor.inertia_compensation=true"});
+  std::printf("with the compensation: %.4g mN\n", on.sensed_minus_truth * 1e3);
+  EXPECT_LT(std::abs(on.sensed_minus_truth), 0.1 * off.sensed_minus_truth);
+}
+
 // Force control with motion on the dome, the controller told nothing of its geometry
 // (motion.surface: sensed), against the MJCF's sphere: centre c = (0.65, 0.15, 0.2), radius
 // 0.15 m, with the TCP on the tip's surface. While it moves the TCP stays on the sphere and in
