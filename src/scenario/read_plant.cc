@@ -27,11 +27,75 @@ FtSensorSpec ReadSensor(MapReader& m) {
   return s;
 }
 
+namespace {
+
+// A plant preset: scenario keys (dotted paths) and their YAML values, each taken where the
+// scenario does not set the key itself.
+struct PlantPreset {
+  const char* name;
+  std::vector<std::pair<const char*, const char*>> keys;
+};
+
+// The published levels the robustness study uses (studies/robustness.yaml, force_published):
+// UR5e-class joint friction (Coulomb 7-12 N*m, viscous 9-15 N*m*s/rad, measured on a UR5e by
+// Gnad, Gattringer, Mueller et al., IEEE Access 2026: the large joints its upper end, the wrists
+// its lower end), the Robotiq FT 300-S's signal noise (0.1 N, 0.005 N*m, its datasheet), one
+// controller sample of measurement delay, and the payload's mass known to 5%.
+const std::vector<PlantPreset>& Presets() {
+  static const std::vector<PlantPreset> kPresets = {
+      {"ur5e_ft300s",
+       {{"plant.joint_friction.coulomb", "[12, 12, 10, 7, 7, 7]"},
+        {"plant.joint_friction.viscous", "[15, 15, 12, 9, 9, 9]"},
+        {"plant.delay.measurement", "1"},
+        {"plant.tool.mass_error_pct", "5"},
+        {"sensor.force_noise", "0.1"},
+        {"sensor.torque_noise", "0.005"}}},
+  };
+  return kPresets;
+}
+
+}  // namespace
+
+std::vector<std::string> PlantPresetNames() {
+  std::vector<std::string> names = {"none"};
+  for (const PlantPreset& p : Presets()) names.push_back(p.name);
+  return names;
+}
+
+void ExpandPlantPreset(YAML::Node root) {
+  const YAML::Node plant = root["plant"];
+  if (!plant || !plant.IsMap() || !plant["preset"] || !plant["preset"].IsScalar()) return;
+  const std::string name = plant["preset"].Scalar();
+  for (const PlantPreset& p : Presets()) {
+    if (name != p.name) continue;
+    for (const auto& [path, value] : p.keys) {
+      // Walk the dotted path; a key the scenario sets (or a non-map on the way) stays its own.
+      YAML::Node at = root;
+      const std::string key(path);
+      size_t from = 0;
+      bool ok = true;
+      for (size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', from)) {
+        const std::string part = key.substr(from, dot - from);
+        if (!at[part]) at[part] = YAML::Node(YAML::NodeType::Map);
+        if (!at[part].IsMap()) {
+          ok = false;
+          break;
+        }
+        at.reset(at[part]);
+        from = dot + 1;
+      }
+      const std::string leaf = key.substr(from);
+      if (ok && !at[leaf]) at[leaf] = YAML::Load(value);
+    }
+  }
+}
+
 // plant: how the simulated robot differs from the controller's model (see PlantSpec).
 PlantSpec ReadPlant(MapReader& top) {
   PlantSpec p;
   p.separate_model = top.Has("plant");
   MapReader r = top.Map("plant", true);
+  r.String("preset", std::string("none"), PlantPresetNames());  // expanded before the reading
   // A per-joint list of 6, or one number for all six.
   auto six = [&](MapReader& m, const std::string& key, const Range& range) {
     if (m.Has(key) && !m.IsMap(key)) {

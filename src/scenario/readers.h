@@ -23,6 +23,11 @@ void SetReadingForReplay(bool on);
 FtSensorSpec ReadSensor(MapReader& m);
 /// `plant:` of the scenario's top level `top`.
 PlantSpec ReadPlant(MapReader& top);
+/// The named plant presets (`plant.preset`), "none" first.
+std::vector<std::string> PlantPresetNames();
+/// Writes the keys of root's `plant.preset` into root where the scenario does not set them
+/// (before the scenario is read, after its overrides). An unknown name is left to ReadPlant.
+void ExpandPlantPreset(YAML::Node root);
 DriveSpec ReadDrives(MapReader& d);
 
 }  // namespace ftlab::read

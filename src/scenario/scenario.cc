@@ -350,6 +350,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     ctx->overrides[key] = o;
   }
 
+  read::ExpandPlantPreset(root);
+
   Scenario s;
   s.file = path;
   YAML::Node resolved(YAML::NodeType::Map);

@@ -86,7 +86,12 @@ std::vector<SectionSpec> Plant() {
        "",
        "the simulated robot differs from the controller's model (present, even `{}`: the "
        "controller computes its dynamics on its own copy of the nominal model)",
-       {K("tool", T::kMap, "", "the payload beyond the sensor"),
+       {K("preset", T::kString, "",
+          "`none`, or `ur5e_ft300s`: the published levels (UR5e-class joint friction, Coulomb "
+          "[12, 12, 10, 7, 7, 7] N·m and viscous [15, 15, 12, 9, 9, 9] N·m·s/rad; the FT 300-S's "
+          "noise, 0.1 N and 0.005 N·m; one sample of measurement delay; the payload 5% heavier "
+          "than the model), each taken where the scenario does not set the key"),
+        K("tool", T::kMap, "", "the payload beyond the sensor"),
         K("link_mass_error_pct", T::kNumbers, "%",
           "per arm link (6, or one number): mass and inertia"),
         K("joint_friction", T::kMap, "", "friction added to the plant's joints"),

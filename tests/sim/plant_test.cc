@@ -208,6 +208,26 @@ TEST(Plant, ThePerturbationsAreInTheResolvedScenario) {
   }
 }
 
+// The published plant preset: every key it stands for is in the resolved scenario at the
+// published value (UR5e-class friction, the FT 300-S's noise, one sample of delay, 5% payload
+// error), a key the scenario sets itself wins, and the run is the one with those keys written
+// out by hand (the same CSV to the last bit).
+TEST(Plant, ThePresetIsThePublishedKeysWhereTheScenarioSetsNone) {
+  const std::string dir = test::TempDir("preset");
+  RunScen(dir + "/p", "scenarios/hold.yaml --set plant.preset=ur5e_ft300s --set plant.delay.measurement=0");
+  const std::string y = test::ReadFile(dir + "/p/scenario.yaml");
+  for (const char* key : {"preset: ur5e_ft300s", "coulomb: [12, 12, 10, 7, 7, 7]",
+                          "viscous: [15, 15, 12, 9, 9, 9]", "mass_error_pct: 5",
+                          "measurement: 0", "force_noise: 0.1", "torque_noise: 0.005"}) {
+    EXPECT_NE(y.find(key), std::string::npos) << key << "\n" << y;
+  }
+  RunScen(dir + "/h", "scenarios/hold.yaml --set 'plant.joint_friction.coulomb=[12, 12, 10, 7, 7, 7]' "
+                      "--set 'plant.joint_friction.viscous=[15, 15, 12, 9, 9, 9]' "
+                      "--set plant.tool.mass_error_pct=5 --set sensor.force_noise=0.1 "
+                      "--set sensor.torque_noise=0.005");
+  EXPECT_EQ(test::ReadFile(dir + "/p/timeseries.csv"), test::ReadFile(dir + "/h/timeseries.csv"));
+}
+
 // Bad plant input is one line naming the key and what was expected.
 TEST(Plant, BadInputIsOneLineNamingTheKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -223,6 +243,8 @@ TEST(Plant, BadInputIsOneLineNamingTheKey) {
       {"plant.mass=1", "plant.mass: unknown key"},
       {"'sensor.misalignment_deg=[40, 0, 0]'", "sensor.misalignment_deg: expected a rotation of at most 30 deg"},
       {"sensor.scale_error_pct=80", "sensor.scale_error_pct: expected"},
+      {"plant.preset=ur5e", "plant.preset: expected one of 'none' 'ur5e_ft300s', got \"ur5e\""},
+      {"plant.preset=[1]", "plant.preset: expected"},
   };
   for (const auto& [set, expect] : cases) {
     const auto r = test::RunFtlab("validate scenarios/hold.yaml --set " + set);
