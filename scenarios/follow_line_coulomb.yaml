@@ -17,13 +17,13 @@ environment:
   friction: 0.5
   # Coulomb friction: the main solve's friction kept weak (impratio 0.01) so that it does not
   # pump the normal force, then MuJoCo's noslip post-solve makes it stick and slide at mu (it
-  # acts on condim-3 contacts only in MuJoCo 2.2.2), on a contact with a 10 ms time constant.
-  # The friction probe shows why each is needed; on the arm this set holds at 2 and 5 cm/s for
-  # mu 0.5, not over the whole speed x mu grid (docs/notes/coulomb-friction.md).
+  # acts on condim-3 contacts only in MuJoCo 2.2.2); a contact whose impedance starts at 0.5 at
+  # zero penetration (solimp d0; the MJCF's 0.95) stays closed through the stick-slip
+  # transitions. It holds over 0.5-10 cm/s x mu 0.1-1.0 on the face (the friction note).
   impratio: 0.01
   noslip_iterations: 10
   condim: 3
-  contact_time_constant: 0.01
+  contact_solimp: [0.5, 0.99, 0.002]
 duration: 7.0
 drives:
   model: dc_motor

@@ -241,6 +241,14 @@ void ReadEnvironment(MapReader& top, Scenario* s) {
                                           " s): MuJoCo's soft contacts need it for stability");
     }
   }
+  if (e.Has("contact_solimp")) {
+    const Eigen::VectorXd v = e.Vector("contact_solimp", 3, std::nullopt, Range{0.0, 1.0, true});
+    if (!(v[0] < 1 && v[1] < 1 && v[2] > 0 && v[2] <= 0.1)) {
+      e.Fail("contact_solimp", "expected [d0, d_width, width]: impedances in (0, 1) and a width "
+                               "in (0, 0.1] m");
+    }
+    s->contact_solimp = Vec3(v[0], v[1], v[2]);
+  }
   if (e.Has("friction")) s->friction = e.Number("friction", std::nullopt, Range::Closed(0, 10));
   if (e.Has("impratio")) s->impratio = e.Number("impratio", std::nullopt, Range{0.0, 1e3, true});
   if (e.Has("condim")) s->condim = e.Integer("condim", std::nullopt, Range::Count(1, 6));

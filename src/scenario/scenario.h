@@ -115,6 +115,9 @@ struct Scenario {
   /// s: solref time constant given to every geom and equality of the model (the environment's
   /// stiffness); nullopt = as in the MJCF.
   std::optional<double> contact_time_constant;
+  /// MuJoCo's solimp (d0, d_width, width m) given to every geom (`environment.contact_solimp`):
+  /// the constraint's impedance at zero penetration, at `width` and beyond; nullopt = the MJCF's.
+  std::optional<Vec3> contact_solimp;
   std::optional<double> friction;  ///< sliding friction of every geom (`environment.friction`)
   std::optional<double> impratio;  ///< MuJoCo's frictional-to-normal impedance ratio (elliptic
                                    ///< cones; `environment.impratio`)

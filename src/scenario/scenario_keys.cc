@@ -222,6 +222,11 @@ std::vector<SectionSpec> Environment() {
        "contact and friction given to every geom (default: the MJCF's)",
        {K("contact_time_constant", T::kNumber, "s", "solref time constant (≥ 2 physics steps)")
             .Default("the MJCF's"),
+        K("contact_solimp", T::kNumbers, "",
+          "MuJoCo's solimp [d0, d_width, width (m)] of every geom: the contact's impedance at "
+          "zero penetration and from `width` on; [0.5, 0.99, 0.002] with noslip and condim 3 "
+          "keeps a sliding contact closed through stick and slip (docs/notes/coulomb-friction.md)")
+            .Default("the MJCF's"),
         K("friction", T::kNumber, "", "sliding friction coefficient").Default("the MJCF's"),
         K("impratio", T::kNumber, "", "MuJoCo's frictional-to-normal impedance ratio")
             .Default("the MJCF's"),

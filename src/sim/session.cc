@@ -37,6 +37,11 @@ void FinalGoal(const Scenario& s, const RunPlan& plan, Sample* out) {
 MjModelPtr MakeRunModel(const Scenario& s, const ArmModel& arm, const Vec6& q0) {
   MjModelPtr model(mj_copyModel(nullptr, arm.model()));
   model->opt.timestep = s.timestep;
+  if (s.contact_solimp) {  // (d0, d_width, width); midpoint and power stay the MJCF's
+    for (int g = 0; g < model->ngeom; ++g) {
+      for (int k = 0; k < 3; ++k) model->geom_solimp[mjNIMP * g + k] = (*s.contact_solimp)[k];
+    }
+  }
   if (s.contact_time_constant) {
     for (int g = 0; g < model->ngeom; ++g) model->geom_solref[2 * g] = *s.contact_time_constant;
     for (int e = 0; e < model->neq; ++e) model->eq_solref[2 * e] = *s.contact_time_constant;

@@ -249,6 +249,29 @@ TEST(ForceWithMotion, TheTruthsTwinsOfTheMotionMetrics) {
   EXPECT_TRUE(rf.metrics["contact_motion_normal_force_error_rms_pct"].is_null());
 }
 
+// Coulomb sliding on the face (scenarios/follow_line_coulomb.yaml) at the corners of the
+// issue's grid, 0.5 and 10 cm/s x mu 0.1 and 1.0: the contact list's F_t/F_n while sliding is the
+// scenario's mu to 2% (MuJoCo's Coulomb cone, the reference), the contact never opens while the
+// tool moves, and the force along a on the truth stays within 1% RMS.
+TEST(ForceWithMotion, TheCoulombContactSlidesAtMuOverTheGrid) {
+  for (const char* speed : {"0.005", "0.1"}) {
+    for (const double mu : {0.1, 1.0}) {
+      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line_coulomb.yaml"),
+                                {std::string("phases.0.motion.speed=") + speed,
+                                 "environment.friction=" + std::to_string(mu), "expect={}"});
+      RunOptions o;
+      o.write_outputs = false;
+      const RunResult r = RunScenario(s, PlanScenario(s), o);
+      ASSERT_EQ(r.ExitCode(), 0) << speed << " " << mu << ": " << r.diagnostic;
+      const auto& m = r.metrics;
+      EXPECT_NEAR(m["motion_friction_ratio"].get<double>(), mu, 0.02 * mu) << speed << " " << mu;
+      EXPECT_EQ(m["motion_contact_lost_s"].get<double>(), 0.0) << speed << " " << mu;
+      EXPECT_LT(m["contact_motion_force_error_rms_pct"].get<double>(), 1.0) << speed << " " << mu;
+      EXPECT_LT(m["motion_path_error_max_m"].get<double>(), 1e-4) << speed << " " << mu;
+    }
+  }
+}
+
 // F_p as a program along the path (examples/scenarios/follow_line_program.yaml: 20 N, 30 N from
 // 3 cm, 25 N from 6 cm, 0.3 s quintic ramps): the logged program steps at the first sample whose
 // planned arclength reaches `at`, is the quintic's midpoint (the mean of its ends) 150 samples
