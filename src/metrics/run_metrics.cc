@@ -23,7 +23,6 @@ std::optional<double> Scaled(const std::optional<double>& samples, double ts) {
 
 void Set(nlohmann::json* mt, MetricId id, nlohmann::json v) { (*mt)[MetricName(id)] = std::move(v); }
 
-// The worst (largest) value over phases.
 // The worst over phases; a phase that never settles (recovers) makes the worst "never": null.
 struct Worst {
   std::optional<double> v;
@@ -34,6 +33,26 @@ struct Worst {
   void Never(bool yes = true) { never = never || yes; }
   std::optional<double> Get() const { return never ? std::nullopt : v; }
 };
+
+// Settling counted from the sample k_reach at which the program reaches its final value (the
+// step's settling is from k0), in s.
+std::optional<double> SettleAfterSetpoint(const std::optional<double>& settle, long k0,
+                                          long k_reach, double ts) {
+  if (!settle || k_reach < 0) return std::nullopt;
+  return std::max(0.0, *settle + static_cast<double>(k0 - k_reach)) * ts;
+}
+
+// One force phase's entry of metrics.json's force_phases.
+nlohmann::json PhaseSummary(const std::string& name, double t_contact, const nlohmann::json& t_load,
+                            const VectorStepMetrics& fm, const VectorStepMetrics& tm, double ts) {
+  return {{"phase", name},
+          {"t_contact_s", t_contact},
+          {"t_load_s", t_load},
+          {"force_never_settles", fm.never_settles},
+          {"torque_never_settles", tm.never_settles},
+          {"force_settling_time_s", OrNull(Scaled(fm.settling_time_s, ts))},
+          {"torque_settling_time_s", OrNull(Scaled(tm.settling_time_s, ts))}};
+}
 
 }  // namespace
 
@@ -442,10 +461,8 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
     const VectorStepMetrics tm = fl.T.Result();
     const std::optional<double> f_settle_s = Scaled(fm.settling_time_s, ts);
     const std::optional<double> t_settle_s = Scaled(tm.settling_time_s, ts);
-    // Settling counted from the sample at which the program reaches its final value.
-    auto after = [&](const std::optional<double>& settle, long k_reach) -> std::optional<double> {
-      if (!settle || k_reach < 0) return std::nullopt;
-      return std::max(0.0, *settle + static_cast<double>(fl.k0 - k_reach)) * ts;
+    auto after = [&](const std::optional<double>& settle, long k_reach) {
+      return SettleAfterSetpoint(settle, fl.k0, k_reach, ts);
     };
     const double n_fb = static_cast<double>(fl.samples);
     std::optional<double> r;
@@ -485,13 +502,8 @@ void RunMetrics::PutForcePhases(nlohmann::json* out) const {
     }
     fb_cf.Add(std::sqrt(fl.computed_err_f / n_fb));
     fb_ct.Add(std::sqrt(fl.computed_err_t / n_fb));
-    ft_phases.push_back({{"phase", setup_.phases[fl.phase].name},
-                         {"t_contact_s", fl.k0 * ts},
-                         {"t_load_s", OrNull(fl.k_L * ts, fl.k_L >= 0)},
-                         {"force_never_settles", fm.never_settles},
-                         {"torque_never_settles", tm.never_settles},
-                         {"force_settling_time_s", OrNull(f_settle_s)},
-                         {"torque_settling_time_s", OrNull(t_settle_s)}});
+    ft_phases.push_back(PhaseSummary(setup_.phases[fl.phase].name, fl.k0 * ts,
+                                     OrNull(fl.k_L * ts, fl.k_L >= 0), fm, tm, ts));
   }
   const std::pair<MetricId, const Worst*> worst[] = {
       {M::kForceOvershootPct, &f_os},
