@@ -32,6 +32,9 @@ std::vector<Variant> Variants(double mu, double mass, double coupling) {
   add("ftlab, impratio 0.01", [](auto& c) { c.impratio = 0.01; });
   add("ftlab, impratio 0.01, noslip 10",
       [](auto& c) { c.impratio = 0.01, c.noslip_iterations = 10; });
+  add("ftlab, impratio 0.01, noslip 10, solimp 0.5 0.99 0.002", [](auto& c) {
+    c.impratio = 0.01, c.noslip_iterations = 10, c.solimp = {0.5, 0.99, 0.002};
+  });
   add("ftlab, impratio 0.01, noslip 10, condim 6",
       [](auto& c) { c.impratio = 0.01, c.noslip_iterations = 10, c.condim = 6; });
   add("ftlab, impratio 1", [](auto&) {});

@@ -87,5 +87,28 @@ TEST(ContactProbe, WithACoupledInertiaNoslipNeitherSticksNorSlidesCleanly) {
   EXPECT_EQ(ProbeSlide(c, 0.02).open_fraction, 0.0);
 }
 
+// The same coupled tip on a contact whose impedance starts softer (solimp d0 0.5 at zero
+// penetration, full from 2 mm: `environment.contact_solimp` [0.5, 0.99, 0.002]) is Coulomb
+// again: no creep below mu F_n, break-away at mu F_n, sliding at mu F_n with the normal force it
+// is pressed with and the contact never open, for mu 0.2-1.0 at 0.5-10 cm/s. The noslip
+// correction's small normal motion no longer slams the contact (the arm's result: the friction
+// note).
+TEST(ContactProbe, WithASofterStartOfTheImpedanceACoupledTipIsCoulomb) {
+  for (double mu : {0.2, 0.5, 1.0}) {
+    ContactSettings c = Sliding(mu);
+    c.coupling = 5.0;
+    c.solimp = {0.5, 0.99, 0.002};
+    EXPECT_LT(std::abs(ProbeStick(c, 0.9).creep_speed), 1e-4) << mu;
+    EXPECT_NEAR(ProbeBreakaway(c) / mu, 1.0, 0.03) << mu;
+    for (double v : {0.005, 0.02, 0.05, 0.10}) {
+      const SlideResult s = ProbeSlide(c, v);
+      ASSERT_TRUE(s.finite);
+      EXPECT_NEAR(s.friction_ratio / mu, 1.0, 0.03) << mu << " " << v;
+      EXPECT_EQ(s.open_fraction, 0.0) << mu << " " << v;
+      EXPECT_LT(s.fn_std, 0.01 * c.normal_force) << mu << " " << v;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ftlab
