@@ -2,6 +2,9 @@
 // its window (docs/metrics.md: "null plus a failed check wherever a bound asks for it, and the
 // reason in metrics.json").
 #include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "metrics/metric_names.h"
 #include "metrics/run_metrics.h"
@@ -32,7 +35,7 @@ std::map<std::string, std::string> RunMetrics::NullReasons() const {
   using M = MetricId;
   const double ts = setup_.ts;
   std::map<std::string, std::string> out;  // the first phase's reason stands for the run
-  auto put = [&](std::initializer_list<M> ids, const std::string& why) {
+  auto put = [&](const std::vector<M>& ids, const std::string& why) {
     for (M id : ids) out.emplace(MetricName(id), why);
   };
   for (const ForceLog& fl : force_) {
@@ -42,7 +45,7 @@ std::map<std::string, std::string> RunMetrics::NullReasons() const {
       VectorStepMetrics m;
       const char* name;
       const char* unit;
-      std::initializer_list<M> settle, recover;
+      std::vector<M> settle, recover;  // the metrics a miss makes null
     };
     const Path paths[] = {
         {fl.F.Result(),

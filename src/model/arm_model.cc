@@ -29,14 +29,15 @@ std::string NamesOfType(const mjModel* m, mjtObj type, int count,
   return out.empty() ? "none" : out;
 }
 
-bool IsAncestor(const mjModel* m, int ancestor, int body) {
-  for (int b = body; b > 0; b = m->body_parentid[b]) {
-    if (b == ancestor) return true;
-  }
-  return ancestor == 0;
-}
-
 }  // namespace
+
+bool InSubtree(const mjModel* m, int root, int body) {
+  if (root < 0) return false;
+  for (int b = body; b > 0; b = m->body_parentid[b]) {
+    if (b == root) return true;
+  }
+  return root == 0;
+}
 
 ArmModel ArmModel::Load(const ArmNames& names) {
   InstallMujocoHandlers();
@@ -141,7 +142,7 @@ void ArmModel::Resolve(const ArmNames& names) {
          "', which has a joint; put it on a welded body between flange and tool (MuJoCo reports "
          "what the parent exerts on the child subtree)");
   }
-  if (!IsAncestor(m, ft_body_, tcp_body)) {
+  if (!InSubtree(m, ft_body_, tcp_body)) {
     Fail("TCP site '" + names.tcp_site + "' is not below the FT sensor body '" + ft_body_str +
          "'; the sensor must sit between flange and tool");
   }

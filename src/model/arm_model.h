@@ -45,6 +45,10 @@ struct ArmNames {
 constexpr int kArmDof = 6;
 // (Vec6 from common/types.h)
 
+/// Whether `body` is `root` or below it in m's kinematic tree (root < 0: none is; the world, 0,
+/// holds every body). The tool side of the sensor is InSubtree(m, arm.ft_body(), body).
+bool InSubtree(const mjModel* m, int root, int body);
+
 /// Loads and checks a model. Immutable after Load; make one mjData per run or thread.
 class ArmModel {
  public:

@@ -69,23 +69,12 @@ void ExpandPlantPreset(YAML::Node root) {
   for (const PlantPreset& p : Presets()) {
     if (name != p.name) continue;
     for (const auto& [path, value] : p.keys) {
-      // Walk the dotted path; a key the scenario sets (or a non-map on the way) stays its own.
-      YAML::Node at = root;
-      const std::string key(path);
-      size_t from = 0;
-      bool ok = true;
-      for (size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', from)) {
-        const std::string part = key.substr(from, dot - from);
-        if (!at[part]) at[part] = YAML::Node(YAML::NodeType::Map);
-        if (!at[part].IsMap()) {
-          ok = false;
-          break;
-        }
-        at.reset(at[part]);
-        from = dot + 1;
+      if (NodeAt(root, path).IsDefined()) continue;  // the scenario sets it itself
+      try {
+        ApplyOverride(root, std::string(path) + "=" + value, nullptr);
+      } catch (const ScenarioError&) {
+        // A scalar where the preset's map goes: the section's reader names it.
       }
-      const std::string leaf = key.substr(from);
-      if (ok && !at[leaf]) at[leaf] = YAML::Load(value);
     }
   }
 }

@@ -6,27 +6,16 @@
 #include "model/arm_state.h"
 
 namespace ftlab {
-namespace {
-
-// A body in the subtree of `root` (the tool side of the sensor).
-bool OnToolSide(const mjModel* m, int body, int root) {
-  for (int b = body; b > 0 && root >= 0; b = m->body_parentid[b]) {
-    if (b == root) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 ContactStage::ContactStage(const ArmModel& arm, const mjModel* m)
     : arm_(arm), tool_geom_(m->ngeom, 0), fixture_eq_(m->neq, 0) {
   const int root = arm.ft_body();
-  for (int g = 0; g < m->ngeom; ++g) tool_geom_[g] = OnToolSide(m, m->geom_bodyid[g], root);
+  for (int g = 0; g < m->ngeom; ++g) tool_geom_[g] = InSubtree(m, root, m->geom_bodyid[g]);
   for (int e = 0; e < m->neq; ++e) {
     if (m->eq_type[e] != mjEQ_WELD && m->eq_type[e] != mjEQ_CONNECT) continue;
-    fixture_eq_[e] = OnToolSide(m, m->eq_obj1id[e], root) != OnToolSide(m, m->eq_obj2id[e], root);
+    fixture_eq_[e] = InSubtree(m, root, m->eq_obj1id[e]) != InSubtree(m, root, m->eq_obj2id[e]);
   }
-  scratch_.resize(9 * static_cast<size_t>(m->nv) + static_cast<size_t>(m->njmax));
+  scratch_.resize(8 * static_cast<size_t>(m->nv) + static_cast<size_t>(m->njmax));
 }
 
 void ContactStage::Measure(const mjModel* m, mjData* d, ContactReading* out, Wrench* truth) {
@@ -74,10 +63,11 @@ void ContactStage::Measure(const mjModel* m, mjData* d, ContactReading* out, Wre
 }
 
 void ContactStage::FixtureWrench(const mjModel* m, mjData* d, Vec3* f_W, Vec3* t_W) {
+  auto fixture_row = [&](int r) {
+    return d->efc_type[r] == mjCNSTR_EQUALITY && fixture_eq_[d->efc_id[r]] != 0;
+  };
   bool engaged = false;
-  for (int r = 0; r < d->nefc && !engaged; ++r) {
-    engaged = d->efc_type[r] == mjCNSTR_EQUALITY && fixture_eq_[d->efc_id[r]] != 0;
-  }
+  for (int r = 0; r < d->nefc && !engaged; ++r) engaged = fixture_row(r);
   if (!engaged) return;
   const int nv = m->nv;
   mjtNum* jp = scratch_.data();
@@ -85,10 +75,7 @@ void ContactStage::FixtureWrench(const mjModel* m, mjData* d, Vec3* f_W, Vec3* t
   mjtNum* Q = jr + 3 * nv;  // the fixture's generalized force on the system
   mjtNum* Q_rest = Q + nv;  // every other row's J^T f
   mjtNum* f_rest = Q_rest + nv;
-  for (int r = 0; r < d->nefc; ++r) {
-    const bool fixture = d->efc_type[r] == mjCNSTR_EQUALITY && fixture_eq_[d->efc_id[r]] != 0;
-    f_rest[r] = fixture ? 0.0 : d->efc_force[r];
-  }
+  for (int r = 0; r < d->nefc; ++r) f_rest[r] = fixture_row(r) ? 0.0 : d->efc_force[r];
   mj_mulJacTVec(m, d, Q_rest, f_rest);
   mj_mulM(m, d, Q, d->qacc);
   for (int i = 0; i < nv; ++i) Q[i] -= d->qfrc_smooth[i] + Q_rest[i];

@@ -38,7 +38,8 @@ class ContactStage {
   const ArmModel& arm_;
   std::vector<char> tool_geom_;   // per geom: on the tool side
   std::vector<char> fixture_eq_;  // per equality: a weld/connect between the tool side and the rest
-  std::vector<mjtNum> scratch_;   // the Jacobian, M qacc and J^T f (nv each), the masked forces
+  std::vector<mjtNum> scratch_;   // the Jacobian (6 nv), M qacc and J^T f (nv each), the masked
+                                  // forces (njmax)
 };
 
 }  // namespace ftlab

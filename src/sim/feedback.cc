@@ -7,14 +7,8 @@ FeedbackStage::FeedbackStage(const ArmModel& arm, const FtSensorSpec& sensor, bo
       weld_fixture_(weld_fixture),
       inertia_compensation_(sensor.inertia_compensation),
       sensor_model_(sensor) {
-  const mjModel* m = arm.model();
-  for (int b = 1; b < m->nbody && arm.ft_body() >= 0; ++b) {
-    for (int a = b; a > 0; a = m->body_parentid[a]) {
-      if (a == arm.ft_body()) {
-        tool_bodies_.push_back(b);
-        break;
-      }
-    }
+  for (int b = 1; b < arm.model()->nbody; ++b) {
+    if (InSubtree(arm.model(), arm.ft_body(), b)) tool_bodies_.push_back(b);
   }
 }
 
@@ -23,7 +17,6 @@ void FeedbackStage::Capture(const mjData* d) {
   read_.p_WS = Vec3(d->site_xpos + 3 * arm_.ft_site());
   read_.p_WT = Vec3(d->site_xpos + 3 * arm_.tcp_site());
   read_.c_W = Vec3(d->subtree_com + 3 * arm_.ft_body());
-  captured_ = true;
 }
 
 Wrench FeedbackStage::ToolInertia(const mjData* model_d, const Vec3& v_T, const Vec3& w,
@@ -70,12 +63,7 @@ void FeedbackStage::Compute(const mjModel* m, mjData* d, const mjData* model_d,
   const Mat3 R_WS_now = SiteRotation(d, arm_.ft_site());
   const Vec3 p_WS_now(d->site_xpos + 3 * arm_.ft_site());
   const Vec3 p_WT(d->site_xpos + 3 * arm_.tcp_site());
-  Pose at;
-  if (captured_) {
-    at = read_;
-  } else {
-    at = {R_WS_now, p_WS_now, p_WT, Vec3(d->subtree_com + 3 * arm_.ft_body())};
-  }
+  const Pose& at = read_;
   // The tool's mass and centre of mass: the plant's for the physics of the reading, the
   // controller's model's for its compensation (the same without `plant:`), carried rigidly
   // with the sensor to the readings' pose.

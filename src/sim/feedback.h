@@ -51,7 +51,7 @@ class FeedbackStage {
   /// Keeps the sensor's pose of the step whose force/torque readings `d` holds (after mj_forward,
   /// or after mj_step2 before the next mj_step1: the kinematics the readings were computed at).
   /// Compute then turns the reading into the tool's wrench in that pose, not in the one the
-  /// next mj_step1 moved on to (without a capture it uses d's current pose).
+  /// next mj_step1 moved on to. Call it before each Compute (after mj_forward alike).
   void Capture(const mjData* d);
 
  private:
@@ -70,7 +70,6 @@ class FeedbackStage {
     Mat3 R_WS = Mat3::Identity();
     Vec3 p_WS = Vec3::Zero(), p_WT = Vec3::Zero(), c_W = Vec3::Zero();  // c_W: the plant's tool
   };
-  bool captured_ = false;
   Pose read_;  // the readings' pose
   bool have_momentum_ = false;
   Vec3 P_prev_ = Vec3::Zero(), H_prev_ = Vec3::Zero();  // linear; angular about the COM

@@ -77,14 +77,10 @@ void ApplyPlant(const PlantSpec& plant, const ArmModel& arm, mjModel* m, mjData*
     for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= 1.0 + 0.01 * inertia_pct;
   };
   // The tool: every body of the FT body's subtree (the payload beyond the sensor).
-  if (arm.ft_body() >= 0) {
-    for (int b = 0; b < m->nbody; ++b) {
-      int a = b;
-      while (a > 0 && a != arm.ft_body()) a = m->body_parentid[a];
-      if (a != arm.ft_body()) continue;
-      scale_body(b, plant.tool_mass_error_pct, plant.tool_inertia_error_pct);
-      for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += plant.tool_com_offset[k];
-    }
+  for (int b = 1; b < m->nbody; ++b) {
+    if (!InSubtree(m, arm.ft_body(), b)) continue;
+    scale_body(b, plant.tool_mass_error_pct, plant.tool_inertia_error_pct);
+    for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += plant.tool_com_offset[k];
   }
   for (int i = 0; i < kArmDof; ++i) {
     const int b = m->jnt_bodyid[arm.joint(i)];

@@ -46,6 +46,7 @@ Probe Measure(const ArmModel& arm, const mjModel* m, mjData* d, const Vec6& tau)
   ArmState s;
   SenseArm(arm, d, &s);
   FtFeedback fb;
+  stage.Capture(d);
   stage.Compute(m, d, s, tau, truth, 0.0, 1e-3, &fb);
   return {fb.J, fb.sensor, fb.computed, fb.truth};
 }
@@ -167,6 +168,7 @@ TEST(FtPhysics, StaticContactAllFeedbackPathsAgreeWithMujocoContactForces) {
   ArmState s;
   SenseArm(arm, d, &s);
   FtFeedback fb;
+  welded.Capture(d);
   welded.Compute(m, d, s, tau, p.truth, 0.0, 1e-3, &fb);
   EXPECT_TRUE(welded.synthesised_sensor());
   EXPECT_LT(Diff(fb.sensor, fb.truth.f, fb.truth.t), 1e-9);

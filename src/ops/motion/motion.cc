@@ -397,30 +397,26 @@ void MotionAccumulator::Add(const Sample& s, const double* record, double ts) {
   if (record[kCruise] != 0) {
     ++cruise_;
     const double e = ErrorAlong(s.feedback.f, s.F_p, F);
-    f_err_sq_ += e * e / (F * F);
-    f_err_max_ = std::max(f_err_max_, std::abs(e) / F);
+    f_err_.Add(e, F);
     ft_sum_ += s.contact.tangential_force;
     fn_sum_ += s.contact.normal_force;
     // The truth's twins: along the force axis, and along the contact's normal.
-    const double et = ErrorAlong(s.truth.f, s.F_p, F);
-    truth_err_sq_ += et * et / (F * F);
-    truth_err_max_ = std::max(truth_err_max_, std::abs(et) / F);
+    truth_err_.Add(ErrorAlong(s.truth.f, s.F_p, F), F);
     const bool touching = s.contact.normal_force > 0;
     const double en = touching ? s.contact.normal_force + s.F_p.dot(s.contact.normal_B) : -F;
-    normal_err_sq_ += en * en / (F * F);
-    normal_err_max_ = std::max(normal_err_max_, std::abs(en) / F);
+    normal_err_.Add(en, F);
   }
 }
 
 MotionMetrics MotionAccumulator::Result() const {
   MotionMetrics m;
   if (cruise_ > 0) {
-    m.force_error_rms_pct = 100 * std::sqrt(f_err_sq_ / cruise_);
-    m.force_error_max_pct = 100 * f_err_max_;
-    m.contact_force_error_rms_pct = 100 * std::sqrt(truth_err_sq_ / cruise_);
-    m.contact_force_error_max_pct = 100 * truth_err_max_;
-    m.contact_normal_force_error_rms_pct = 100 * std::sqrt(normal_err_sq_ / cruise_);
-    m.contact_normal_force_error_max_pct = 100 * normal_err_max_;
+    m.force_error_rms_pct = f_err_.RmsPct(cruise_);
+    m.force_error_max_pct = f_err_.MaxPct();
+    m.contact_force_error_rms_pct = truth_err_.RmsPct(cruise_);
+    m.contact_force_error_max_pct = truth_err_.MaxPct();
+    m.contact_normal_force_error_rms_pct = normal_err_.RmsPct(cruise_);
+    m.contact_normal_force_error_max_pct = normal_err_.MaxPct();
     m.friction_force_mean_N = ft_sum_ / cruise_;
     if (fn_sum_ > 0) m.friction_ratio = ft_sum_ / fn_sum_;
   }

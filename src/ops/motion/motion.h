@@ -8,6 +8,8 @@
 // errors, time out of contact, friction, the normal's angle).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -96,8 +98,18 @@ class MotionAccumulator : public PartAccumulator {
   long n_samples_;
   double ts_ = 1e-3;
   long cruise_ = 0;
-  double f_err_sq_ = 0, f_err_max_ = 0, ft_sum_ = 0, fn_sum_ = 0;
-  double truth_err_sq_ = 0, truth_err_max_ = 0, normal_err_sq_ = 0, normal_err_max_ = 0;
+  // A force error relative to |F_p| over the cruise samples: its RMS and max, in %.
+  struct RelError {
+    double sq = 0, max = 0;
+    void Add(double e, double F) {
+      sq += e * e / (F * F);
+      max = std::max(max, std::abs(e) / F);
+    }
+    double RmsPct(long n) const { return 100 * std::sqrt(sq / n); }
+    double MaxPct() const { return 100 * max; }
+  };
+  RelError f_err_, truth_err_, normal_err_;  // F_r and F_true along the axis; F_n along the normal
+  double ft_sum_ = 0, fn_sum_ = 0;
   double orient_max_ = 0;
   long lost_ = 0;  // moving samples out of contact
   bool moved_ = false, normal_seen_ = false;
