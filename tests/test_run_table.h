@@ -41,4 +41,14 @@ inline Table RunTable(const std::string& rel, const std::vector<std::string>& se
   return tab;
 }
 
+/// The one-line error of loading scenario `file` (a full path) with `set` applied; "" if it loads.
+inline std::string LoadError(const std::string& file, const std::string& set) {
+  try {
+    LoadScenario(file, {set});
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace ftlab::test

@@ -460,14 +460,7 @@ TEST(ContactEnvironment, NoslipAndCondimGoToTheRunModel) {
   EXPECT_EQ(m->opt.noslip_iterations, 10);
   EXPECT_EQ(m->opt.impratio, 0.01);  // the scenario's own
   for (int g = 0; g < m->ngeom; ++g) EXPECT_EQ(m->geom_condim[g], 3) << g;
-  auto error = [&](const std::string& set) {
-    try {
-      LoadScenario(file, {set});
-    } catch (const ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error = [&](const std::string& set) { return test::LoadError(file, set); };
   EXPECT_NE(error("environment.condim=2").find("environment.condim: expected 1, 3, 4 or 6"),
             std::string::npos);
   EXPECT_NE(error("environment.noslip_iterations=-1").find("environment.noslip_iterations"),

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "scenario/scenario.h"
+#include "test_run_table.h"
 #include "test_util.h"
 
 namespace ftlab::ops {
@@ -26,14 +27,7 @@ TEST(Motion, SensedSurfaceKeysAreChecked) {
   const MotionSpec& mo = Motion(s, 0);
   EXPECT_TRUE(mo.sensed_surface);
   EXPECT_EQ(mo.normal.time_constant, 0.1);  // the default
-  auto error = [&](const std::string& set) {
-    try {
-      LoadScenario(curve, {set});
-    } catch (const ScenarioError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error = [&](const std::string& set) { return test::LoadError(curve, set); };
   EXPECT_NE(error("phases.0.motion.surface=curved").find("phases.0.motion.surface"),
             std::string::npos);
   EXPECT_NE(error("phases.0.motion.normal_time_constant=0")
