@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -24,6 +25,23 @@ std::string FormatNumber(double x) {
   s << x;
   return s.str();
 }
+
+namespace {
+
+// x as the shortest text that reads back as the same double (yaml-cpp writes 17 significant
+// digits: 0.99 becomes 0.98999999999999999 in the resolved scenario). An exponent gets a
+// mantissa with a point (5.0e-04, not 5e-04), which YAML 1.1 readers such as PyYAML need to
+// read a float rather than a string.
+YAML::Node ShortestNumber(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  const size_t e = s.find('e');
+  if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+  return YAML::Node(s);
+}
+
+}  // namespace
 
 bool Range::Contains(double x) const {
   if (!std::isfinite(x)) return false;
@@ -306,7 +324,7 @@ double MapReader::Number(const std::string& key, std::optional<double> def, cons
   } else {
     x = ToNumber(key, v, range);
   }
-  resolved_[key] = x;
+  resolved_[key] = ShortestNumber(x);
   return x;
 }
 
@@ -395,7 +413,7 @@ Eigen::VectorXd MapReader::Vector(const std::string& key, int size,
     }
   }
   YAML::Node seq(YAML::NodeType::Sequence);
-  for (Eigen::Index i = 0; i < out.size(); ++i) seq.push_back(out[i]);
+  for (Eigen::Index i = 0; i < out.size(); ++i) seq.push_back(ShortestNumber(out[i]));
   seq.SetStyle(YAML::EmitterStyle::Flow);
   resolved_[key] = seq;
   return out;

@@ -338,5 +338,25 @@ TEST(ScenarioLaw, DefaultsByTaskAndValidatedAgainstIt) {
   EXPECT_NE(ResolvedYaml(s).find("law: ft_pid"), std::string::npos);
 }
 
+// The resolved scenario writes each number as the shortest text that reads back as the same
+// double (0.99, not yaml-cpp's 0.98999999999999999), an exponent with a point in its mantissa
+// (5.0e-04, a float to YAML 1.1 readers such as PyYAML, where 5e-04 is a string); read again it
+// gives the same doubles, 0.1 + 0.2 = 0.30000000000000004 included.
+TEST(ScenarioResolved, NumbersAreTheShortestExactText) {
+  const std::string fig4 = test::SourcePath("scenarios/fig4_force.yaml");
+  const Scenario s = LoadScenario(
+      fig4, {"environment.contact_solimp=[0.5, 0.99, 0.002]", "physics.timestep=0.0005",
+             "environment.friction=0.30000000000000004"});
+  const std::string y = ResolvedYaml(s);
+  EXPECT_NE(y.find("contact_solimp: [0.5, 0.99, 0.002]"), std::string::npos) << y;
+  EXPECT_NE(y.find("timestep: 5.0e-04\n"), std::string::npos);
+  EXPECT_NE(y.find("friction: 0.30000000000000004\n"), std::string::npos);
+  const std::string again = test::WriteFile(test::TempDir("resolved") + "/s.yaml", y);
+  const Scenario r = LoadScenario(again);
+  EXPECT_EQ(r.timestep, 0.0005);
+  EXPECT_EQ(*r.friction, 0.1 + 0.2);
+  EXPECT_EQ(*r.contact_solimp, Vec3(0.5, 0.99, 0.002));
+}
+
 }  // namespace
 }  // namespace ftlab
