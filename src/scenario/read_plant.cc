@@ -1,4 +1,5 @@
-// The FT sensor's, the imperfect plant's and the drives' sections of a scenario.
+// The FT sensor's, the imperfect plant's and the drives' sections of a scenario, and the named
+// presets of keys (plant.preset, environment.friction_model).
 #include "scenario/readers.h"
 
 #include <cmath>
@@ -29,9 +30,9 @@ FtSensorSpec ReadSensor(MapReader& m) {
 
 namespace {
 
-// A plant preset: scenario keys (dotted paths) and their YAML values, each taken where the
+// A named set of scenario keys (dotted paths) and their YAML values, each taken where the
 // scenario does not set the key itself.
-struct PlantPreset {
+struct KeyPreset {
   const char* name;
   std::vector<std::pair<const char*, const char*>> keys;
 };
@@ -41,8 +42,8 @@ struct PlantPreset {
 // Gnad, Gattringer, Mueller et al., IEEE Access 2026: the large joints its upper end, the wrists
 // its lower end), the Robotiq FT 300-S's signal noise (0.1 N, 0.005 N*m, its datasheet), one
 // controller sample of measurement delay, and the payload's mass known to 5%.
-const std::vector<PlantPreset>& Presets() {
-  static const std::vector<PlantPreset> kPresets = {
+const std::vector<KeyPreset>& PlantPresets() {
+  static const std::vector<KeyPreset> kPresets = {
       {"ur5e_ft300s",
        {{"plant.joint_friction.coulomb", "[12, 12, 10, 7, 7, 7]"},
         {"plant.joint_friction.viscous", "[15, 15, 12, 9, 9, 9]"},
@@ -54,19 +55,36 @@ const std::vector<PlantPreset>& Presets() {
   return kPresets;
 }
 
-}  // namespace
+// The contact's friction (docs/notes/coulomb-friction.md). coulomb: the main solve's friction
+// kept weak (impratio 0.01) so that it does not pump the normal force, MuJoCo's noslip
+// post-solve making it stick below mu F_n and slide at mu F_n (on condim-3 contacts only in
+// MuJoCo 2.2.2), and an impedance that starts at 0.5 at zero penetration (the MJCF's 0.95) so
+// that the arm's inertia coupling does not open the contact through the stick-slip transitions.
+const std::vector<KeyPreset>& FrictionModels() {
+  static const std::vector<KeyPreset> kModels = {
+      {"coulomb",
+       {{"environment.impratio", "0.01"},
+        {"environment.noslip_iterations", "10"},
+        {"environment.condim", "3"},
+        {"environment.contact_solimp", "[0.5, 0.99, 0.002]"}}},
+  };
+  return kModels;
+}
 
-std::vector<std::string> PlantPresetNames() {
-  std::vector<std::string> names = {"none"};
-  for (const PlantPreset& p : Presets()) names.push_back(p.name);
+std::vector<std::string> Names(const char* first, const std::vector<KeyPreset>& presets) {
+  std::vector<std::string> names = {first};
+  for (const KeyPreset& p : presets) names.push_back(p.name);
   return names;
 }
 
-void ExpandPlantPreset(YAML::Node root) {
-  const YAML::Node plant = root["plant"];
-  if (!plant || !plant.IsMap() || !plant["preset"] || !plant["preset"].IsScalar()) return;
-  const std::string name = plant["preset"].Scalar();
-  for (const PlantPreset& p : Presets()) {
+// Writes the keys of root's section.key's preset into root where the scenario does not set
+// them. An unknown name is left to the section's reader.
+void ExpandKeyPreset(YAML::Node root, const char* section, const char* key,
+                     const std::vector<KeyPreset>& presets) {
+  const YAML::Node node = root[section];
+  if (!node || !node.IsMap() || !node[key] || !node[key].IsScalar()) return;
+  const std::string name = node[key].Scalar();
+  for (const KeyPreset& p : presets) {
     if (name != p.name) continue;
     for (const auto& [path, value] : p.keys) {
       if (NodeAt(root, path).IsDefined()) continue;  // the scenario sets it itself
@@ -77,6 +95,16 @@ void ExpandPlantPreset(YAML::Node root) {
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::string> PlantPresetNames() { return Names("none", PlantPresets()); }
+std::vector<std::string> FrictionModelNames() { return Names("mjcf", FrictionModels()); }
+
+void ExpandPresets(YAML::Node root) {
+  ExpandKeyPreset(root, "plant", "preset", PlantPresets());
+  ExpandKeyPreset(root, "environment", "friction_model", FrictionModels());
 }
 
 // plant: how the simulated robot differs from the controller's model (see PlantSpec).

@@ -25,9 +25,12 @@ FtSensorSpec ReadSensor(MapReader& m);
 PlantSpec ReadPlant(MapReader& top);
 /// The named plant presets (`plant.preset`), "none" first.
 std::vector<std::string> PlantPresetNames();
-/// Writes the keys of root's `plant.preset` into root where the scenario does not set them
-/// (before the scenario is read, after its overrides). An unknown name is left to ReadPlant.
-void ExpandPlantPreset(YAML::Node root);
+/// The named friction models (`environment.friction_model`), "mjcf" (the model's own) first.
+std::vector<std::string> FrictionModelNames();
+/// Writes the keys of root's `plant.preset` and `environment.friction_model` into root where the
+/// scenario does not set them (before the scenario is read, after its overrides). An unknown
+/// name is left to the section's reader.
+void ExpandPresets(YAML::Node root);
 DriveSpec ReadDrives(MapReader& d);
 
 }  // namespace ftlab::read

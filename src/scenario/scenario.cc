@@ -232,6 +232,7 @@ void ReadPhysics(MapReader& top, Scenario* s) {
 // environment: contact stiffness, friction and MuJoCo's friction impedance per run.
 void ReadEnvironment(MapReader& top, Scenario* s) {
   MapReader e = top.Map("environment", true);
+  e.String("friction_model", std::string("mjcf"), read::FrictionModelNames());  // expanded first
   if (e.Has("contact_time_constant")) {
     s->contact_time_constant =
         e.Number("contact_time_constant", std::nullopt, Range{0.0, 1.0, true});
@@ -358,7 +359,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     ctx->overrides[key] = o;
   }
 
-  read::ExpandPlantPreset(root);
+  read::ExpandPresets(root);
 
   Scenario s;
   s.file = path;

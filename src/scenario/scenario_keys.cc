@@ -220,7 +220,13 @@ std::vector<SectionSpec> Environment() {
       {"environment",
        "",
        "contact and friction given to every geom (default: the MJCF's)",
-       {K("contact_time_constant", T::kNumber, "s", "solref time constant (≥ 2 physics steps)")
+       {K("friction_model", T::kString, "",
+          "`coulomb`: the contact sticks below μF_n and slides at μF_n (it sets `impratio` 0.01, "
+          "`noslip_iterations` 10, `condim` 3 and `contact_solimp` [0.5, 0.99, 0.002] where the "
+          "scenario does not set them; docs/notes/coulomb-friction.md); `mjcf`: the model's own "
+          "contact")
+            .Default("mjcf"),
+        K("contact_time_constant", T::kNumber, "s", "solref time constant (≥ 2 physics steps)")
             .Default("the MJCF's"),
         K("contact_solimp", T::kNumbers, "",
           "MuJoCo's solimp [d0, d_width, width (m)] of every geom: the contact's impedance at "

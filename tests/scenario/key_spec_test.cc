@@ -233,7 +233,7 @@ TEST(KeySpec, TheIssuesThreeMessagesNameEveryKeyAndTheNearest) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"environment.imp_ratio=1",
        "environment.imp_ratio: unknown key; did you mean 'impratio'? (valid keys: "
-       "contact_time_constant, contact_solimp, friction, impratio, condim, noslip_iterations)"},
+       "friction_model, contact_time_constant, contact_solimp, friction, impratio, condim, noslip_iterations)"},
       {"phases.0.durration=1",
        "phases.0.durration: unknown key; did you mean 'duration'? (valid keys: name, controller, "
        "law, duration, force, torque, feedback, gains, approach, motion, screw, lift_off)"},

@@ -445,27 +445,49 @@ TEST(Screwing, AJointAtItsLimitFailsTheRunWithOneLine) {
 }
 
 // environment.noslip_iterations and environment.condim reach the run's model (every geom's
-// condim; the MJCF's values without them), and their bad values are refused naming the key.
+// condim; the MJCF's values without them), environment.friction_model: coulomb sets its four
+// keys where the scenario does not, and their bad values are refused naming the key.
 TEST(ContactEnvironment, NoslipAndCondimGoToTheRunModel) {
-  const std::string file = test::SourcePath("scenarios/follow_line.yaml");
+  const std::string file = test::SourcePath("scenarios/fig4_force.yaml");  // the MJCF's contact
   const ArmModel arm = ArmModel::Load(LoadScenario(file).model);
   const MjModelPtr shipped = MakeRunModel(LoadScenario(file), arm, Vec6::Zero());
   EXPECT_EQ(shipped->opt.noslip_iterations, 0);
+  EXPECT_EQ(shipped->opt.impratio, 1.0);
   const int tip = mj_name2id(shipped.get(), mjOBJ_GEOM, "tool_tip");
   ASSERT_GE(tip, 0);
   EXPECT_EQ(shipped->geom_condim[tip], 6);  // the MJCF's
+  EXPECT_EQ(shipped->geom_solimp[mjNIMP * tip], 0.95);
   const Scenario s = LoadScenario(
-      file, {"environment.noslip_iterations=10", "environment.condim=3"});
+      file, {"environment.noslip_iterations=10", "environment.condim=3", "environment.impratio=0.01"});
   const MjModelPtr m = MakeRunModel(s, arm, Vec6::Zero());
   EXPECT_EQ(m->opt.noslip_iterations, 10);
-  EXPECT_EQ(m->opt.impratio, 0.01);  // the scenario's own
+  EXPECT_EQ(m->opt.impratio, 0.01);
   for (int g = 0; g < m->ngeom; ++g) EXPECT_EQ(m->geom_condim[g], 3) << g;
+  // The Coulomb model: the note's four settings, each a key the scenario may still set.
+  const MjModelPtr c =
+      MakeRunModel(LoadScenario(file, {"environment.friction_model=coulomb"}), arm, Vec6::Zero());
+  EXPECT_EQ(c->opt.noslip_iterations, 10);
+  EXPECT_EQ(c->opt.impratio, 0.01);
+  for (int g = 0; g < c->ngeom; ++g) {
+    EXPECT_EQ(c->geom_condim[g], 3) << g;
+    EXPECT_EQ(c->geom_solimp[mjNIMP * g], 0.5) << g;
+    EXPECT_EQ(c->geom_solimp[mjNIMP * g + 1], 0.99) << g;
+    EXPECT_EQ(c->geom_solimp[mjNIMP * g + 2], 0.002) << g;
+  }
+  const MjModelPtr c50 = MakeRunModel(
+      LoadScenario(file, {"environment.friction_model=coulomb", "environment.noslip_iterations=50"}),
+      arm, Vec6::Zero());
+  EXPECT_EQ(c50->opt.noslip_iterations, 50);
+  EXPECT_EQ(c50->opt.impratio, 0.01);
   auto error = [&](const std::string& set) { return test::LoadError(file, set); };
   EXPECT_NE(error("environment.condim=2").find("environment.condim: expected 1, 3, 4 or 6"),
             std::string::npos);
   EXPECT_NE(error("environment.noslip_iterations=-1").find("environment.noslip_iterations"),
             std::string::npos);
   EXPECT_NE(error("environment.noslip_iterations=2.5").find("environment.noslip_iterations"),
+            std::string::npos);
+  EXPECT_NE(error("environment.friction_model=stribeck")
+                .find("environment.friction_model: expected one of 'mjcf' 'coulomb', got \"stribeck\""),
             std::string::npos);
 }
 
