@@ -2,7 +2,8 @@
 # 0.15 m standing out of the workpiece face, mjcf/arm6.xml) with 20 N and follows its horizontal
 # great circle for 8 cm at 2 cm/s, mu = 0.5. The controller is not told the geometry: it estimates
 # the normal from the sensed force with the friction removed (motion.surface: sensed), presses
-# along it, and turns the path's tangent and the tool with it (the normal turns 31 deg).
+# along it, and turns the path's tangent and the tool with it (the normal turns 31 deg). The
+# friction is Coulomb, as on follow_line.
 name: follow_curve
 description: Hold 20 N on the dome while following 8 cm of its curve at 2 cm/s, normal from the sensed force
 model:
@@ -16,7 +17,7 @@ physics:
   controller_period: 0.001
 environment:
   friction: 0.5
-  impratio: 0.01   # as follow_line: MuJoCo 2.2's sliding at the cone's limit chatters (README)
+  friction_model: coulomb   # sticks below mu F_n, slides at mu F_n (as follow_line)
 duration: 6.0
 drives:
   model: dc_motor
@@ -33,12 +34,15 @@ phases:
     force:
       magnitude: 20
       direction: [1, 0, 0]   # the approach, and the first estimate of the inward normal
-      ramp_time: 0.015
+      ramp_time: 0.1   # the landing on the Coulomb contact's softer start (as follow_line)
     torque: {magnitude: 0}
     gains:
       force: {ki: 1405}   # as tuned on Fig. 4: ftlab tune scenarios/fig4_force.yaml --loop force
       torque: {ki: 0}
-      translational_damping: 200
+      # The along-path mode of the position loop (3.5 Hz: ~41 kg of the arm there, K/w^2) has no
+      # damping from a Coulomb friction, and the sensed-normal loop takes some away: at 200 it
+      # grows on the dome (decays by 0.31 a period on the face); 1000 damps it by 0.17 a period.
+      translational_damping: 1000
       rotational_damping: 5
       orientation_stiffness: 500
     motion:
@@ -46,7 +50,7 @@ phases:
         - line: [0, 0.08, 0]   # planned in the plane tangent at the touch; wrapped onto the surface
       speed: 0.02
       acceleration: 0.2
-      start_after: 0.1
+      start_after: 0.25   # once the force is held
       surface: sensed
 render:
   fps: 30

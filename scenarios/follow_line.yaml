@@ -1,7 +1,8 @@
 # Force control with motion (the seed's M mode): the fig. 4 tool presses the workpiece face with
 # 20 N along its approach axis a (5 deg off the face normal) and, 0.1 s after the touch, follows a
-# 10 cm line across the face at 2 cm/s (0.2 m/s^2) while the force is regulated along a; sliding
-# friction mu = 0.5 (see environment below).
+# 10 cm line across the face at 2 cm/s (0.2 m/s^2) while the force is regulated along a. The
+# contact's friction is Coulomb, mu = 0.5: it sticks below mu F_n and slides at mu F_n, as a
+# polishing or deburring pass does (see environment below).
 name: follow_line
 description: Hold 20 N on the face while the tool follows a 10 cm line at 2 cm/s, mu = 0.5
 model:
@@ -15,10 +16,10 @@ physics:
   controller_period: 0.001
 environment:
   friction: 0.5
-  # MuJoCo 2.2's sliding friction at the cone's limit makes this contact chatter (README): with a
-  # friction impedance 100x softer than the normal one the friction stays in its viscous range
-  # (6.5 N at 20 N and 2 cm/s, 65% of mu N) and the contact holds.
-  impratio: 0.01
+  # Sticks below mu F_n, slides at mu F_n, and stays closed through stick and slip over
+  # 0.5-10 cm/s x mu 0.1-1.0 (docs/notes/coulomb-friction.md). The MJCF's own contact at
+  # impratio 0.01 stays viscous instead: 0.33 of mu here.
+  friction_model: coulomb
 duration: 7.0
 drives:
   model: dc_motor
@@ -35,7 +36,9 @@ phases:
     force:
       magnitude: 20
       direction: {form: rpy, degrees: true, values: [0, 85, 0], axis: a}
-      ramp_time: 0.015
+      # The landing on the sticking face: with a ramp of 15 ms the push that sinks the tool into
+      # the contact shows 1.5x in the force's share along the face (the friction holds it).
+      ramp_time: 0.1
     torque: {magnitude: 0}
     gains:
       force: {ki: 1405}   # as tuned on Fig. 4: ftlab tune scenarios/fig4_force.yaml --loop force
@@ -48,10 +51,10 @@ phases:
         - line: [0, 0.10, 0]
       speed: 0.02
       acceleration: 0.2
-      start_after: 0.1
+      start_after: 0.25   # once the force is held
 render:
   fps: 30
-expect:   # issue 12's flat-face goals at 2 cm/s
+expect:   # issue 12's flat-face goals at 2 cm/s, and the physics-truth issue's
   motion_force_error_rms_pct: {max: 1}
   motion_force_error_max_pct: {max: 3}
   motion_path_error_max_m: {max: 0.0001}
@@ -61,3 +64,6 @@ expect:   # issue 12's flat-face goals at 2 cm/s
   contact_motion_force_error_max_pct: {max: 3}
   contact_motion_normal_force_error_rms_pct: {max: 1}   # 0.763% = 1/cos 5 - cos 5: the tilt
   contact_motion_normal_force_error_max_pct: {max: 3}
+  motion_friction_ratio: {min: 0.475, max: 0.525}   # within 5% of mu
+  force_overshoot_pct: {max: 1}           # the landing on the sticking face (measured 0.31)
+  contact_force_overshoot_pct: {max: 1}   # on the truth (0.29)

@@ -100,7 +100,6 @@ add_test(NAME metrics_recomputed_from_timeseries
                  scenarios/fig4_force.yaml scenarios/fig5_torque.yaml scenarios/hold.yaml
                  scenarios/pose_targets.yaml scenarios/fig4_admittance.yaml
                  scenarios/follow_line.yaml scenarios/follow_curve.yaml scenarios/screw.yaml
-                 scenarios/follow_line_coulomb.yaml
                  examples/scenarios/follow_line_program.yaml
                  examples/scenarios/follow_line_then_move.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 # Force control with motion on the top face: press 15 N straight down, then follow 4 cm along -x,
 # a quarter circle of 3 cm radius turning left (counter-clockwise seen from above) and 2 cm along
-# -y at 2 cm/s, the tool turning with the path's tangent about the vertical; mu = 0.5 with the
-# friction impedance of follow_line (README, "Force control with motion").
+# -y at 2 cm/s, the tool turning with the path's tangent about the vertical; Coulomb friction,
+# mu = 0.5, as on follow_line.
 name: follow_arc
 description: Press the top face with 15 N while following a line, an arc and a line at 2 cm/s
 model:
@@ -15,7 +15,7 @@ physics:
   controller_period: 0.001
 environment:
   friction: 0.5
-  impratio: 0.01
+  friction_model: coulomb   # sticks below mu F_n, slides at mu F_n (as follow_line)
 duration: 5.0
 drives:
   model: dc_motor

@@ -1,9 +1,6 @@
 # F_p as a program along the path, then a lift-off: follow_line's 20 N on the face, raised to
 # 30 N when the tool has travelled 3 cm and lowered to 25 N at 6 cm, each over a 0.3 s quintic
-# ramp, while it moves
-# at 2 cm/s (mu = 0.5, impratio 0.01, as follow_line). The forces stay at or above 20 N: a step
-# to 10 N chattered (0.33 s out of contact), as this contact's friction at 2 cm/s (about 6.5 N)
-# then exceeds mu N (README, "Force control with motion").
+# ramp, while it moves at 2 cm/s (Coulomb friction, mu = 0.5, as follow_line).
 name: follow_line_program
 description: follow_line with the force programmed along the path (20 -> 30 N at 3 cm -> 25 N at 6 cm), then lift-off
 model:
@@ -17,10 +14,7 @@ physics:
   controller_period: 0.001
 environment:
   friction: 0.5
-  # MuJoCo 2.2's sliding friction at the cone's limit makes this contact chatter (README): with a
-  # friction impedance 100x softer than the normal one the friction stays in its viscous range
-  # (6.5 N at 20 N and 2 cm/s, 65% of mu N) and the contact holds.
-  impratio: 0.01
+  friction_model: coulomb   # sticks below mu F_n, slides at mu F_n (as follow_line)
 duration: 7.5
 drives:
   model: dc_motor
@@ -37,7 +31,9 @@ phases:
     force:
       magnitude: 20
       direction: {form: rpy, degrees: true, values: [0, 85, 0], axis: a}
-      ramp_time: 0.015
+      # The landing on the sticking face: with a ramp of 15 ms the push that sinks the tool into
+      # the contact shows 1.5x in the force's share along the face (the friction holds it).
+      ramp_time: 0.1
     torque: {magnitude: 0}
     gains:
       force: {ki: 1405}   # as tuned on Fig. 4: ftlab tune scenarios/fig4_force.yaml --loop force
@@ -50,7 +46,7 @@ phases:
         - line: [0, 0.10, 0]
       speed: 0.02
       acceleration: 0.2
-      start_after: 0.1
+      start_after: 0.25   # once the force is held
       force_program:
         - {at: 0.03, magnitude: 30, ramp_time: 0.3}
         - {at: 0.06, magnitude: 25, ramp_time: 0.3}

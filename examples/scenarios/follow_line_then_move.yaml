@@ -19,10 +19,7 @@ physics:
   controller_period: 0.001
 environment:
   friction: 0.5
-  # MuJoCo 2.2's sliding friction at the cone's limit makes this contact chatter (README): with a
-  # friction impedance 100x softer than the normal one the friction stays in its viscous range
-  # (6.5 N at 20 N and 2 cm/s, 65% of mu N) and the contact holds.
-  impratio: 0.01
+  friction_model: coulomb   # sticks below mu F_n, slides at mu F_n (as follow_line)
 duration: 10.5
 drives:
   model: dc_motor
@@ -40,7 +37,9 @@ phases:
     force:
       magnitude: 20
       direction: {form: rpy, degrees: true, values: [0, 85, 0], axis: a}
-      ramp_time: 0.015
+      # The landing on the sticking face: with a ramp of 15 ms the push that sinks the tool into
+      # the contact shows 1.5x in the force's share along the face (the friction holds it).
+      ramp_time: 0.1
     torque: {magnitude: 0}
     gains:
       force: {ki: 1405}   # as tuned on Fig. 4: ftlab tune scenarios/fig4_force.yaml --loop force
@@ -53,7 +52,7 @@ phases:
         - line: [0, 0.10, 0]
       speed: 0.02
       acceleration: 0.2
-      start_after: 0.1
+      start_after: 0.25   # once the force is held
     lift_off: {after: 0.2, ramp_time: 0.2, speed: 0.01, distance: 0.01}
   - name: move_away
     controller: move

@@ -30,8 +30,8 @@ LawOutput JointPidLaw::Update(const LawInput& in) {
 
 namespace ft_pid {
 
-Vec3 FreeRotation(const FtLawParams& p, const LawInput& in) {
-  return -p.rotational_damping * in.twist.tail<3>() +
+Vec3 FreeRotation(const FtLawParams& p, const LawInput& in, const Vec3& w_p) {
+  return p.rotational_damping * (w_p - in.twist.tail<3>()) +
          p.orientation_stiffness * RotationError(in.R_hold, in.R_BT);
 }
 
@@ -88,7 +88,12 @@ void PathFollowing::Update(const FtLawParams& p, const LawInput& in,
   const Vec3 U_t = p.path_stiffness * (e + p.path_integral * integral_) +
                    p.translational_damping * (in.v_p - v);
   *U_F = P_n * (*U_F - p.translational_damping * v) + P_t * U_t;
-  *U_T += FreeRotation(p, in);
+  // The held orientation's rate, from the last sample's (none at the first).
+  const Vec3 w_p =
+      in.k == k_last_ + 1 ? Vec3(RotationError(in.R_hold, R_last_) / in.dt) : Vec3::Zero();
+  R_last_ = in.R_hold;
+  k_last_ = in.k;
+  *U_T += FreeRotation(p, in, w_p);
   // Only while the surface holds the tool (the sensed push at least half the setpoint's): it
   // is what the decoupling assumes, and a contact that opens and closes (chatter) would feed
   // its jumping sensed wrench back through it.

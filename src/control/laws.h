@@ -65,8 +65,9 @@ struct FtLawParams {
 /// ft_pid's modes, each a part with its own state and tests; ForceTorquePidLaw composes them.
 namespace ft_pid {
 
-/// The free rotations' command every mode adds: -D_r w + K_o e_R, e_R = log(R_hold R^T).
-Vec3 FreeRotation(const FtLawParams& p, const LawInput& in);
+/// The free rotations' command every mode adds: D_r (w_p - w) + K_o e_R, e_R = log(R_hold R^T),
+/// w_p the held orientation's rate (zero where it is held still).
+Vec3 FreeRotation(const FtLawParams& p, const LawInput& in, const Vec3& w_p = Vec3::Zero());
 
 /// Before the touch: U_F = D_t (v_p - v) + K_a int (v_p - v), U_T = FreeRotation, and
 /// (U_F; U_T) += J^-T (K_q int (qd_p - qd) + 2 sqrt(K_q M_jj) (qd_p - qd)), qd_p = J^-1 (v_p; 0):
@@ -88,7 +89,10 @@ void HoldContact(const FtLawParams& p, const LawInput& in, ForceTorqueRegulator*
 /// In contact with motion (LawInput::follow_path; n the force axis, P_n = n n^T, P_t = I - P_n,
 /// e = P_t (p_p - p)):
 ///   U_F = P_n [Reg_F(F_p, F_r; P_n) - D_t v] + P_t [K_p (e + K_i int e_x) + D_t (v_p - v)]
-/// (e_x: e across the path while it moves, all of e at rest), U_T = Reg_T + FreeRotation. The
+/// (e_x: e across the path while it moves, all of e at rest), U_T = Reg_T + FreeRotation with
+/// w_p = log(R_hold,k R_hold,k-1^T) / dt, the rate at which the held orientation turns (with the
+/// path, or with a sensed surface's normal): the damping brakes the tool's rotation relative to
+/// its reference, so a tool that turns with the surface does not lag by D_r w / K_o. The
 /// regulator's PIDs act on P_n (F_m - F_r) only (no integral winds up across n, where it would
 /// turn into a bias as a sensed axis turns). With inertial_decoupling, U_F -= n (c^T L W)/(c^T L c),
 /// W = (P_t (U_F - F_r); U_T - T_r) the net wrench outside the axis, L = J M^-1 J^T, c = (n; 0):
@@ -98,12 +102,17 @@ void HoldContact(const FtLawParams& p, const LawInput& in, ForceTorqueRegulator*
 /// measured tangential force forward is positive feedback while the contact sticks).
 class PathFollowing {
  public:
-  void Reset() { integral_.setZero(); }
+  void Reset() {
+    integral_.setZero();
+    k_last_ = -2;
+  }
   void Update(const FtLawParams& p, const LawInput& in, ForceTorqueRegulator* regulator,
               Vec3* U_F, Vec3* U_T);
 
  private:
-  Vec3 integral_ = Vec3::Zero();  // m*s: the integral of the path error
+  Vec3 integral_ = Vec3::Zero();    // m*s: the integral of the path error
+  Mat3 R_last_ = Mat3::Identity();  // the last sample's R_hold (k_last_)
+  long k_last_ = -2;
 };
 
 }  // namespace ft_pid

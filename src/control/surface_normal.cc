@@ -22,7 +22,7 @@ Vec3 NormalFromSlidingForce(const Vec3& F, const Vec3& v) {
 SurfaceNormalEstimator::SurfaceNormalEstimator(const Vec3& n0, const SurfaceNormalOptions& options)
     : o_(options), n_(n0.normalized()), out_(n_) {}
 
-const Vec3& SurfaceNormalEstimator::Update(const Vec3& F, const Vec3& v, double dt) {
+const Vec3& SurfaceNormalEstimator::Update(const Vec3& F, const Vec3& v, double dt, bool moving) {
   updated_ = false;
   const double tau_pre = o_.time_constant / 5;
   const double alpha = tau_pre > 0 ? 1.0 - std::exp(-dt / tau_pre) : 1.0;
@@ -33,7 +33,7 @@ const Vec3& SurfaceNormalEstimator::Update(const Vec3& F, const Vec3& v, double 
   F_ += alpha * (F - F_);
   v_ += alpha * (v - v_);
   const double speed = v_.norm();
-  if (!(speed >= o_.min_speed)) return out_;
+  if (!moving || !(speed >= o_.min_speed)) return out_;
   const Vec3 u = WithoutFriction(F_, v_);
   const double N = u.norm();
   // A normal force pushing into the surface (against the current estimate).

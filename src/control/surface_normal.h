@@ -44,8 +44,10 @@ class SurfaceNormalEstimator {
   SurfaceNormalEstimator() = default;
   /// n0: the first estimate (unit; the approach direction's opposite).
   SurfaceNormalEstimator(const Vec3& n0, const SurfaceNormalOptions& options);
-  /// One sample (dt s) of F and v (same frame); returns the estimate.
-  const Vec3& Update(const Vec3& F, const Vec3& v, double dt);
+  /// One sample (dt s) of F and v (same frame); returns the estimate. moving = false: the
+  /// tool is not meant to slide (its program stands still), so the estimate holds whatever the
+  /// measured speed (a tool that sticks and sways has a velocity its friction does not follow).
+  const Vec3& Update(const Vec3& F, const Vec3& v, double dt, bool moving = true);
   const Vec3& normal() const { return out_; }
   const Vec3& curvature() const { return c_; }  ///< 1/m: dn/dsigma, tangent to the surface
   bool updated() const { return updated_; }     ///< the last Update measured (did not hold)

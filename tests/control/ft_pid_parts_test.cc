@@ -33,6 +33,50 @@ TEST(FtPidParts, FreeRotationIsTheDampingAndTheOrientationHold) {
   EXPECT_NEAR((ft_pid::FreeRotation(p, in) - Vec3(0, -0.5, 10.0)).norm(), 0.0, 1e-12);
 }
 
+// With the held orientation's rate w_p the damping acts on w_p - w: 5 (0.3 z - 0.1 y).
+TEST(FtPidParts, FreeRotationDampsTheRateRelativeToTheReference) {
+  FtLawParams p;
+  p.rotational_damping = 5;
+  p.orientation_stiffness = 0;
+  LawInput in;
+  in.twist << 0, 0, 0, 0, 0.1, 0;
+  EXPECT_NEAR((ft_pid::FreeRotation(p, in, Vec3(0, 0, 0.3)) - Vec3(0, -0.5, 1.5)).norm(), 0.0,
+              1e-12);
+}
+
+// The path's mode takes w_p from R_hold's last two samples: R_hold turning about z at 0.4 rad/s
+// (1 ms samples), the tool turning with it at the same rate and on it: no rotational command at
+// the second sample (at the first there is no rate yet: D_r w = 5 * 0.4 against the turn). A
+// sample skipped (k jumps by 2) starts the rate again.
+TEST(FtPidParts, PathFollowingDampsTheToolsTurnRelativeToTheHeldOrientation) {
+  FtLawParams p = PlainParams();
+  p.orientation_stiffness = 500;
+  ForceTorqueRegulator reg(p.gains);
+  ft_pid::PathFollowing path;
+  LawInput in;
+  in.dt = 1e-3;
+  in.force_axis = Vec3::UnitX();
+  in.J = Mat6::Identity();
+  in.M = Mat6::Identity();
+  in.regulate = false;
+  in.twist << 0, 0, 0, 0, 0, 0.4;
+  reg.Reset(in.F_p, in.T_p);
+  Vec3 U_F, U_T;
+  auto at = [&](long k) {
+    in.k = k;
+    in.R_hold = Eigen::AngleAxisd(0.4 * k * 1e-3, Vec3::UnitZ()).toRotationMatrix();
+    in.R_BT = in.R_hold;
+    path.Update(p, in, &reg, &U_F, &U_T);
+    return U_T;
+  };
+  EXPECT_NEAR((at(10) - Vec3(0, 0, -5 * 0.4)).norm(), 0, 1e-12);
+  EXPECT_NEAR(at(11).norm(), 0, 1e-9);
+  EXPECT_NEAR((at(13) - Vec3(0, 0, -5 * 0.4)).norm(), 0, 1e-12);
+  EXPECT_NEAR(at(14).norm(), 0, 1e-9);
+  path.Reset();
+  EXPECT_NEAR((at(15) - Vec3(0, 0, -5 * 0.4)).norm(), 0, 1e-12);
+}
+
 // Stalled at v = 0 behind v_p = 0.02 x: D_t v_p = 4 N, and with K_a = 1000 after two 1 ms
 // samples the lag is 4e-5 m, +0.04 N; Reset clears the lag.
 TEST(FtPidParts, ApproachPushIntegratesTheLagAndResetClearsIt) {

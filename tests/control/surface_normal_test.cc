@@ -34,6 +34,18 @@ TEST(SurfaceNormal, HoldsWhileSlowOrUnloaded) {
   SurfaceNormalEstimator unloaded(n0, o);
   for (int k = 0; k < 100; ++k) unloaded.Update(-0.5 * tilted, Vec3(0, 0.02, 0), 1e-3);  // < 1 N
   EXPECT_EQ(unloaded.normal(), n0);
+  // Fast and loaded, but its program stands still: a tool that sticks and sways has a velocity
+  // its friction does not follow, so the estimate holds; once it is moving, the same sample
+  // turns it towards the tilt (tau 0: no filter; n0 + (m - (m.n0) n0), normalised).
+  const Vec3 across = Vec3(-1, 0, 0.2).normalized();  // tilted across the velocity (y)
+  SurfaceNormalEstimator standing(n0, o);
+  for (int k = 0; k < 100; ++k) standing.Update(-20.0 * across, Vec3(0, 0.02, 0), 1e-3, false);
+  EXPECT_EQ(standing.normal(), n0);
+  EXPECT_FALSE(standing.updated());
+  standing.Update(-20.0 * across, Vec3(0, 0.02, 0), 1e-3, true);
+  EXPECT_TRUE(standing.updated());
+  const Vec3 expect = (n0 + across - across.dot(n0) * n0).normalized();
+  EXPECT_NEAR((standing.normal() - expect).norm(), 0, 1e-12);
 }
 
 // A tool sliding at constant speed round a circle of radius R (the dome's great circle): the

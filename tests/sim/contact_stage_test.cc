@@ -189,9 +189,10 @@ TEST(ContactTruth, NothingIsLoggedInFreeSpace) {
   EXPECT_GT(a.free, 1000);
 }
 
-// Force control with motion on the face as shipped (mu = 0.5, impratio 0.01: README): the path
-// program as logged is the scenario's 10 cm line, the TCP stays on it, the force along the axis
-// stays at 20 N and the contact is never lost while it moves.
+// Force control with motion on the face as shipped (Coulomb friction, mu = 0.5): the path
+// program as logged is the scenario's 10 cm line from where the tool is when it starts (its
+// first sample a t^2/2 = 0.1 um along), the TCP stays on it, the force along the axis stays at
+// 20 N and the contact is never lost while it moves.
 TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
   const Table tab = RunTable("scenarios/follow_line.yaml");
   const Vec3 a(std::sin(85 * M_PI / 180), 0, std::cos(85 * M_PI / 180));  // RPY(0, 85, 0)'s a
@@ -200,9 +201,9 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
   double f_err_max = 0, path_err_max = 0;
   for (size_t i = 0; i < tab.t.rows(); ++i) {
     const double s = tab.At(i, "path_s");
-    if (std::isnan(s)) continue;
+    if (std::isnan(s) || !(s > 0)) continue;  // the path from its first sample on
     const Vec3 ref = tab.At3(i, "tcp_ref_x", "tcp_ref_y", "tcp_ref_z");
-    if (std::isnan(start.x())) start = ref;
+    if (std::isnan(start.x())) start = ref - Vec3(0, 0.5 * 0.2 * 1e-6, 0);
     end = ref;
     if (tab.At(i, "path_v") > 0) ++moving;
     EXPECT_GT(tab.At(i, "F_contact_n"), 0.1) << "contact lost at t " << tab.At(i, "t");
@@ -219,8 +220,8 @@ TEST(ForceWithMotion, FollowsTheLineWhileHoldingTheForce) {
   EXPECT_NEAR((end - start - Vec3(0, 0.10, 0)).norm(), 0, 1e-9);
   EXPECT_NEAR(moving * 1e-3, 0.10 / 0.02 + 0.1, 2e-3);  // 5.1 s of motion
   EXPECT_GT(cruise, 4800);
-  EXPECT_LT(f_err_max, 0.05);     // N, of 20 (measured 0.018)
-  EXPECT_LT(path_err_max, 1e-4);  // m: the goal (measured 3.7e-5)
+  EXPECT_LT(f_err_max, 0.05);     // N, of 20 (measured 0.0031)
+  EXPECT_LT(path_err_max, 1e-4);  // m: the goal (measured 3.8e-5)
   std::printf("follow_line: force error max %.4f N, path error max %.2g m\n", f_err_max,
               path_err_max);
 }
@@ -249,14 +250,14 @@ TEST(ForceWithMotion, TheTruthsTwinsOfTheMotionMetrics) {
   EXPECT_TRUE(rf.metrics["contact_motion_normal_force_error_rms_pct"].is_null());
 }
 
-// Coulomb sliding on the face (scenarios/follow_line_coulomb.yaml) at the corners of the
+// Coulomb sliding on the face (scenarios/follow_line.yaml) at the corners of the
 // issue's grid, 0.5 and 10 cm/s x mu 0.1 and 1.0: the contact list's F_t/F_n while sliding is the
 // scenario's mu to 2% (MuJoCo's Coulomb cone, the reference), the contact never opens while the
 // tool moves, and the force along a on the truth stays within 1% RMS.
 TEST(ForceWithMotion, TheCoulombContactSlidesAtMuOverTheGrid) {
   for (const char* speed : {"0.005", "0.1"}) {
     for (const double mu : {0.1, 1.0}) {
-      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line_coulomb.yaml"),
+      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line.yaml"),
                                 {std::string("phases.0.motion.speed=") + speed,
                                  "environment.friction=" + std::to_string(mu), "expect={}"});
       RunOptions o;
@@ -268,6 +269,32 @@ TEST(ForceWithMotion, TheCoulombContactSlidesAtMuOverTheGrid) {
       EXPECT_EQ(m["motion_contact_lost_s"].get<double>(), 0.0) << speed << " " << mu;
       EXPECT_LT(m["contact_motion_force_error_rms_pct"].get<double>(), 1.0) << speed << " " << mu;
       EXPECT_LT(m["motion_path_error_max_m"].get<double>(), 1e-4) << speed << " " << mu;
+    }
+  }
+}
+
+// The dome (scenarios/follow_curve.yaml: the normal sensed, Coulomb friction) at the corners of
+// the same grid: it slides at mu to 2%, the contact never opens, the normal force on the truth
+// holds within the 2% RMS and the tool within 1 deg of its reference. At 0.5 cm/s this
+// needs the estimator's tau spanning 1 mm of surface (normal_length; 0.1 s alone diverges), and
+// at every speed the estimate held once the program stops (a sticking tool's sway is no slide).
+TEST(ForceWithMotion, TheDomeOnTheCoulombContactHoldsOverTheGrid) {
+  for (const char* speed : {"0.005", "0.1"}) {
+    for (const double mu : {0.1, 1.0}) {
+      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_curve.yaml"),
+                                {std::string("phases.0.motion.speed=") + speed,
+                                 "environment.friction=" + std::to_string(mu), "expect={}"});
+      RunOptions o;
+      o.write_outputs = false;
+      const RunResult r = RunScenario(s, PlanScenario(s), o);
+      ASSERT_EQ(r.ExitCode(), 0) << speed << " " << mu << ": " << r.diagnostic;
+      const auto& m = r.metrics;
+      EXPECT_NEAR(m["motion_friction_ratio"].get<double>(), mu, 0.02 * mu) << speed << " " << mu;
+      EXPECT_EQ(m["motion_contact_lost_s"].get<double>(), 0.0) << speed << " " << mu;
+      EXPECT_LT(m["contact_motion_normal_force_error_rms_pct"].get<double>(), 2.0)
+          << speed << " " << mu;
+      EXPECT_LT(m["motion_orientation_error_max_rad"].get<double>(), M_PI / 180)
+          << speed << " " << mu;
     }
   }
 }
@@ -415,11 +442,13 @@ TEST(ForceWithMotion, FollowsTheDomeFromTheSensedNormal) {
   }
   const double deg = M_PI / 180;
   EXPECT_GT(moving, 4000);
-  EXPECT_LT(r_err, 1e-4);       // m (measured 6e-6: the contact's penetration)
-  EXPECT_LT(z_err, 1e-4);       // m (measured 5.5e-5)
-  EXPECT_LT(a_err, 1 * deg);    // the 1 deg (measured 0.60 deg)
-  EXPECT_LT(axis_err, 0.5 * deg);  // measured 0.32 deg
-  EXPECT_LT(f_err, 0.4);        // N of 20: the 2% goal (measured 0.012)
+  // m: the contact's penetration (measured 2.3e-4 on the Coulomb contact, whose impedance starts
+  // at 0.5: 0.15-0.17 mm on the face at 20 N; the MJCF's stiffer start sank 6e-6)
+  EXPECT_LT(r_err, 3e-4);
+  EXPECT_LT(z_err, 1e-4);       // m (measured 2.2e-5)
+  EXPECT_LT(a_err, 1 * deg);    // the 1 deg (measured 0.19 deg)
+  EXPECT_LT(axis_err, 0.5 * deg);  // measured 0.30 deg
+  EXPECT_LT(f_err, 0.4);        // N of 20: the 2% goal (measured 0.0026)
   EXPECT_NEAR(turn, 0.08 / R, 0.5 * deg);  // the 8 cm of arc on the TCP's sphere
   std::printf("follow_curve: |p - c| - R max %.2g m, z %.2g m, a %.3f deg, force axis %.3f deg, "
               "force error %.4f N, normal turned %.2f deg\n",

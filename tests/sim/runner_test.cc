@@ -119,13 +119,15 @@ TEST(Runner, ImpossibleBoundFailsWithExit1) {
 
 // A bound on a metric that is null because its signal never settled fails, the run's failures
 // name it with the reason, and metrics.json keeps the reason (docs/metrics.md). follow_line's
-// force never settles before the slide starts: the z component of 20 N along RPY(0, 85, 0)'s a
-// steps by 20 cos 85 deg = 1.743 N, so its 2% band is 0.0349 N, and the friction is still
-// growing along z when the motion starts. A metric that does not apply stays "does not apply".
+// force, its slide started 50 ms after the touch (mid-way through its 0.1 s ramp), never settles
+// before the slide starts: the z component of 20 N along RPY(0, 85, 0)'s a steps by
+// 20 cos 85 deg = 1.743 N, so its 2% band is 0.0349 N, and it is still ramping then. A metric
+// that does not apply stays "does not apply".
 TEST(Runner, ABoundOnANeverSettlingMetricFailsAndSaysWhy) {
   const std::string out = test::TempDir("never");
   Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line.yaml"),
-                            {"duration=1.0", "expect={force_settling_time_s: {max: 0.1}, "
+                            {"duration=1.0", "phases.0.motion.start_after=0.05",
+                             "expect={force_settling_time_s: {max: 0.1}, "
                              "force_recovery_time_s: {max: 0.1}}"});
   const RunPlan plan = PlanScenario(s);
   RunOptions o;

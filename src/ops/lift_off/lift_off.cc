@@ -122,7 +122,13 @@ void LiftOffProgram::Finish(ForceStep* step) {
   if (!Lifting(in->k)) return;
   step->record[0] = 1;
   if (in->k == k_lift_) outward_ = -(in->follow_path ? in->force_axis : step->dir_F);
-  if (in->k - k_lift_ < lift_samples_) return;
+  if (in->k - k_lift_ < lift_samples_) {
+    // The tool holds its place by the force alone: the path's position loop would push it on
+    // towards the path's end (a lag the friction holds), and as the normal force goes the
+    // friction lets it slip there.
+    in->follow_path = false;
+    return;
+  }
   step->record[0] = 2;
   if (in->k - k_lift_ == lift_samples_) p_retract_ = in->p_BT;  // the retraction's start
   in->in_contact = false;

@@ -169,6 +169,7 @@ class Motion : public ForcePart {
     mo->sensed_surface = m.String("surface", "plane", {"plane", "sensed"}) == "sensed";
     mo->normal.time_constant =
         m.Number("normal_time_constant", mo->normal.time_constant, Range{0.0, 10.0, true});
+    mo->normal_length = m.Number("normal_length", mo->normal_length, Range::Closed(0, 1));
     if (mo->sensed_surface &&
         (mo->path.size() != 1 || mo->path[0].kind != PathSegment::Kind::kLine)) {
       m.Fail("path",
@@ -236,6 +237,12 @@ std::vector<SectionSpec> Motion::Sections() const {
           "`surface: sensed`: τ of the normal's estimator (its tracker's 1/natural frequency; "
           "the force and velocity pre-filter is τ/5); 0.02 s diverges on the dome, 0.05–0.2 s "
           "hold"),
+        K("normal_length", T::kNumber, "m",
+          "`surface: sensed`: the arclength the estimator's τ spans at least, τ = max("
+          "`normal_time_constant`, `normal_length` / `speed`): the measured normal's noise "
+          "grows as the speed falls (the velocity's direction is less certain), so a slow pass "
+          "filters over the same length of surface (0.5 cm/s on the dome: τ 0.1 s diverges, "
+          "0.2 s holds)"),
         K("force_program", T::kMaps, "",
           "F_p's magnitude as a program along the path: when the planned arclength reaches a "
           "step's `at`, the magnitude ramps (quintic) from its value then to the step's")}},
@@ -285,6 +292,7 @@ void MotionProgram::Plan(const LawInput& in) {
     line_dir_ = segs.front().offset.normalized();
     SurfaceNormalOptions opt = spec_.normal;
     opt.min_force = start_.touch_threshold;
+    opt.time_constant = std::max(opt.time_constant, spec_.normal_length / spec_.speed);
     opt.plane = outward.cross(line_dir_).normalized();
     normal_ = SurfaceNormalEstimator(outward, opt);
     p_sensed_ = in.p_BT;
@@ -292,16 +300,21 @@ void MotionProgram::Plan(const LawInput& in) {
   }
 }
 
-// Hold the touch position in the motion directions, then follow the path `start_after` later;
-// the orientation held or turned with the path's tangent.
+// From the touch the tool holds the wrench in every direction (the law's contact mode: a face
+// that sticks holds it where it is), then `start_after` later it follows the path, planned from
+// where the tool is then; the orientation held or turned with the path's tangent. A path
+// planned at the touch would hold the touch position in the motion directions while the tool
+// sinks into the contact: with a force inclined to the surface (follow_line's 5 deg) the sinking
+// moves it across the force axis, the path's position loop pushes back, and the sticking face
+// holds that push as a tangential force beyond the program's share.
 void MotionProgram::Finish(ForceStep* step) {
   LawInput* in = step->in;
   const Vec3 outward = -start_.dir_F;
-  if (step->touched_now || !path_) Plan(*in);
   const long n = in->k - step->k_contact - std::lround(spec_.start_after / in->dt);
+  if (step->touched_now || !path_ || n == 1) Plan(*in);
   const PathSample ps = path_->At(n > 0 ? n * in->dt : 0.0);
   ForceProgram(ps, n > 0, step);
-  in->follow_path = true;
+  in->follow_path = n > 0;
   in->force_axis = start_.dir_F;
   in->p_p = ps.p;
   in->v_p = n > 0 ? ps.v : Vec3::Zero();
@@ -350,7 +363,8 @@ void MotionProgram::ForceProgram(const PathSample& ps, bool moving, ForceStep* s
 void MotionProgram::FollowSensedSurface(const PathSample& ps, bool moving, ForceStep* step) {
   LawInput* in = step->in;
   const Vec3 outward = -start_.dir_F;
-  normal_.Update(in->feedback.f, in->twist.head<3>(), in->dt);  // holds until it slides
+  // Holds until it slides, and once the program stands still.
+  normal_.Update(in->feedback.f, in->twist.head<3>(), in->dt, moving && ps.speed > 0);
   const Mat3 R_n = Eigen::Quaterniond::FromTwoVectors(outward, normal_.normal()).toRotationMatrix();
   // The path's tangent: in the section plane, normal to the estimate, forwards.
   const Vec3 tangent = R_n * line_dir_;

@@ -33,6 +33,9 @@ struct MotionSpec : PartSpec {
   /// tangent and the tool's orientation turn with it (false, `plane`: the force axis is fixed).
   bool sensed_surface = false;
   SurfaceNormalOptions normal;  ///< the estimator's `normal_time_constant`
+  /// m: `normal_length`, the arclength the estimator's tau at least spans: tau = max(
+  /// normal_time_constant, normal_length / speed) (the measured normal's noise grows as 1/speed)
+  double normal_length = 0.001;
   /// `force_program`: F_p's magnitude as a program along the path. When the planned arclength
   /// reaches `at` (the motion has started), the magnitude ramps (quintic) from its value then to
   /// `magnitude` over `ramp_time`; entries in increasing `at`, within the path's length.

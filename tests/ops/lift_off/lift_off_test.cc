@@ -225,13 +225,13 @@ TEST(LiftOff, ReleasesTheForceAndLeavesAlongTheNormal) {
     if (tab.At(i, "F_contact_n") >= 0.1) slip = std::max(slip, (d - d.dot(out) * out).norm());
     if (i >= k0 + 205) EXPECT_LT(tab.At(i, "F_contact_n"), 0.1) << "t " << tab.At(i, "t");
   }
-  EXPECT_LT(slip, 2e-4);  // m (measured 8e-5)
+  EXPECT_LT(slip, 2e-4);  // m (measured 2.2e-5: the law holds the wrench alone while it goes)
   const Vec3 d_end = tab.At3(tab.t.rows() - 1, "tcp_x", "tcp_y", "tcp_z") - p0;
   EXPECT_GT(d_end.dot(out), 0.01);
   EXPECT_LT(d_end.dot(out), 0.011);
   // A lift-off the phase ends before it is done is a failure of the run, with one line.
   Scenario s = LoadScenario(test::SourcePath("examples/scenarios/follow_line_program.yaml"),
-                            {"phases.0.lift_off.after=1.9"});
+                            {"phases.0.lift_off.after=1.7"});
   const RunPlan plan = PlanScenario(s);
   RunOptions o;
   o.write_outputs = false;

@@ -54,7 +54,7 @@ TEST(Motion, ForceProgramAlongThePathIsChecked) {
   const auto& fp = Motion(s, 0).force_program;
   ASSERT_EQ(fp.size(), 2u);
   EXPECT_EQ(fp[0].at, 0.0);
-  EXPECT_EQ(fp[0].ramp_time, 0.015);  // follow_line's force.ramp_time
+  EXPECT_EQ(fp[0].ramp_time, 0.1);  // follow_line's force.ramp_time
   EXPECT_EQ(fp[1].magnitude, 30.0);
   auto error = [&](const std::string& program) {
     try {
@@ -87,9 +87,10 @@ TEST(Motion, ForceProgramAlongThePathIsChecked) {
 
 // A 1 cm line along x at 2 cm/s and 0.2 m/s² (the trapezoid by hand: 0.1 s and 1 mm to cruise
 // speed, 8 mm at it in 0.4 s, 0.1 s to stop: 0.6 s), 10 ms after a touch at sample 100, pressing
-// along -z: the TCP holds the touch point until then, is at a t²/2 = 0.25 mm 50 ms into the
-// motion, cruises between 0.1 and 0.5 s, and ends 1 cm along x; the force program's step at
-// 5 mm ramps F_p from 20 N to 30 N over 10 samples.
+// along -z: until then the law holds the wrench alone (no path: follow_path off) while the tool
+// sinks 0.1 mm and moves 0.2 mm; the path starts where the tool is at its first sample (111), is
+// at a t²/2 = 0.25 mm from there 50 ms into the motion, cruises between 0.1 and 0.5 s, and ends
+// 1 cm along x; the force program's step at 5 mm ramps F_p from 20 N to 30 N over 10 samples.
 TEST(Motion, ProgramsTheHoldThePathAndItsForceStepByHand) {
   MotionSpec spec;
   PathSegment line;
@@ -122,18 +123,24 @@ TEST(Motion, ProgramsTheHoldThePathAndItsForceStepByHand) {
     program.Finish(&st);
     return st;
   };
+  const Vec3 p1 = p0 + Vec3(0.0002, 0, -0.0001);  // where the landing leaves it
   for (long k = 100; k <= 110; ++k) {
+    if (k == 105) in.p_BT = p1;
     const ForceStep st = step(k);
-    EXPECT_EQ(in.p_p, p0) << k;
     EXPECT_EQ(in.v_p, Vec3::Zero()) << k;
     EXPECT_EQ(rec[1], 0.0) << k;  // path_v
-    EXPECT_TRUE(in.follow_path);
+    EXPECT_FALSE(in.follow_path) << k;
     EXPECT_EQ(in.force_axis, start.dir_F);
-    EXPECT_EQ(st.p_ref, p0);
     EXPECT_NEAR(st.program_end, 0.01 + 0.6, 1e-12);
   }
+  const ForceStep first = step(111);
+  EXPECT_TRUE(in.follow_path);
+  EXPECT_NEAR((in.p_p - p1 - Vec3(0.5 * 0.2 * 1e-6, 0, 0)).norm(), 0.0, 1e-15);  // a t²/2, 1 ms
+  EXPECT_EQ(first.p_ref, in.p_p);
+  in.p_BT = p1 + Vec3(0.0001, 0, 0);  // the tool's later places do not move the path
   const ForceStep at50ms = step(160);
-  EXPECT_NEAR(in.p_p.x() - p0.x(), 0.5 * 0.2 * 0.05 * 0.05, 1e-12);
+  EXPECT_TRUE(in.follow_path);
+  EXPECT_NEAR(in.p_p.x() - p1.x(), 0.5 * 0.2 * 0.05 * 0.05, 1e-12);
   EXPECT_NEAR(rec[0], 0.00025, 1e-12);     // path_s
   EXPECT_NEAR(rec[1], 0.2 * 0.05, 1e-12);  // path_v: a t
   EXPECT_EQ(rec[2], 0.0);                  // not yet at cruise speed
@@ -147,7 +154,7 @@ TEST(Motion, ProgramsTheHoldThePathAndItsForceStepByHand) {
   EXPECT_NEAR(in.F_p.z(), -25.0, 1e-9);
   EXPECT_EQ(step(430).F_now, 30.0);
   step(720);  // past the end (0.6 s after the motion's start at sample 110)
-  EXPECT_NEAR((in.p_p - p0 - Vec3(0.01, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((in.p_p - p1 - Vec3(0.01, 0, 0)).norm(), 0.0, 1e-12);
   EXPECT_EQ(in.v_p, Vec3::Zero());
   EXPECT_EQ(rec[2], 0.0);
   EXPECT_NEAR(rec[0], 0.01, 1e-12);
