@@ -250,53 +250,51 @@ TEST(ForceWithMotion, TheTruthsTwinsOfTheMotionMetrics) {
   EXPECT_TRUE(rf.metrics["contact_motion_normal_force_error_rms_pct"].is_null());
 }
 
-// Coulomb sliding on the face (scenarios/follow_line.yaml) at the corners of the
-// issue's grid, 0.5 and 10 cm/s x mu 0.1 and 1.0: the contact list's F_t/F_n while sliding is the
-// scenario's mu to 2% (MuJoCo's Coulomb cone, the reference), the contact never opens while the
-// tool moves, and the force along a on the truth stays within 1% RMS.
-TEST(ForceWithMotion, TheCoulombContactSlidesAtMuOverTheGrid) {
+// The corners of the grid, 0.5 and 10 cm/s x mu 0.1 and 1.0: `check` gets each corner's
+// metrics (no bounds), its speed and mu, once the run has ended with exit 0.
+template <typename Check>
+void AtTheGridsCorners(const char* file, Check check) {
   for (const char* speed : {"0.005", "0.1"}) {
     for (const double mu : {0.1, 1.0}) {
-      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_line.yaml"),
+      Scenario s = LoadScenario(test::SourcePath(file),
                                 {std::string("phases.0.motion.speed=") + speed,
                                  "environment.friction=" + std::to_string(mu), "expect={}"});
       RunOptions o;
       o.write_outputs = false;
       const RunResult r = RunScenario(s, PlanScenario(s), o);
-      ASSERT_EQ(r.ExitCode(), 0) << speed << " " << mu << ": " << r.diagnostic;
-      const auto& m = r.metrics;
-      EXPECT_NEAR(m["motion_friction_ratio"].get<double>(), mu, 0.02 * mu) << speed << " " << mu;
-      EXPECT_EQ(m["motion_contact_lost_s"].get<double>(), 0.0) << speed << " " << mu;
-      EXPECT_LT(m["contact_motion_force_error_rms_pct"].get<double>(), 1.0) << speed << " " << mu;
-      EXPECT_LT(m["motion_path_error_max_m"].get<double>(), 1e-4) << speed << " " << mu;
+      ASSERT_EQ(r.ExitCode(), 0) << file << " " << speed << " " << mu << ": " << r.diagnostic;
+      check(r.metrics, std::string(speed) + " m/s, mu " + std::to_string(mu), mu);
     }
   }
 }
 
-// The dome (scenarios/follow_curve.yaml: the normal sensed, Coulomb friction) at the corners of
-// the same grid: it slides at mu to 2%, the contact never opens, the normal force on the truth
-// holds within the 2% RMS and the tool within 1 deg of its reference. At 0.5 cm/s this
-// needs the estimator's tau spanning 1 mm of surface (normal_length; 0.1 s alone diverges), and
-// at every speed the estimate held once the program stops (a sticking tool's sway is no slide).
+// Coulomb sliding on the face (scenarios/follow_line.yaml) at the grid's corners: the contact
+// list's F_t/F_n while sliding is the scenario's mu to 2% (MuJoCo's Coulomb cone, the reference),
+// the contact never opens while the tool moves, and the force along a on the truth stays within
+// 1% RMS.
+TEST(ForceWithMotion, TheCoulombContactSlidesAtMuOverTheGrid) {
+  AtTheGridsCorners(
+      "scenarios/follow_line.yaml", [](const auto& m, const std::string& at, double mu) {
+        EXPECT_NEAR(m["motion_friction_ratio"].template get<double>(), mu, 0.02 * mu) << at;
+        EXPECT_EQ(m["motion_contact_lost_s"].template get<double>(), 0.0) << at;
+        EXPECT_LT(m["contact_motion_force_error_rms_pct"].template get<double>(), 1.0) << at;
+        EXPECT_LT(m["motion_path_error_max_m"].template get<double>(), 1e-4) << at;
+      });
+}
+
+// The dome (scenarios/follow_curve.yaml: the normal sensed, Coulomb friction) at the same
+// corners: it slides at mu to 2%, the contact never opens, the normal force on the truth holds
+// within the 2% RMS and the tool within 1 deg of its reference. At 0.5 cm/s this needs
+// the estimator's tau spanning 1 mm of surface (normal_length; 0.1 s alone diverges), and at every
+// speed the estimate held once the program stops (a sticking tool's sway is no slide).
 TEST(ForceWithMotion, TheDomeOnTheCoulombContactHoldsOverTheGrid) {
-  for (const char* speed : {"0.005", "0.1"}) {
-    for (const double mu : {0.1, 1.0}) {
-      Scenario s = LoadScenario(test::SourcePath("scenarios/follow_curve.yaml"),
-                                {std::string("phases.0.motion.speed=") + speed,
-                                 "environment.friction=" + std::to_string(mu), "expect={}"});
-      RunOptions o;
-      o.write_outputs = false;
-      const RunResult r = RunScenario(s, PlanScenario(s), o);
-      ASSERT_EQ(r.ExitCode(), 0) << speed << " " << mu << ": " << r.diagnostic;
-      const auto& m = r.metrics;
-      EXPECT_NEAR(m["motion_friction_ratio"].get<double>(), mu, 0.02 * mu) << speed << " " << mu;
-      EXPECT_EQ(m["motion_contact_lost_s"].get<double>(), 0.0) << speed << " " << mu;
-      EXPECT_LT(m["contact_motion_normal_force_error_rms_pct"].get<double>(), 2.0)
-          << speed << " " << mu;
-      EXPECT_LT(m["motion_orientation_error_max_rad"].get<double>(), M_PI / 180)
-          << speed << " " << mu;
-    }
-  }
+  AtTheGridsCorners(
+      "scenarios/follow_curve.yaml", [](const auto& m, const std::string& at, double mu) {
+        EXPECT_NEAR(m["motion_friction_ratio"].template get<double>(), mu, 0.02 * mu) << at;
+        EXPECT_EQ(m["motion_contact_lost_s"].template get<double>(), 0.0) << at;
+        EXPECT_LT(m["contact_motion_normal_force_error_rms_pct"].template get<double>(), 2.0) << at;
+        EXPECT_LT(m["motion_orientation_error_max_rad"].template get<double>(), M_PI / 180) << at;
+      });
 }
 
 // F_p as a program along the path (examples/scenarios/follow_line_program.yaml: 20 N, 30 N from
