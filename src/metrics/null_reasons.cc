@@ -103,6 +103,7 @@ std::map<std::string, std::string> RunMetrics::NullReasons() const {
                                              Signal("tcp", c), *pm.settling_miss_xyz[c], ts, "m"));
     }
   }
+  for (const Part& p : parts_) out.merge(p.acc->NullReasons());
   return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ class PartAccumulator {
   virtual void Put(nlohmann::json* out) const = 0;
   /// Reasons the run failed that are no bound, one line each.
   virtual std::vector<std::string> Failures() const { return {}; }
+  /// Why a metric that applies is null (metric name -> one line; none: every null one does not
+  /// apply), for metrics.json's null_reasons and the failed check of a bound on it.
+  virtual std::map<std::string, std::string> NullReasons() const { return {}; }
 };
 
 }  // namespace ftlab

@@ -180,15 +180,29 @@ void LiftOffAccumulator::Put(nlohmann::json* out) const {
   PutMetrics(out, kMetrics, {m.release_time_s, m.slip_max_m, m.clearance_m});
 }
 
-std::vector<std::string> LiftOffAccumulator::Failures() const {
-  const LiftOffMetrics m = Result();
-  if (!m.never_released) return {};
+namespace {
+
+std::string NeverLeft(const LiftOffMetrics& m) {
   char buf[240];
   std::snprintf(buf, sizeof(buf),
                 "the lift-off from t = %.4f s never left the surface: the contact's normal force "
                 "was still >= %.3g N at the force phase's end",
                 m.t_start, kContactForceThreshold);
-  return {buf};
+  return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> LiftOffAccumulator::Failures() const {
+  const LiftOffMetrics m = Result();
+  if (!m.never_released) return {};
+  return {NeverLeft(m)};
+}
+
+std::map<std::string, std::string> LiftOffAccumulator::NullReasons() const {
+  const LiftOffMetrics m = Result();
+  if (!m.never_released) return {};
+  return {{"lift_off_release_time_s", NeverLeft(m)}};
 }
 
 }  // namespace ftlab::ops

@@ -62,6 +62,8 @@ class LiftOffAccumulator : public PartAccumulator {
   bool EndsStep(const double* record) const override { return record[0] != 0; }
   void Put(nlohmann::json* out) const override;
   std::vector<std::string> Failures() const override;
+  /// lift_off_release_time_s when the contact never ended: the same line as the failure's.
+  std::map<std::string, std::string> NullReasons() const override;
   LiftOffMetrics Result() const;
 
  private:

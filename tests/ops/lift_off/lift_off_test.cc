@@ -237,9 +237,12 @@ TEST(LiftOff, ReleasesTheForceAndLeavesAlongTheNormal) {
   o.write_outputs = false;
   const RunResult r = RunScenario(s, plan, o);
   EXPECT_EQ(r.ExitCode(), 1);
-  ASSERT_EQ(r.failures.size(), 1u);
+  ASSERT_EQ(r.failures.size(), 2u);
   EXPECT_NE(r.failures[0].find("never left the surface"), std::string::npos) << r.failures[0];
   EXPECT_TRUE(r.metrics.at("lift_off_release_time_s").is_null());
+  // The scenario's bound on the release time names the same reason, not "does not apply".
+  EXPECT_EQ(r.failures[1], "expect lift_off_release_time_s is null: " + r.failures[0]);
+  EXPECT_EQ(r.null_reasons.at("lift_off_release_time_s"), r.failures[0]);
 }
 
 }  // namespace
