@@ -9,6 +9,18 @@
 namespace ftlab {
 namespace {
 
+// A path-following sample's input: 1 ms samples, J = M = I (the decoupling sees no coupling),
+// the PIDs paused (feed-forward only), the force along `axis`.
+LawInput PathInput(const Vec3& axis) {
+  LawInput in;
+  in.dt = 1e-3;
+  in.force_axis = axis;
+  in.J = Mat6::Identity();
+  in.M = Mat6::Identity();
+  in.regulate = false;
+  return in;
+}
+
 FtLawParams PlainParams() {
   FtLawParams p;
   p.gains.reference_time_constant = p.gains.response_time_constant = 0.0;  // plain eq. 13
@@ -53,12 +65,7 @@ TEST(FtPidParts, PathFollowingDampsTheToolsTurnRelativeToTheHeldOrientation) {
   p.orientation_stiffness = 500;
   ForceTorqueRegulator reg(p.gains);
   ft_pid::PathFollowing path;
-  LawInput in;
-  in.dt = 1e-3;
-  in.force_axis = Vec3::UnitX();
-  in.J = Mat6::Identity();
-  in.M = Mat6::Identity();
-  in.regulate = false;
+  LawInput in = PathInput(Vec3::UnitX());
   in.twist << 0, 0, 0, 0, 0, 0.4;
   reg.Reset(in.F_p, in.T_p);
   Vec3 U_F, U_T;
@@ -126,18 +133,13 @@ TEST(FtPidParts, PathFollowingSplitsTheAxesByHand) {
   p.path_integral = 0;
   ForceTorqueRegulator reg(p.gains);
   ft_pid::PathFollowing path;
-  LawInput in;
-  in.dt = 1e-3;
-  in.force_axis = Vec3::UnitZ();
-  in.J = Mat6::Identity();
-  in.M = Mat6::Identity();
+  LawInput in = PathInput(Vec3::UnitZ());
   in.F_p = Vec3(0, 0, -10);
   in.feedback.f = Vec3(1, 0, -10);  // friction along x is no error of either loop
   in.p_p = Vec3(0.001, -0.0005, 0.3);
   in.p_BT = Vec3(0, 0, 0.2);
   in.v_p = Vec3(0.01, 0, 0);
   in.twist << 0.004, 0, 0.001, 0, 0, 0;
-  in.regulate = false;
   reg.Reset(in.F_p, in.T_p);
   Vec3 U_F, U_T;
   path.Update(p, in, &reg, &U_F, &U_T);
@@ -156,16 +158,11 @@ TEST(FtPidParts, InertialDecouplingTakesAwayTheCoupledPush) {
   p.translational_damping = 0;
   p.rotational_damping = 0;
   const double a = 0.5;
-  LawInput in;
-  in.dt = 1e-3;
-  in.force_axis = Vec3::UnitZ();
-  in.J = Mat6::Identity();
+  LawInput in = PathInput(Vec3::UnitZ());
   in.J(2, 0) = a;
-  in.M = Mat6::Identity();
   in.F_p = Vec3(0, 0, -10);
   in.feedback.f = Vec3(0, 0, 10);  // the sensed push along n (the tool on the surface)
   in.p_p = Vec3(0.001, 0, 0);
-  in.regulate = false;
   Vec3 U_F_off, U_F_on, U_T;
   {
     p.inertial_decoupling = false;
